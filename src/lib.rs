@@ -14,18 +14,21 @@
 //! Radians and metres inside; degrees only at the edges (CLI, CSV), where every column name
 //! carries its unit.
 
-pub mod analysis;
 pub mod closed_loop;
 pub mod commands;
 pub mod error;
 pub mod exit_codes;
 pub mod follow;
-pub mod least_max;
+pub mod method;
 pub mod output;
 pub mod robot;
 pub mod roots;
 pub mod screw;
 pub mod series;
 pub mod task;
-pub mod trace;
 pub mod wrist;
+
+// Temporary paths of the moved modules (removed by the next commit).
+pub use method::classes as analysis;
+pub use method::least_max;
+pub use method::trace;
