@@ -5,26 +5,25 @@
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use std::hint::black_box;
-use wristcross::analysis::StageTimes;
+use wristcross::closed_loop::RobotModel;
 use wristcross::commands::analyze::analyze_case;
-use wristcross::robot::urdf::load_robot;
+use wristcross::method::case::StageTimes;
 use wristcross::task::load_task;
-use wristcross::wrist::{detect, Tolerance};
 
 fn benches(c: &mut Criterion) {
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
     let mut work = Vec::new();
     for t in ["tasks/table2_ma1400.yaml", "tasks/table3_m710ic50e.yaml"] {
         let task = load_task(&dir.join(t)).expect("task");
-        let robot = load_robot(&task.robot, task.tip.as_deref(), task.tool_length).expect("robot");
-        let wrist = detect(&robot, Tolerance::default());
-        work.push((task, robot, wrist));
+        let model =
+            RobotModel::load(&task.robot, task.tip.as_deref(), task.tool_length).expect("robot");
+        work.push((task, model));
     }
     let run = || {
         let mut times = Vec::new();
-        for (task, robot, wrist) in &work {
+        for (task, model) in &work {
             for case in &task.cases {
-                let a = analyze_case(robot, wrist, task, case).expect("case");
+                let a = analyze_case(model, task, case).expect("case");
                 times.push(a.times);
             }
         }
@@ -38,11 +37,11 @@ fn benches(c: &mut Criterion) {
         "per case over {} cases (ms): locate {:.4}, least maximum {:.4}, actual path {:.4}, \
          intercepts and θ9sing {:.4}, model {:.4}",
         times.len(),
-        mean(|t| t.locate),
-        mean(|t| t.least_max),
-        mean(|t| t.actual_path),
-        mean(|t| t.singularities),
-        mean(|t| t.model)
+        mean(|t| t.locate_s),
+        mean(|t| t.least_max_s),
+        mean(|t| t.actual_path_s),
+        mean(|t| t.singularities_s),
+        mean(|t| t.model_s)
     );
 }
 

@@ -7,29 +7,27 @@
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use std::hint::black_box;
-use wristcross::closed_loop::{ClosedLoop, LoopSetup, TiltCentre};
-use wristcross::follow::{actual_path_by_j9, Follower};
-use wristcross::least_max::least_max_roles;
-use wristcross::robot::urdf::load_robot;
+use wristcross::closed_loop::{ClosedLoop, LoopSetup, TiltCentre, DEFAULT_PIVOT_M};
+use wristcross::follow::Follower;
+use wristcross::method::least_max::{least_max, least_max_roles};
+use wristcross::method::locate::actual_path_points;
+use wristcross::method::trace::{actual_path_by_j9, trace_actual};
 use wristcross::series::expand;
-use wristcross::wrist::{detect, Tolerance};
 
 fn ma1400(deflection_deg: f64) -> ClosedLoop {
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("urdf/ma1400.urdf");
-    let robot = load_robot(&path, None, 0.0).expect("model");
-    let wrist = detect(&robot, Tolerance::default());
     let setup = LoopSetup {
-        deflection: deflection_deg.to_radians(),
-        pivot: 0.3,
+        deflection_rad: deflection_deg.to_radians(),
+        pivot_m: DEFAULT_PIVOT_M,
         tilt: TiltCentre::Tcp,
     };
-    ClosedLoop::new(robot, &wrist, setup).expect("loop")
+    ClosedLoop::from_urdf(&path, None, 0.0, setup).expect("loop")
 }
 
 fn benches(c: &mut Criterion) {
     let lp = ma1400(-8.0);
     let f = Follower::new(&lp);
-    let q = f.actual_path_points(10f64.to_radians()).expect("start")[0];
+    let q = actual_path_points(&f, 10f64.to_radians()).expect("start")[0];
     let start = f.step_start(&q, 0.0);
     let roles = actual_path_by_j9(-1.0);
     c.bench_function("expand order 10, actual path", |b| {
@@ -41,15 +39,12 @@ fn benches(c: &mut Criterion) {
     c.bench_function("expand order 10, 3 guiding coefficients", |b| {
         b.iter(|| expand(black_box(&start0), black_box(&guided), 10).expect("expansion"))
     });
-    let from = f.actual_path_points(30f64.to_radians()).expect("start")[0];
+    let from = actual_path_points(&f, 30f64.to_radians()).expect("start")[0];
     c.bench_function("trace actual path MA1400 -8°, 60° of θ9", |b| {
-        b.iter(|| {
-            f.trace_actual(black_box(&from), (-30f64).to_radians(), 4)
-                .expect("trace")
-        })
+        b.iter(|| trace_actual(&f, black_box(&from), (-30f64).to_radians(), 4).expect("trace"))
     });
     c.bench_function("least-maximum search MA1400 -8°", |b| {
-        b.iter(|| f.least_max(black_box(&q0), 1e-12).expect("least max"))
+        b.iter(|| least_max(&f, black_box(&q0), 1e-12).expect("least max"))
     });
 }
 

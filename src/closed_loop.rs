@@ -1,6 +1,6 @@
 //! The 9-joint closed loop of Section 2: the robot (joints 1-6, joint 6 carrying the combined
 //! angle θ6 = θ6W + θ6T), the virtual wrist about the TCP (joints 7, 8; Table 1 rows 7-8) and the
-//! tool-motion joint 9, tilted by the tool deflection (Section 3.1; DESIGN 2.2-2.3).
+//! tool-motion joint 9, tilted by the tool deflection (Section 3.1; DESIGN 3.1-3.3).
 //!
 //! Construction, for any URDF (it reproduces Table 1 rows 7-8): at the reference posture
 //! (ω4 ∥ ω6), joint 7 passes through the TCP along `ω7 = ω6 × ω5`, joint 8 through the TCP along
@@ -12,37 +12,32 @@
 //! `W = X(θ1..θ6) · R7(θ7) · R8(θ8)`, equals the desired frame carried by joint 9,
 //! `D(θ9) = D0 · e^{-θ9 ξ9}` (ξ9 the joint-9 line in `D0`'s frame). The minus sign is that of the
 //! plain D-H loop `A1⋯A8·A9(θ9) = I`; the paper reports θ9 with the opposite sign
-//! ([`paper_theta9`]). Deflection `δ` (rad) tilts the desired motion:
+//! ([`crate::joints::theta9_paper`]). Deflection `δ` (rad) tilts the desired motion:
 //!
-//! - [`TiltCentre::Tcp`] (DESIGN 2.3 `tcp`): `D0 = X_ref · R7(δ)`, a tilt about ω7 through the TCP.
+//! - [`TiltCentre::Tcp`] (DESIGN 3.3 `tcp`): `D0 = X_ref · R7(δ)`, a tilt about ω7 through the TCP.
 //!   The loop closes at the reference posture with θ7 = δ, θ8 = θ9 = 0.
-//! - [`TiltCentre::Pivot`] (DESIGN 2.3 `pivot`): the tilt about the line ∥ ω7 through the pivot; the
+//! - [`TiltCentre::Pivot`] (DESIGN 3.3 `pivot`): the tilt about the line ∥ ω7 through the pivot; the
 //!   desired TCP circle moves by `2·pivot·sin(δ/2)`, and a closed posture has to be solved for.
 //!
 //! All angles in radians, lengths in metres.
 
-use crate::robot::{Robot, DOF};
+use crate::error::{LoopError, RobotError};
+use crate::joints::{J1, J2, J3, J4, J5, J6, J7, J8, J9, LOOP_JOINTS};
+use crate::robot::{urdf::load_robot, Robot, DOF};
 use crate::screw::Screw;
-use crate::wrist::WristGeometry;
+use crate::wrist::{detect, Tolerance, WristGeometry};
 use nalgebra::{Isometry3, Point3, Translation3, Unit, UnitQuaternion, Vector3};
 use serde::{Deserialize, Serialize};
-
-/// Number of joints of the loop.
-pub const LOOP_JOINTS: usize = 9;
-/// Index of joint 7 (tool deviation angle) in a loop posture.
-pub const J7: usize = 6;
-/// Index of joint 8 in a loop posture.
-pub const J8: usize = 7;
-/// Index of joint 9 (tool motion) in a loop posture.
-pub const J9: usize = 8;
+use std::path::Path;
 
 /// Default distance of the joint-9 pivot beyond the TCP (Table 1, row J8: d = 0.300 m).
 pub const DEFAULT_PIVOT_M: f64 = 0.3;
 
-/// A posture of the loop: θ1..θ5, the combined θ6, θ7, θ8, θ9 (rad, D-H loop sign).
+/// A posture of the loop: θ1..θ5, the combined θ6, θ7, θ8, θ9 (rad, D-H loop sign), indexed by
+/// [`crate::joints`]' `J1` … `J9`.
 pub type LoopPosture = [f64; LOOP_JOINTS];
 
-/// Where the deflection tilt is centred (DESIGN 2.3).
+/// Where the deflection tilt is centred (DESIGN 3.3).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
 #[serde(rename_all = "lowercase")]
 pub enum TiltCentre {
@@ -57,15 +52,15 @@ pub enum TiltCentre {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct LoopSetup {
     /// Tool deflection δ (rad).
-    pub deflection: f64,
+    pub deflection_rad: f64,
     /// Distance of the joint-9 pivot beyond the TCP along the tool axis (m).
-    pub pivot: f64,
+    pub pivot_m: f64,
     /// The deflection construction.
     pub tilt: TiltCentre,
 }
 
-/// The loop closure error of Section 3.2 of DESIGN: TCP position (m) and rotation (rad) between
-/// the frame carried by joints 1-8 and the desired frame carried by joint 9.
+/// The loop closure error (DESIGN 3.5): TCP position (m) and rotation (rad) between the frame
+/// carried by joints 1-8 and the desired frame carried by joint 9.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct ClosureError {
     /// Distance between the two TCP positions (m).
@@ -74,21 +69,59 @@ pub struct ClosureError {
     pub angle_rad: f64,
 }
 
-/// The joint-9 angle as the paper reports it (Tables 2, 3: θA9): the opposite of the D-H loop
-/// sign used inside (DESIGN 2.3).
-pub fn paper_theta9(theta9_loop: f64) -> f64 {
-    -theta9_loop
+/// A bound on the closure error, one number per kind of error.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ClosureTolerance {
+    /// Largest TCP position error (m).
+    pub position_m: f64,
+    /// Largest rotation error (rad).
+    pub angle_rad: f64,
+}
+
+impl ClosureTolerance {
+    /// The same number for metres and radians (the tolerances below are of that kind: the
+    /// loop's lengths and angles are both of order 1).
+    pub const fn both(value: f64) -> Self {
+        ClosureTolerance {
+            position_m: value,
+            angle_rad: value,
+        }
+    }
+}
+
+/// The loop is closed to rounding: Newton's corrector stops, and a construction posture is
+/// used as it is (1e-14 m and rad).
+pub const CLOSED_TO_ROUNDING: ClosureTolerance = ClosureTolerance::both(1e-14);
+/// The loop is closed well enough to accept Newton's last iterate when it has stalled short of
+/// [`CLOSED_TO_ROUNDING`] (1e-12 m and rad).
+pub const CLOSED_AFTER_NEWTON: ClosureTolerance = ClosureTolerance::both(1e-12);
+/// The loop is closed well enough for the least-maximum point to be final (1e-13 m and rad).
+pub const CLOSED_AT_LEAST_MAX: ClosureTolerance = ClosureTolerance::both(1e-13);
+/// The largest closure error accepted after a path-following step before the step is halved
+/// (1e-9 m and rad; DESIGN 6.2).
+pub const CLOSED_AFTER_STEP: ClosureTolerance = ClosureTolerance::both(1e-9);
+
+impl ClosureError {
+    /// Whether both errors are strictly below `tol`.
+    pub fn below(&self, tol: ClosureTolerance) -> bool {
+        self.position_m < tol.position_m && self.angle_rad < tol.angle_rad
+    }
+
+    /// Whether both errors are at most `tol`.
+    pub fn within(&self, tol: ClosureTolerance) -> bool {
+        self.position_m <= tol.position_m && self.angle_rad <= tol.angle_rad
+    }
 }
 
 /// The physical joint-6 angle from a loop posture: θ6W = θ6 + θ8 under the conjugate condition
 /// θ6T = −θ8 (Section 2).
 pub fn physical_theta6(q: &LoopPosture) -> f64 {
-    q[5] + q[J8]
+    q[J6] + q[J8]
 }
 
 /// The six physical joint angles of a loop posture (rad), joint 6 by [`physical_theta6`].
 pub fn physical_joints(q: &LoopPosture) -> [f64; DOF] {
-    [q[0], q[1], q[2], q[3], q[4], physical_theta6(q)]
+    [q[J1], q[J2], q[J3], q[J4], q[J5], physical_theta6(q)]
 }
 
 /// The 9-joint loop of one robot and one tool-motion set-up.
@@ -119,28 +152,41 @@ fn rotation_about(axis: &Vector3<f64>, angle: f64) -> UnitQuaternion<f64> {
 impl ClosedLoop {
     /// Appends joints 7, 8, 9 to `robot` at the reference posture of `wrist`.
     ///
-    /// Returns `None` when the wrist has no posture with ω4 ∥ ω6.
-    pub fn new(robot: Robot, wrist: &WristGeometry, setup: LoopSetup) -> Option<Self> {
-        let reference = wrist.reference_posture()?;
-        Some(Self::at_reference(robot, reference, setup))
+    /// Fails with [`LoopError::NoParallelPosture`] when the wrist has no posture with ω4 ∥ ω6.
+    pub fn new(robot: Robot, wrist: &WristGeometry, setup: LoopSetup) -> Result<Self, LoopError> {
+        let reference = wrist
+            .reference_posture()
+            .ok_or(LoopError::NoParallelPosture { class: wrist.class })?;
+        Ok(Self::at_reference(robot, reference, setup))
+    }
+
+    /// The loop of the robot in a URDF file (tip link `tip` or the default, `tool_length_m`
+    /// beyond it) with `setup`: [`RobotModel::load`], then [`RobotModel::closed_loop`].
+    pub fn from_urdf(
+        urdf: &Path,
+        tip: Option<&str>,
+        tool_length_m: f64,
+        setup: LoopSetup,
+    ) -> Result<Self, LoopError> {
+        Ok(RobotModel::load(urdf, tip, tool_length_m)?.closed_loop(setup))
     }
 
     /// Appends joints 7, 8, 9 with `reference` (rad) as the posture where ω4 ∥ ω6.
     pub fn at_reference(robot: Robot, reference: [f64; DOF], setup: LoopSetup) -> Self {
         let x_ref = robot.tcp_frame(&reference);
-        let w5 = robot.joint_screws(&reference)[4].w;
+        let w5 = robot.joint_screws(&reference)[J5].w;
         let w6 = x_ref.rotation * Vector3::z();
         let w7 = w6.cross(&w5).normalize();
         let to_local = x_ref.rotation.inverse();
         let e7 = to_local * w7;
         let e8 = Vector3::z();
         // joint 9 at δ = 0, in the TCP frame: through (0, 0, pivot) along ω5
-        let j9_ref = Screw::line(&Point3::new(0.0, 0.0, setup.pivot), &(to_local * w5));
+        let j9_ref = Screw::line(&Point3::new(0.0, 0.0, setup.pivot_m), &(to_local * w5));
         let centre = match setup.tilt {
             TiltCentre::Tcp => Point3::origin(),
-            TiltCentre::Pivot => Point3::new(0.0, 0.0, setup.pivot),
+            TiltCentre::Pivot => Point3::new(0.0, 0.0, setup.pivot_m),
         };
-        let tilt = Screw::line(&centre, &e7).exp_line(setup.deflection);
+        let tilt = Screw::line(&centre, &e7).exp_line(setup.deflection_rad);
         let desired0 = x_ref * tilt;
         // joint 9 is fixed in the frame after joint 8, which at θ9 = 0 is D0: it keeps its
         // undeflected place in that frame and is tilted with it in the root frame
@@ -163,13 +209,13 @@ impl ClosedLoop {
     pub fn construction_posture(&self) -> LoopPosture {
         let r = self.reference;
         [
-            r[0],
-            r[1],
-            r[2],
-            r[3],
-            r[4],
-            r[5],
-            self.setup.deflection,
+            r[J1],
+            r[J2],
+            r[J3],
+            r[J4],
+            r[J5],
+            r[J6],
+            self.setup.deflection_rad,
             0.0,
             0.0,
         ]
@@ -243,12 +289,12 @@ impl ClosedLoop {
         let w7 = x.rotation * self.e7;
         let w8 = x.rotation * (rotation_about(&self.e7, q[J7]) * self.e8);
         [
-            s[0],
-            s[1],
-            s[2],
-            s[3],
-            s[4],
-            s[5],
+            s[J1],
+            s[J2],
+            s[J3],
+            s[J4],
+            s[J5],
+            s[J6],
             Screw::line(&tcp, &w7),
             Screw::line(&tcp, &w8),
             self.j9,
@@ -258,5 +304,63 @@ impl ClosedLoop {
 
 /// Joints 1-6 of a loop posture (θ6 combined).
 pub fn robot_part(q: &LoopPosture) -> [f64; DOF] {
-    [q[0], q[1], q[2], q[3], q[4], q[5]]
+    [q[J1], q[J2], q[J3], q[J4], q[J5], q[J6]]
+}
+
+/// A robot read from a URDF with its wrist classified and its reference posture (ω4 ∥ ω6)
+/// found: what every loop of that robot is built from, loaded once per task.
+#[derive(Clone, Debug)]
+pub struct RobotModel {
+    /// The robot chain and tool.
+    pub robot: Robot,
+    /// Its wrist (Section 2; DESIGN 2.4).
+    pub wrist: WristGeometry,
+    /// The reference posture, where ω4 ∥ ω6 (rad).
+    pub reference: [f64; DOF],
+}
+
+impl RobotModel {
+    /// Reads `urdf` (tip link `tip` or the default, the TCP `tool_length_m` beyond it along the
+    /// joint-6 axis) and classifies its wrist with the default tolerances. Refuses a wrist with
+    /// no posture where ω4 ∥ ω6, which the method needs (Section 3.1).
+    pub fn load(urdf: &Path, tip: Option<&str>, tool_length_m: f64) -> Result<Self, LoopError> {
+        let robot = load_robot(urdf, tip, tool_length_m).map_err(LoopError::from)?;
+        let wrist = detect(&robot, Tolerance::default());
+        let Some(reference) = wrist.reference_posture() else {
+            return Err(LoopError::NoParallelPostureIn {
+                urdf: urdf.to_path_buf(),
+                class: wrist.class,
+            });
+        };
+        Ok(RobotModel {
+            robot,
+            wrist,
+            reference,
+        })
+    }
+
+    /// A robot already loaded (e.g. from text), its wrist classified with the default
+    /// tolerances; refused as [`RobotModel::load`] does.
+    pub fn from_robot(robot: Robot) -> Result<Self, LoopError> {
+        let wrist = detect(&robot, Tolerance::default());
+        let Some(reference) = wrist.reference_posture() else {
+            return Err(LoopError::NoParallelPosture { class: wrist.class });
+        };
+        Ok(RobotModel {
+            robot,
+            wrist,
+            reference,
+        })
+    }
+
+    /// The 9-joint loop of this robot with `setup`.
+    pub fn closed_loop(&self, setup: LoopSetup) -> ClosedLoop {
+        ClosedLoop::at_reference(self.robot.clone(), self.reference, setup)
+    }
+}
+
+impl From<RobotError> for LoopError {
+    fn from(e: RobotError) -> Self {
+        LoopError::Robot(Box::new(e))
+    }
 }

@@ -1,6 +1,8 @@
 //! Typed errors of the library, one enum per concern. Every variant names the file and the
 //! element at fault and carries the numbers a user needs to fix the input.
 
+use crate::joints::JointSet;
+use crate::wrist::WristClass;
 use std::path::PathBuf;
 
 /// Why a robot description could not be turned into a 6R chain with a tool on the joint-6 axis.
@@ -170,26 +172,189 @@ pub enum RobotError {
     },
 }
 
+/// Why the 9-joint loop of a robot could not be built (Section 2; DESIGN 3.1).
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum LoopError {
+    /// The robot description was refused.
+    #[error(transparent)]
+    Robot(Box<RobotError>),
+    /// The wrist has no posture with ω4 ∥ ω6, where the virtual joints are constructed.
+    #[error("{}; the method needs a posture with ω4 ∥ ω6", class.describe())]
+    NoParallelPosture {
+        /// What the wrist is.
+        class: WristClass,
+    },
+    /// As [`LoopError::NoParallelPosture`], for the robot of a file.
+    #[error("{}: {}; the method needs a posture with ω4 ∥ ω6", urdf.display(), class.describe())]
+    NoParallelPostureIn {
+        /// The URDF file.
+        urdf: PathBuf,
+        /// What the wrist is.
+        class: WristClass,
+    },
+}
+
+impl LoopError {
+    /// The process exit code for this error: always bad input.
+    pub fn exit_code(&self) -> i32 {
+        crate::exit_codes::BAD_INPUT
+    }
+}
+
+/// The stages of the method, each with the section of the paper it implements; an error names
+/// the stage it happened in ([`SeriesError::InStage`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum Stage {
+    /// Locating the singularity (Section 3.1): [`crate::method::locate`].
+    Locate,
+    /// The least-maximum deviation (Section 3.2): [`crate::method::least_max`].
+    LeastMax,
+    /// The actual path over the analysis window (Section 3.4): [`crate::method::classes`].
+    ActualPath,
+    /// Intercepts and θ9sing (Sections 3.3, 3.4, 4.1): [`crate::method::intercept`],
+    /// [`crate::method::singular`].
+    Intercepts,
+}
+
+impl Stage {
+    /// The section(s) of the paper the stage implements.
+    pub fn section(&self) -> &'static str {
+        match self {
+            Stage::Locate => "Section 3.1",
+            Stage::LeastMax => "Section 3.2",
+            Stage::ActualPath => "Section 3.4",
+            Stage::Intercepts => "Sections 3.3, 3.4, 4.1",
+        }
+    }
+}
+
+impl std::fmt::Display for Stage {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let what = match self {
+            Stage::Locate => "locating the singularity",
+            Stage::LeastMax => "least-maximum deviation",
+            Stage::ActualPath => "actual path over the window",
+            Stage::Intercepts => "intercepts and θ9sing",
+        };
+        write!(f, "{what} ({})", self.section())
+    }
+}
+
+/// What a path-following move was doing, for [`SeriesError::TooManySteps`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[non_exhaustive]
+pub enum Move {
+    /// Driving a joint (0-based index) to a target angle (rad).
+    DriveJoint {
+        /// The joint.
+        joint: usize,
+        /// The target (rad).
+        target_rad: f64,
+    },
+    /// `findZeroAngleDerivative(d)` on a joint (0-based index; Appendix B).
+    FindZero {
+        /// The joint.
+        joint: usize,
+        /// The order of the derivative.
+        d: usize,
+    },
+    /// The least-maximum search (Section 3.2).
+    LeastMax,
+    /// Tracing the actual path.
+    ActualPath,
+    /// Tracing the actual path while joint 4 spins through turns without θ9 advancing.
+    ActualPathSpinning,
+    /// Tracing an adjusted path.
+    AdjustedPath,
+}
+
+impl std::fmt::Display for Move {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Move::DriveJoint { joint, target_rad } => write!(
+                f,
+                "driving joint {} to {target_rad:.6} rad",
+                crate::joints::number(*joint)
+            ),
+            Move::FindZero { joint, d } => write!(
+                f,
+                "finding a zero of derivative {d} of joint {}",
+                crate::joints::number(*joint)
+            ),
+            Move::LeastMax => f.write_str("the least-maximum search"),
+            Move::ActualPath => f.write_str("the actual path"),
+            Move::ActualPathSpinning => f.write_str("the actual path (joint 4 spinning)"),
+            Move::AdjustedPath => f.write_str("the adjusted path"),
+        }
+    }
+}
+
 /// Why a series expansion or a path-following step failed (Appendix A; Section 3.5).
 ///
 /// Boxed sources keep the enum small enough to pass by value.
 #[derive(Debug, Clone, thiserror::Error)]
 #[non_exhaustive]
 pub enum SeriesError {
-    /// The joint roles do not give a determined system.
-    #[error("joint roles: {0}")]
-    Roles(String),
+    /// The roles do not name exactly six passive joints.
+    #[error("joint roles: {count} passive joints; the loop closure needs exactly six")]
+    PassiveCount {
+        /// How many passive joints the roles name.
+        count: usize,
+    },
+    /// The series order is outside what the expansion supports.
+    #[error("joint roles: series order {order} is outside 1..={max}")]
+    OrderOutOfRange {
+        /// The order asked for.
+        order: usize,
+        /// The highest order supported.
+        max: usize,
+    },
+    /// The number of guided joints and of virtual displacements differ, or exceed the maximum.
+    #[error(
+        "joint roles: {guided} guided joints but {virtuals} virtual displacements (at most {max})"
+    )]
+    GuidedMismatch {
+        /// Guided joints.
+        guided: usize,
+        /// Virtual displacements.
+        virtuals: usize,
+        /// The most supported.
+        max: usize,
+    },
+    /// A guiding coefficient is assigned to two joints, or is out of range.
+    #[error("joint roles: guiding coefficient {coefficient} assigned twice or out of range")]
+    GuideAssignment {
+        /// The coefficient's index.
+        coefficient: usize,
+    },
     /// The passive joints' screws are (nearly) linearly dependent: a singularity of that set.
     #[error(
         "the passive joints {joints} are singular (smallest pivot {pivot:.3e}) at θ9 = {theta9_deg:.6}°"
     )]
     SingularPassive {
-        /// The passive joints, 1-based.
-        joints: String,
+        /// The passive joints.
+        joints: JointSet,
         /// Smallest |pivot| of the LU factorisation, relative to the largest.
         pivot: f64,
         /// Joint-9 angle where it happened (deg, paper sign).
         theta9_deg: f64,
+    },
+    /// The Newton corrector's joints are singular at the posture it reached: it cannot move.
+    #[error(
+        "corrector: the joints {joints} are singular at θ9 = {theta9_deg:.6}° (closure error \
+         {position_m:.3e} m, {angle_deg:.3e}°)"
+    )]
+    SingularCorrector {
+        /// The joints the corrector moves.
+        joints: JointSet,
+        /// Joint-9 angle where it happened (deg, paper sign).
+        theta9_deg: f64,
+        /// TCP position error left (m).
+        position_m: f64,
+        /// Rotation error left (deg).
+        angle_deg: f64,
     },
     /// The guiding conditions cannot be met (their matrix is singular).
     #[error("the guiding conditions are singular at θ9 = {theta9_deg:.6}°")]
@@ -207,9 +372,9 @@ pub enum SeriesError {
         position_m: f64,
         /// Rotation error (deg).
         angle_deg: f64,
-        /// The threshold (m; the same number in rad for the angle).
+        /// The position threshold (m).
         limit_m: f64,
-        /// The step length.
+        /// The step length (in the path parameter).
         step: f64,
         /// Joint-9 angle (deg, paper sign).
         theta9_deg: f64,
@@ -218,7 +383,7 @@ pub enum SeriesError {
     #[error("{what} did not finish within {steps} steps (reached θ9 = {theta9_deg:.6}°)")]
     TooManySteps {
         /// What was being followed.
-        what: String,
+        what: Move,
         /// The step budget.
         steps: usize,
         /// Joint-9 angle reached (deg, paper sign).
@@ -239,7 +404,7 @@ pub enum SeriesError {
     #[error("{stage}: {source}")]
     InStage {
         /// The stage, with its section of the paper.
-        stage: &'static str,
+        stage: Stage,
         /// What went wrong.
         source: Box<SeriesError>,
     },
@@ -255,10 +420,46 @@ pub enum SeriesError {
 
 impl SeriesError {
     /// This error as having happened in `stage`.
-    pub fn in_stage(self, stage: &'static str) -> SeriesError {
+    pub fn in_stage(self, stage: Stage) -> SeriesError {
         SeriesError::InStage {
             stage,
             source: Box::new(self),
         }
+    }
+
+    /// The process exit code for this error: an internal failure of the method.
+    pub fn exit_code(&self) -> i32 {
+        crate::exit_codes::INTERNAL
+    }
+}
+
+impl RobotError {
+    /// The process exit code for this error: always bad input.
+    pub fn exit_code(&self) -> i32 {
+        crate::exit_codes::BAD_INPUT
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn errors_stay_small() {
+        // results carry them by value; clippy's result_large_err refuses 128 bytes
+        assert!(std::mem::size_of::<SeriesError>() <= 96);
+        assert!(std::mem::size_of::<LoopError>() <= 64);
+    }
+
+    #[test]
+    fn stages_name_their_section() {
+        let e = SeriesError::StepTooSmall {
+            step: 1e-11,
+            theta9_deg: 1.0,
+        }
+        .in_stage(Stage::LeastMax);
+        assert!(e
+            .to_string()
+            .starts_with("least-maximum deviation (Section 3.2): the series allows"));
     }
 }

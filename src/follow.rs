@@ -1,5 +1,7 @@
-//! Path following with the series of [`crate::series`]: one predictor-corrector step, step-length
-//! control, and the moves built from steps (Section 3.1, 3.3-3.5; Appendix A).
+//! The stepping engine: path following with the series of [`crate::series`] (Appendix A): one
+//! predictor-corrector step, step-length control, the moves built from steps, the Newton
+//! corrector, and Appendix B's `findZeroAngleDerivative`. The stages of the method that use it
+//! are in [`crate::method`].
 //!
 //! **Corrector.** The closure residual at the start of a step, as a spatial twist `ε`
 //! (the displacement from the chain frame to the desired frame), is fed into the expansion as
@@ -16,39 +18,51 @@
 //! step exceeds the threshold, the step is halved (up to 10 times) and then the move fails with
 //! [`SeriesError::ClosureExceeded`] rather than drifting.
 
-use crate::closed_loop::{paper_theta9, ClosedLoop, ClosureError, LoopPosture, J7, J8, J9};
-use crate::error::SeriesError;
+use crate::closed_loop::{
+    ClosedLoop, ClosureError, ClosureTolerance, LoopPosture, CLOSED_AFTER_NEWTON,
+    CLOSED_AFTER_STEP, CLOSED_TO_ROUNDING,
+};
+use crate::error::{Move, SeriesError};
+use crate::joints::{theta9_paper, JointSet, J9, LOOP_JOINTS};
 use crate::screw::Screw;
-use crate::series::{expand, Expansion, Role, Roles, StepStart, DEFAULT_ORDER};
-use nalgebra::{Matrix6, Vector6};
+use crate::series::{expand, Expansion, Role, Roles, StepStart, DEFAULT_ORDER, MAX_ORDER};
+use nalgebra::Matrix6;
 
-/// Lowest series order for path following (see [`crate::task::MIN_ORDER`]).
+/// Lowest series order for path following: the step control estimates the truncation error from
+/// the last two series terms, and below 4 the steps that keep it under tolerance are too short
+/// to cross a window (the expansion itself works at any order from 1 to
+/// [`crate::series::MAX_ORDER`]).
 pub const MIN_FOLLOW_ORDER: usize = 4;
 
 /// Smallest step the series may impose before the path is declared singular for its roles.
 pub const MIN_STEP: f64 = 1e-10;
 
-/// Floor of the paper's fractional step limit (rad): the series' own estimate governs closer in.
-pub const MIN_FRACTION_STEP: f64 = 1e-3;
+/// A located singular point (θ9ref, θ4ref; Section 3.4), which bounds the region of convergence
+/// of actual-path steps ([`crate::method::singular::step_fraction_cap`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SingularPoint {
+    /// θ9ref, loop sign (rad).
+    pub theta9_loop_rad: f64,
+    /// θ4ref (rad).
+    pub theta4_rad: f64,
+}
 
 /// Numerical settings of path following.
 #[derive(Clone, Copy, Debug)]
 pub struct FollowSettings {
     /// Series order `p` (angles to `tᵖ`).
     pub order: usize,
-    /// Truncation tolerance of one step, rad (size of the last series terms).
-    pub truncation_tol: f64,
-    /// Largest closure error accepted after a step (m for position, rad for angle).
-    pub max_closure: f64,
-    /// Largest change of any joint in one step, rad (Section 3.5: 1 rad).
-    pub max_joint_change: f64,
-    /// Largest step in the path parameter.
-    pub max_step: f64,
-    /// The located singular point (θ9ref in the loop sign, θ4ref; rad), once known: actual-path
-    /// steps are then also limited to `0.3 |θ9 − θ9ref|` with joint 9 driving and
-    /// `0.3 |θ4 − θ4ref|` with joint 4 driving (Section 3.4), never below [`MIN_FRACTION_STEP`]
-    /// so that a trace can pass the point.
-    pub singular_point: Option<(f64, f64)>,
+    /// Truncation tolerance of one step (rad): the size of the last series terms.
+    pub truncation_tol_rad: f64,
+    /// Largest closure error accepted after a step.
+    pub closure: ClosureTolerance,
+    /// Largest change of any joint in one step (rad; Section 3.5: 1 rad).
+    pub max_joint_change_rad: f64,
+    /// Largest step in the path parameter (rad of the driving joint at unit rate).
+    pub max_step_rad: f64,
+    /// The located singular point, once known: actual-path steps are then also limited to a
+    /// fraction of the distance to it (Section 3.4).
+    pub singular_point: Option<SingularPoint>,
     /// Most steps one move may take (a guard against endless loops: at order 10 a 60° trace
     /// takes about 70 steps, at order 4 tens of thousands).
     pub max_steps: usize,
@@ -58,14 +72,20 @@ impl Default for FollowSettings {
     fn default() -> Self {
         FollowSettings {
             order: DEFAULT_ORDER,
-            truncation_tol: 1e-12,
-            max_closure: 1e-9,
-            max_joint_change: 1.0,
-            max_step: 0.5,
+            truncation_tol_rad: 1e-12,
+            closure: CLOSED_AFTER_STEP,
+            max_joint_change_rad: 1.0,
+            max_step_rad: 0.5,
             max_steps: 200_000,
             singular_point: None,
         }
     }
+}
+
+/// Whether `order` is one path following accepts ([`MIN_FOLLOW_ORDER`] to
+/// [`crate::series::MAX_ORDER`]): the one source of the order limits of tasks and options.
+pub fn order_is_followable(order: usize) -> bool {
+    (MIN_FOLLOW_ORDER..=MAX_ORDER).contains(&order)
 }
 
 /// The result of one step.
@@ -90,19 +110,6 @@ pub struct Follower<'a> {
     pub lp: &'a ClosedLoop,
     /// Settings.
     pub settings: FollowSettings,
-}
-
-/// Joint indices 0..9 of the robot's passive set for the actual path with joint 9 active.
-pub const ROBOT_JOINTS: [usize; 6] = [0, 1, 2, 3, 4, 5];
-
-/// Roles of the actual path (θ7 = θ8 = 0 locked) driven by joint 9 at rate `rate`.
-pub fn actual_path_by_j9(rate: f64) -> Roles {
-    Roles::with_passive(&ROBOT_JOINTS).set(J9, Role::rate(rate))
-}
-
-/// Roles of the actual path driven by joint 4 at rate `rate`, joint 9 passive (Section 3.4).
-pub fn actual_path_by_j4(rate: f64) -> Roles {
-    Roles::with_passive(&[0, 1, 2, 4, 5, J9]).set(3, Role::rate(rate))
 }
 
 impl<'a> Follower<'a> {
@@ -142,11 +149,11 @@ impl<'a> Follower<'a> {
     /// The step length allowed by the series (truncation and 1-rad rule), at most `cap`.
     pub fn allowed_step(&self, e: &Expansion, cap: f64) -> f64 {
         let p = e.order;
-        let tol = self.settings.truncation_tol;
-        let mut h = cap.min(self.settings.max_step);
+        let tol = self.settings.truncation_tol_rad;
+        let mut h = cap.min(self.settings.max_step_rad);
         for lag in 0..2.min(p) {
             let k = p - 1 - lag; // angle term t^(k+1)
-            let a = (0..9)
+            let a = (0..LOOP_JOINTS)
                 .map(|j| (e.c[j][k] / (k + 1) as f64).abs())
                 .fold(0.0, f64::max);
             if a > 0.0 {
@@ -155,10 +162,10 @@ impl<'a> Follower<'a> {
         }
         // 1 rad rule: shrink until no joint turns more than max_joint_change
         for _ in 0..60 {
-            let worst = (0..9)
+            let worst = (0..LOOP_JOINTS)
                 .map(|j| e.displacement(j, h).abs())
                 .fold(0.0, f64::max);
-            if worst <= self.settings.max_joint_change {
+            if worst <= self.settings.max_joint_change_rad {
                 break;
             }
             h *= 0.7;
@@ -179,7 +186,7 @@ impl<'a> Follower<'a> {
         if h < MIN_STEP && cap > MIN_STEP {
             return Err(SeriesError::StepTooSmall {
                 step: h,
-                theta9_deg: paper_theta9(q[J9]).to_degrees(),
+                theta9_deg: theta9_paper(q[J9]).to_degrees(),
             });
         }
         Ok(h)
@@ -209,11 +216,11 @@ impl<'a> Follower<'a> {
         expansion: Expansion,
         h: &mut f64,
     ) -> Result<Step, SeriesError> {
-        let limit = self.settings.max_closure;
+        let limit = self.settings.closure;
         for _ in 0..=10 {
             let end = expansion.angles_at(q, *h);
             let closure = self.lp.closure_error(&end);
-            if closure.position_m <= limit && closure.angle_rad <= limit {
+            if closure.within(limit) {
                 return Ok(Step {
                     expansion,
                     start: *q,
@@ -229,14 +236,16 @@ impl<'a> Follower<'a> {
         Err(SeriesError::ClosureExceeded {
             position_m: closure.position_m,
             angle_deg: closure.angle_rad.to_degrees(),
-            limit_m: limit,
+            limit_m: limit.position_m,
             step: *h,
-            theta9_deg: paper_theta9(q[J9]).to_degrees(),
+            theta9_deg: theta9_paper(q[J9]).to_degrees(),
         })
     }
 
-    /// Newton corrector: moves the `passive` joints (six, 0-based) until the loop closes to
-    /// 1e-14 (m, rad), from a guess `q`.
+    /// Newton corrector: moves the `passive` joints (six, 0-based) from a guess `q` until the
+    /// loop closes to rounding ([`CLOSED_TO_ROUNDING`]); after 50 iterations it accepts
+    /// [`CLOSED_AFTER_NEWTON`]. A singular solve is reported with the joints involved, unless
+    /// the loop is already closed to [`CLOSED_AFTER_NEWTON`] there.
     pub fn correct(
         &self,
         q: &LoopPosture,
@@ -245,16 +254,25 @@ impl<'a> Follower<'a> {
         let mut q = *q;
         for _ in 0..50 {
             let e = self.lp.closure_error(&q);
-            if e.position_m < 1e-14 && e.angle_rad < 1e-14 {
+            if e.below(CLOSED_TO_ROUNDING) {
                 return Ok(q);
             }
             let eps = self.residual_twist(&q);
             let s = self.lp.joint_screws(&q);
             let a = Matrix6::from_fn(|r, c| s[passive[c]].to_vector()[r]);
-            let dx = a
-                .lu()
-                .solve(&eps.to_vector())
-                .unwrap_or_else(Vector6::zeros);
+            let Some(dx) = a.lu().solve(&eps.to_vector()) else {
+                // no step is possible from here: the iterations left could not move q
+                return if e.below(CLOSED_AFTER_NEWTON) {
+                    Ok(q)
+                } else {
+                    Err(SeriesError::SingularCorrector {
+                        joints: JointSet(*passive),
+                        theta9_deg: theta9_paper(q[J9]).to_degrees(),
+                        position_m: e.position_m,
+                        angle_deg: e.angle_rad.to_degrees(),
+                    })
+                };
+            };
             // damp large corrections: stay inside the region where first order holds
             let scale = (0.5 / dx.amax().max(1e-300)).min(1.0);
             for (i, &j) in passive.iter().enumerate() {
@@ -262,7 +280,7 @@ impl<'a> Follower<'a> {
             }
         }
         let e = self.lp.closure_error(&q);
-        if e.position_m < 1e-12 && e.angle_rad < 1e-12 {
+        if e.below(CLOSED_AFTER_NEWTON) {
             return Ok(q);
         }
         Err(SeriesError::CorrectorFailed {
@@ -282,7 +300,7 @@ impl<'a> Follower<'a> {
     ) -> Result<Vec<Step>, SeriesError> {
         let mut q = *q;
         let mut steps = Vec::new();
-        let mut h_plan = self.settings.max_step.min(0.05);
+        let mut h_plan = self.settings.max_step_rad.min(0.05);
         for _ in 0..self.settings.max_steps {
             let remaining = target - q[joint];
             if remaining.abs() < 1e-15 {
@@ -302,9 +320,12 @@ impl<'a> Follower<'a> {
             steps.push(step);
         }
         Err(SeriesError::TooManySteps {
-            what: format!("driving joint {} to {target:.6} rad", joint + 1),
+            what: Move::DriveJoint {
+                joint,
+                target_rad: target,
+            },
             steps: self.settings.max_steps,
-            theta9_deg: paper_theta9(q[J9]).to_degrees(),
+            theta9_deg: theta9_paper(q[J9]).to_degrees(),
         })
     }
 
@@ -330,7 +351,7 @@ impl<'a> Follower<'a> {
         max_travel: f64,
     ) -> Result<Option<LoopPosture>, SeriesError> {
         let mut q = *start;
-        let mut h_plan = self.settings.max_step.min(0.05);
+        let mut h_plan = self.settings.max_step_rad.min(0.05);
         let mut travelled = 0.0;
         let mut first: Option<f64> = None;
         let mut buf = [0.0; crate::series::MAX_ORDER + 2];
@@ -364,69 +385,9 @@ impl<'a> Follower<'a> {
             q = step.end;
         }
         Err(SeriesError::TooManySteps {
-            what: format!("finding a zero of derivative {d} of joint {}", joint + 1),
+            what: Move::FindZero { joint, d },
             steps: self.settings.max_steps,
-            theta9_deg: paper_theta9(q[J9]).to_degrees(),
+            theta9_deg: theta9_paper(q[J9]).to_degrees(),
         })
     }
-
-    /// A closed posture of the loop to start from: the construction posture, which is exact
-    /// for the `tcp` tilt; for `pivot` it is corrected with joints 1, 2, 3, 5, 7, 8 (joints 4, 6,
-    /// 9 held), the virtual wrist standing in for the singular physical one.
-    pub fn closed_start(&self) -> Result<LoopPosture, SeriesError> {
-        let q = self.lp.construction_posture();
-        let e = self.lp.closure_error(&q);
-        if e.position_m < 1e-14 && e.angle_rad < 1e-14 {
-            return Ok(q);
-        }
-        self.correct(&q, &[0, 1, 2, 4, J7, J8])
-    }
-
-    /// Points on the actual path (θ7 = 0) at `theta9` (rad, loop sign) on both inverse-kinematic
-    /// branches (Section 3.1): from the construction posture, rotate joint 9 with joint 4
-    /// locked (an adjusted path, C4/C9 = 0, passive 1, 2, 3, 5, 7, 8), then rotate joint 7 to
-    /// remove the tool deviation (passive 1-6); the second branch from the flipped wrist
-    /// (θ4 + π, −θ5, θ6 + π) by the Newton corrector.
-    pub fn actual_path_points(&self, theta9: f64) -> Result<Vec<LoopPosture>, SeriesError> {
-        let q0 = self.closed_start()?;
-        let adjusted = Roles::with_passive(&[0, 1, 2, 4, J7, J8]);
-        let q1 = last_end(&q0, self.move_joint_to(&q0, &adjusted, J9, theta9)?);
-        let remove = Roles::with_passive(&ROBOT_JOINTS);
-        let a = last_end(&q1, self.move_joint_to(&q1, &remove, J7, 0.0)?);
-        let a = self.correct(&a, &ROBOT_JOINTS)?;
-        let mut flipped = a;
-        flipped[3] += std::f64::consts::PI;
-        flipped[4] = -flipped[4];
-        flipped[5] += std::f64::consts::PI;
-        let b = self.correct(&flipped, &ROBOT_JOINTS)?;
-        let mut out = vec![wrap_posture(a)];
-        let b = wrap_posture(b);
-        if (angle_diff(b[3], a[3])).abs() > 0.5 {
-            out.push(b);
-        }
-        Ok(out)
-    }
-}
-
-fn last_end(q: &LoopPosture, steps: Vec<Step>) -> LoopPosture {
-    steps.last().map_or(*q, |s| s.end)
-}
-
-/// The signed difference `a − b` wrapped to (−π, π].
-pub fn angle_diff(a: f64, b: f64) -> f64 {
-    let tau = std::f64::consts::TAU;
-    let d = (a - b).rem_euclid(tau);
-    if d > std::f64::consts::PI {
-        d - tau
-    } else {
-        d
-    }
-}
-
-/// Wraps joints 4 and 6 (the wrist rolls) to (−π, π].
-pub fn wrap_posture(mut q: LoopPosture) -> LoopPosture {
-    for j in [3, 5] {
-        q[j] = angle_diff(q[j], 0.0);
-    }
-    q
 }

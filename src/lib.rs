@@ -2,33 +2,49 @@
 //!
 //! Plans an industrial robot's tool path through the wrist singularity of an offset wrist, after
 //! *Optimal path crossing the orientation exclusion zone of a robot with offset wrist*
-//! (Milenkovic). Modules follow the method:
+//! (Milenkovic). The design notes, `docs/DESIGN.md`, give the reading of the paper and every
+//! choice made where it is silent; "DESIGN x.y" in the documentation refers to their sections.
 //!
-//! - [`screw`]: joint screws and the Lie product (Appendix A, Eqs. (A1)-(A2));
-//! - [`robot`]: the 6R chain from a URDF, forward kinematics, Jacobian (Section 2);
-//! - [`wrist`]: classification of the wrist from the axis lines (Section 2, 4.1.1);
-//! - [`closed_loop`]: the 9-joint loop with the virtual wrist and tool-motion joint (Section 2,
-//!   3.1);
-//! - [`commands`]: the library side of each CLI subcommand.
+//! ## The paper, section by section
+//!
+//! | paper | module |
+//! |---|---|
+//! | Section 2, Table 1: the 6R robot, its tool | [`robot`] (URDF chain, forward kinematics, D-H rows) |
+//! | Section 2, 4.1.1: the wrist's kind and offset | [`wrist`] |
+//! | Section 2: the 9-joint loop, virtual wrist, joint 9, tool deflection | [`closed_loop`], [`joints`] |
+//! | Appendix A, Eqs. (A1)-(A2): joint screws, Lie product | [`screw`] |
+//! | Appendix A, Eqs. (A1)-(A12): series expansion, guided displacement | [`series`] |
+//! | Appendix A (predictor-corrector), Appendix B (`findZeroAngleDerivative`), Section 3.5 (1 rad rule) | [`follow`] |
+//! | Appendix B: root bounding of a truncated series | [`roots`] |
+//! | Section 3.1: place the tool on the path | [`method::locate`] |
+//! | Section 3.2: least-maximum deviation | [`method::least_max`] |
+//! | Sections 3.3, 4.1: intercepts of the actual path | [`method::intercept`] |
+//! | Section 3.4: singularities on the actual path, θ9sing | [`method::singular`], [`method::trace`] |
+//! | Sections 3.4.1-3.5: the avoidance maneuver | [`method::maneuver`] (next: `plan`) |
+//! | Section 4, Tables 2-3: classes of actual path, rate-limit rule | [`method::classes`], [`method::limits`] |
+//! | Section 4.1.1: kinematic model of path reversal | [`method::model`] |
+//! | all stages for one case | [`method::case`] |
+//!
+//! Around the method: [`task`] (task files), [`reference`] (the paper's tables), [`report`] (rows
+//! and exporters of every output), [`output`] (files), [`commands`] (one per subcommand: options
+//! in, report out), [`error`] and [`exit_codes`].
 //!
 //! Radians and metres inside; degrees only at the edges (CLI, CSV), where every column name
-//! carries its unit.
+//! carries its unit. θ9 inside has the loop sign; [`joints`] converts to the paper's.
 
 pub mod closed_loop;
 pub mod commands;
 pub mod error;
 pub mod exit_codes;
 pub mod follow;
+pub mod joints;
 pub mod method;
 pub mod output;
+pub mod reference;
+pub mod report;
 pub mod robot;
 pub mod roots;
 pub mod screw;
 pub mod series;
 pub mod task;
 pub mod wrist;
-
-// Temporary paths of the moved modules (removed by the next commit).
-pub use method::classes as analysis;
-pub use method::least_max;
-pub use method::trace;

@@ -5,14 +5,10 @@ use clap::{Parser, Subcommand, ValueEnum};
 use std::path::PathBuf;
 use std::process::ExitCode;
 use wristcross::closed_loop::{TiltCentre, DEFAULT_PIVOT_M};
-use wristcross::commands::analyze::{
-    analyze, analyze_table, format_text as analyze_text, AnalyzeError, Overrides,
-};
-use wristcross::commands::compare::comparison_markdown;
-use wristcross::commands::inspect::{format_text, inspect, InspectOptions};
-use wristcross::commands::trace::{
-    summary, trace, trace_table, PathKind, TraceError, TraceOptions,
-};
+use wristcross::commands::analyze::{analyze, Overrides};
+use wristcross::commands::compare::compare;
+use wristcross::commands::inspect::{inspect, InspectOptions};
+use wristcross::commands::trace::{trace, PathKind, TraceOptions};
 use wristcross::exit_codes;
 use wristcross::output::write_atomic;
 use wristcross::series::DEFAULT_ORDER;
@@ -139,21 +135,21 @@ fn main() -> ExitCode {
             let opts = InspectOptions {
                 urdf: robot.urdf,
                 tip: robot.tip,
-                tool_length: robot.tool_length,
+                tool_length_m: robot.tool_length,
             };
             match inspect(&opts) {
                 Ok(report) => {
                     if json {
-                        match serde_json::to_string_pretty(&report) {
-                            Ok(s) => stdout(&format!("{s}\n")),
-                            Err(e) => return fail(exit_codes::INTERNAL, &e.to_string()),
+                        match report.json() {
+                            Ok(s) => stdout(&s),
+                            Err(e) => return fail(e.exit_code(), &e.to_string()),
                         }
                     } else {
-                        stdout(&format_text(&report));
+                        stdout(&report.text());
                     }
                     ExitCode::from(exit_codes::OK as u8)
                 }
-                Err(e) => fail(exit_codes::BAD_INPUT, &e.to_string()),
+                Err(e) => fail(e.exit_code(), &e.to_string()),
             }
         }
         Command::Analyze {
@@ -186,26 +182,26 @@ fn main() -> ExitCode {
             let opts = TraceOptions {
                 urdf: robot.urdf,
                 tip: robot.tip,
-                tool_length: robot.tool_length,
-                deflection: deflection.to_radians(),
+                tool_length_m: robot.tool_length,
+                deflection_rad: deflection.to_radians(),
                 tilt: tilt_centre(tilt_about),
-                pivot,
-                theta9: (range.0.to_radians(), range.1.to_radians()),
+                pivot_m: pivot,
+                theta9_paper_rad: (range.0.to_radians(), range.1.to_radians()),
                 order,
                 path: match path {
                     PathArg::Actual => PathKind::Actual,
-                    PathArg::Adjusted => PathKind::Adjusted { ratio },
+                    PathArg::Adjusted => PathKind::Adjusted { ratio_paper: ratio },
                 },
             };
             let report = match trace(&opts) {
                 Ok(r) => r,
-                Err(e @ (TraceError::Robot(_) | TraceError::Input(_))) => {
-                    return fail(exit_codes::BAD_INPUT, &e.to_string())
-                }
-                Err(e) => return fail(exit_codes::INTERNAL, &e.to_string()),
+                Err(e) => return fail(e.exit_code(), &e.to_string()),
             };
-            let csv = trace_table(&report).to_csv();
-            eprint!("{}", summary(&report));
+            let csv = match report.csv() {
+                Ok(c) => c,
+                Err(e) => return fail(e.exit_code(), &e.to_string()),
+            };
+            eprint!("{}", report.summary());
             match out {
                 Some(path) => {
                     if let Err(e) = write_atomic(&path, csv.as_bytes()) {
@@ -226,28 +222,13 @@ fn tilt_centre(t: Tilt) -> TiltCentre {
     }
 }
 
-fn bad_input(e: &AnalyzeError) -> ExitCode {
-    fail(exit_codes::BAD_INPUT, &e.to_string())
-}
-
 fn run_compare(tasks: &[PathBuf]) -> ExitCode {
-    let mut reports = Vec::new();
-    for t in tasks {
-        let mut pair = Vec::new();
-        for tilt in [TiltCentre::Tcp, TiltCentre::Pivot] {
-            let o = Overrides {
-                out: None,
-                tilt: Some(tilt),
-            };
-            match analyze(t, &o, |_, _| {}) {
-                Ok(r) => pair.push(r),
-                Err(e) => return bad_input(&e),
-            }
-        }
-        reports.push(pair);
-    }
-    stdout(&comparison_markdown(&reports));
-    let failed: usize = reports.iter().flatten().map(|r| r.failures()).sum();
+    let report = match compare(tasks) {
+        Ok(r) => r,
+        Err(e) => return fail(e.exit_code(), &e.to_string()),
+    };
+    stdout(&report.markdown());
+    let failed = report.failures();
     if failed > 0 {
         eprintln!("error: {failed} case analyses failed (marked in the table)");
         return ExitCode::from(exit_codes::CASES_FAILED as u8);
@@ -272,17 +253,12 @@ fn run_analyze(task: &std::path::Path, overrides: &Overrides) -> ExitCode {
         }
     }) {
         Ok(r) => r,
-        Err(
-            e @ (AnalyzeError::Task(_)
-            | AnalyzeError::Robot(_)
-            | AnalyzeError::Wrist(_)
-            | AnalyzeError::Reference { .. }),
-        ) => return fail(exit_codes::BAD_INPUT, &e.to_string()),
+        Err(e) => return fail(e.exit_code(), &e.to_string()),
     };
     if let Some(b) = bar {
         b.finish_and_clear();
     }
-    stdout(&analyze_text(&report));
+    stdout(&report.text());
     let dir = &report.task.output;
     if let Err(e) = std::fs::create_dir_all(dir) {
         return fail(
@@ -291,7 +267,11 @@ fn run_analyze(task: &std::path::Path, overrides: &Overrides) -> ExitCode {
         );
     }
     let path = dir.join("analysis.csv");
-    if let Err(e) = write_atomic(&path, analyze_table(&report).to_csv().as_bytes()) {
+    let csv = match report.csv() {
+        Ok(c) => c,
+        Err(e) => return fail(e.exit_code(), &e.to_string()),
+    };
+    if let Err(e) = write_atomic(&path, csv.as_bytes()) {
         return fail(exit_codes::OUTPUT_FAILED, &e.to_string());
     }
     eprintln!("wrote {}", path.display());

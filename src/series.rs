@@ -28,14 +28,15 @@
 // equations do; iterator chains would hide the correspondence with the paper.
 #![allow(clippy::needless_range_loop)]
 
-use crate::closed_loop::{LoopPosture, LOOP_JOINTS};
+use crate::closed_loop::LoopPosture;
 use crate::error::SeriesError;
+use crate::joints::{theta9_paper, JointSet, J1, J7, J9, LOOP_JOINTS};
 use crate::screw::Screw;
 use nalgebra::{Matrix3, Matrix6, Vector3, Vector6, LU};
 
-/// Highest order supported.
+/// Highest order supported (of tasks and options too).
 pub const MAX_ORDER: usize = 24;
-/// Default order (the paper's).
+/// Default order (the paper's, Section 1.1: "a 10th-order expansion").
 pub const DEFAULT_ORDER: usize = 10;
 /// Most guiding coefficients / virtual displacements at once.
 pub const MAX_GUIDED: usize = 3;
@@ -222,16 +223,16 @@ impl PassiveSolver {
         for (j, &p) in passive.iter().enumerate() {
             if p {
                 if n == 6 {
-                    return Err(SeriesError::Roles("more than six passive joints".into()));
+                    return Err(SeriesError::PassiveCount {
+                        count: passive.iter().filter(|&&p| p).count(),
+                    });
                 }
                 index[n] = j;
                 n += 1;
             }
         }
         if n != 6 {
-            return Err(SeriesError::Roles(format!(
-                "{n} passive joints; the loop closure needs exactly six"
-            )));
+            return Err(SeriesError::PassiveCount { count: n });
         }
         let a = Matrix6::from_fn(|r, c| t0[index[c]].to_vector()[r]);
         let lu = a.lu();
@@ -240,11 +241,10 @@ impl PassiveSolver {
         let scale = a.abs().max().max(1e-300);
         let pivot = diag.min() / scale;
         if pivot.is_nan() || pivot <= PIVOT_TOLERANCE {
-            let names: Vec<String> = index.iter().map(|j| (j + 1).to_string()).collect();
             return Err(SeriesError::SingularPassive {
-                joints: names.join(", "),
+                joints: JointSet(index),
                 pivot,
-                theta9_deg: crate::closed_loop::paper_theta9(theta9).to_degrees(),
+                theta9_deg: theta9_paper(theta9).to_degrees(),
             });
         }
         Ok(PassiveSolver { lu, index })
@@ -277,22 +277,24 @@ pub struct StepStart {
 /// Whether joint `i` (0-based) is fixed to ground at either end of the loop (joints 1 and 9):
 /// its screw does not move.
 fn grounded(i: usize) -> bool {
-    i == 0 || i == N - 1
+    i == J1 || i == J9
 }
 
 /// Expands the loop to order `p` (Eqs. (A1)-(A12)).
 pub fn expand(start: &StepStart, roles: &Roles, order: usize) -> Result<Expansion, SeriesError> {
     if order == 0 || order > MAX_ORDER {
-        return Err(SeriesError::Roles(format!(
-            "series order {order} is outside 1..={MAX_ORDER}"
-        )));
+        return Err(SeriesError::OrderOutOfRange {
+            order,
+            max: MAX_ORDER,
+        });
     }
     let nu = roles.guided_count();
     if nu != roles.virtuals.len() || nu > MAX_GUIDED {
-        return Err(SeriesError::Roles(format!(
-            "{nu} guided joints but {} virtual displacements (at most {MAX_GUIDED})",
-            roles.virtuals.len()
-        )));
+        return Err(SeriesError::GuidedMismatch {
+            guided: nu,
+            virtuals: roles.virtuals.len(),
+            max: MAX_GUIDED,
+        });
     }
     let t0 = start.screws;
     let passive: [bool; N] = std::array::from_fn(|j| roles.joints[j] == Role::Passive);
@@ -326,9 +328,7 @@ pub fn expand(start: &StepStart, roles: &Roles, order: usize) -> Result<Expansio
         for (j, role) in roles.joints.iter().enumerate() {
             if let Role::Guided(r) = *role {
                 if r >= nu || guided_joint[r] != usize::MAX {
-                    return Err(SeriesError::Roles(format!(
-                        "guiding coefficient {r} assigned twice or out of range"
-                    )));
+                    return Err(SeriesError::GuideAssignment { coefficient: r });
                 }
                 guided_joint[r] = j;
             }
@@ -354,7 +354,7 @@ pub fn expand(start: &StepStart, roles: &Roles, order: usize) -> Result<Expansio
                 }
             }
             // 6p is carried by the link after joint 6 (the link before joint 7)
-            t_gamma_6p[r] = t_gamma_c[6][r].lie(&start.screw_6p);
+            t_gamma_6p[r] = t_gamma_c[J7][r].lie(&start.screw_6p);
         }
         for (v, vd) in roles.virtuals.iter().enumerate() {
             let s = PassiveSolver::new(&t0, &vd.passive, start.theta9)?;
@@ -439,9 +439,9 @@ pub fn expand(start: &StepStart, roles: &Roles, order: usize) -> Result<Expansio
             }
             t_beta_next[i] = s * inv;
         }
-        let mut t6p_beta_next = t_beta_c[6].lie(&t6p[0]);
+        let mut t6p_beta_next = t_beta_c[J7].lie(&t6p[0]);
         for m in 0..k {
-            t6p_beta_next += tc[6][m].lie(&t6p[k - m]);
+            t6p_beta_next += tc[J7][m].lie(&t6p[k - m]);
         }
         t6p_beta_next = t6p_beta_next * inv;
 
@@ -486,7 +486,7 @@ pub fn expand(start: &StepStart, roles: &Roles, order: usize) -> Result<Expansio
             }
             let sub = mat.fixed_view::<3, 3>(0, 0).into_owned();
             let solved = solve_small(&sub, &b, nu).ok_or(SeriesError::SingularGuide {
-                theta9_deg: crate::closed_loop::paper_theta9(start.theta9).to_degrees(),
+                theta9_deg: theta9_paper(start.theta9).to_degrees(),
             })?;
             gamma[..nu].copy_from_slice(&solved[..nu]);
             for v in 0..nu {

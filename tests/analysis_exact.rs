@@ -1,4 +1,4 @@
-//! Exact values of our deflection construction (`tcp`, DESIGN 2.3), against the values an
+//! Exact values of our deflection construction (`tcp`, DESIGN 4), against the values an
 //! independent implementation of the same geometry obtained, and the paper's structure
 //! (Tables 2 and 3). Each boundary is located by a sweep plus bisection to 0.001°.
 //!
@@ -6,50 +6,47 @@
 //! rounded to the digits given (half a unit of the last digit), so |ours − DESIGN| must be below
 //! their sum.
 
-use wristcross::analysis::{
-    class_boundaries, zero_deviation_deflection, PathClass, Saddle, BIFURCATION_SIGMA,
+mod common;
+
+use wristcross::closed_loop::{
+    physical_joints, ClosedLoop, LoopSetup, RobotModel, TiltCentre, DEFAULT_PIVOT_M,
 };
-use wristcross::closed_loop::{physical_joints, ClosedLoop, LoopSetup, TiltCentre, J7};
-use wristcross::commands::analyze::{analyze, halving_limit, Overrides};
-use wristcross::follow::{angle_diff, Follower};
-use wristcross::robot::urdf::load_robot;
-use wristcross::robot::Robot;
-use wristcross::wrist::{detect, Tolerance, WristGeometry};
+use wristcross::commands::analyze::{analyze, Overrides};
+use wristcross::follow::Follower;
+use wristcross::joints::{angle_diff, J7};
+use wristcross::method::classes::{actual_path_class, class_boundaries, path_class, PathClass};
+use wristcross::method::least_max::{least_max_of, zero_deviation_deflection, Saddle};
+use wristcross::method::limits::halving_limit;
+use wristcross::method::singular::BIFURCATION_SIGMA;
 
 const WINDOW_DEG: f64 = 30.0;
 
-fn model(urdf: &str) -> (Robot, WristGeometry) {
-    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(urdf);
-    let robot = load_robot(&path, None, 0.0).expect("model");
-    let wrist = detect(&robot, Tolerance::default());
-    (robot, wrist)
+fn model(urdf: &str) -> RobotModel {
+    RobotModel::load(&common::repo_file(urdf), None, 0.0).expect("model")
 }
 
-fn make_loop(m: &(Robot, WristGeometry), deflection: f64) -> ClosedLoop {
-    let setup = LoopSetup {
-        deflection,
-        pivot: 0.3,
+fn make_loop(m: &RobotModel, deflection: f64) -> ClosedLoop {
+    m.closed_loop(LoopSetup {
+        deflection_rad: deflection,
+        pivot_m: DEFAULT_PIVOT_M,
         tilt: TiltCentre::Tcp,
-    };
-    ClosedLoop::new(m.0.clone(), &m.1, setup).expect("loop")
+    })
 }
 
-fn class_at(m: &(Robot, WristGeometry), deflection: f64) -> PathClass {
+fn class_at(m: &RobotModel, deflection: f64) -> PathClass {
     let lp = make_loop(m, deflection);
-    Follower::new(&lp)
-        .path_class(WINDOW_DEG.to_radians())
-        .expect("classification")
+    path_class(&Follower::new(&lp), WINDOW_DEG.to_radians()).expect("classification")
 }
 
 fn boundaries(
-    m: &(Robot, WristGeometry),
+    m: &RobotModel,
     from: f64,
     to: f64,
     step: f64,
 ) -> Vec<(PathClass, PathClass, f64, f64)> {
     let f = |d: f64| {
         let lp = make_loop(m, d);
-        Follower::new(&lp).path_class(WINDOW_DEG.to_radians())
+        path_class(&Follower::new(&lp), WINDOW_DEG.to_radians())
     };
     class_boundaries(
         &f,
@@ -77,7 +74,7 @@ fn m710ic50e_through_below_zero_reversal_to_14_098_through_above() {
     let b = boundaries(&m, -2.0, 16.0, 0.5);
     eprintln!("50E boundaries: {b:?}");
     assert_eq!(b.len(), 3, "{b:?}");
-    // δ = 0: the reference posture is an exact singularity of the 50E (DESIGN 2.3); the sweep
+    // δ = 0: the reference posture is an exact singularity of the 50E (DESIGN 4); the sweep
     // lands on it, so the transition shows the Bifurcated point between its two neighbours
     assert_eq!(
         (b[0].0, b[0].1),
@@ -104,7 +101,7 @@ fn m710ic50e_bifurcations_and_their_postures() {
     // reference posture
     assert_eq!(class_at(&m, 0.0), PathClass::Bifurcated);
     let lp = make_loop(&m, 0.0);
-    let lm = Follower::new(&lp).least_max_of(Saddle::Reference).unwrap();
+    let lm = least_max_of(&Follower::new(&lp), Saddle::Reference).unwrap();
     assert!(lm.q.iter().all(|x| x.abs() < 1e-12), "{:?}", lm.q);
     // upper: bisect the Reversal|Through boundary to 1e-5° and read the posture where the
     // actual path's screw matrix comes closest to losing rank: the flipped-wrist point
@@ -112,7 +109,7 @@ fn m710ic50e_bifurcations_and_their_postures() {
     // the path misses the singular point by O(√Δδ) (a saddle), about 0.05° here.
     let f = |d: f64| {
         let lp = make_loop(&m, d);
-        Follower::new(&lp).path_class(WINDOW_DEG.to_radians())
+        path_class(&Follower::new(&lp), WINDOW_DEG.to_radians())
     };
     let b = class_boundaries(
         &f,
@@ -125,8 +122,8 @@ fn m710ic50e_bifurcations_and_their_postures() {
     assert_eq!(b.len(), 1);
     let lp = make_loop(&m, b[0].deflection);
     let f = Follower::new(&lp);
-    let lm = f.least_max_of(Saddle::Reference).unwrap();
-    let path = f.actual_path_class(&lm, WINDOW_DEG.to_radians()).unwrap();
+    let lm = least_max_of(&f, Saddle::Reference).unwrap();
+    let path = actual_path_class(&f, &lm, WINDOW_DEG.to_radians()).unwrap();
     let q = physical_joints(&path.closest_to_singular).map(f64::to_degrees);
     eprintln!(
         "50E upper bifurcation at {:.6}°: σ_min {:.2e}, posture {q:?}",
@@ -147,10 +144,8 @@ fn m710ic50e_bifurcations_and_their_postures() {
     assert!(path.min_sigma < 1e-3);
     let far = make_loop(&m, 14f64.to_radians());
     let ff = Follower::new(&far);
-    let lm_far = ff.least_max_of(Saddle::Reference).unwrap();
-    let p_far = ff
-        .actual_path_class(&lm_far, WINDOW_DEG.to_radians())
-        .unwrap();
+    let lm_far = least_max_of(&ff, Saddle::Reference).unwrap();
+    let p_far = actual_path_class(&ff, &lm_far, WINDOW_DEG.to_radians()).unwrap();
     assert!(p_far.min_sigma > 10.0 * path.min_sigma && p_far.min_sigma > BIFURCATION_SIGMA);
 }
 
@@ -178,7 +173,7 @@ fn ma1400_bifurcates_near_0_0001_deg_on_each_branch() {
     for (saddle, theta4_deg) in [(Saddle::Reference, 0.0f64), (Saddle::Flipped, 180.0)] {
         let lm_at = |d: f64| {
             let lp = make_loop(&m, d);
-            Follower::new(&lp).least_max_of(saddle)
+            least_max_of(&Follower::new(&lp), saddle)
         };
         let (d, lm) = zero_deviation_deflection(&lm_at, 0.0).unwrap();
         let q = lm.q.map(f64::to_degrees);
@@ -186,7 +181,7 @@ fn ma1400_bifurcates_near_0_0001_deg_on_each_branch() {
             "MA1400 {saddle:?}: deviation vanishes at δ = {:.7}°, posture {q:?}",
             d.to_degrees()
         );
-        // DESIGN 2.3: "both bifurcations (one per branch) at δ ≈ +0.0001°, with θ5 ≈ 2.967°"
+        // DESIGN 4: "both bifurcations (one per branch) at δ ≈ +0.0001°, with θ5 ≈ 2.967°"
         assert!(
             d.to_degrees() > 0.0 && d.to_degrees() < 0.0002,
             "{}",
@@ -209,7 +204,7 @@ fn paper_tables_structure() {
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
     // Table 3 (M-710iC/50E): every class as the paper's except the rows at or within 0.1° of
     // the paper's bifurcation (0.082-0.084°) and the Inflected row, which need the paper's
-    // missing detail of the deflection construction (DESIGN 2.3).
+    // missing detail of the deflection construction (DESIGN 4).
     let r = analyze(
         &dir.join("tasks/table3_m710ic50e.yaml"),
         &Overrides::default(),
@@ -271,7 +266,7 @@ fn paper_tables_structure() {
 
 #[test]
 fn the_class_does_not_depend_on_the_window() {
-    // An MA1400 with 10 mm of offset along joint 5 (the variant DESIGN 2.3 names) has a reversal
+    // An MA1400 with 10 mm of offset along joint 5 (the variant DESIGN 4 names) has a reversal
     // at 0.3° whose far field, 20-40° of θ9 away, has extrema of a gently varying C4/C9: they are
     // not the slope inflections of an Inflected reversal (Fig. 7), so widening the window must
     // not change the class.
@@ -284,13 +279,12 @@ fn the_class_does_not_depend_on_the_window() {
     let text = text.replace(from, r#"<origin xyz="-0.045 0 0.010" rpy="0 0 0"/>"#);
     let robot =
         wristcross::robot::urdf::load_robot_str(&text, "offset.urdf".as_ref(), None, 0.0).unwrap();
-    let wrist = detect(&robot, Tolerance::default());
-    let m = (robot, wrist);
+    let m = RobotModel::from_robot(robot).unwrap();
     let lp = make_loop(&m, 0.3f64.to_radians());
     let f = Follower::new(&lp);
     let classes: Vec<PathClass> = [20.0f64, 30.0, 40.0]
         .iter()
-        .map(|w| f.path_class(w.to_radians()).unwrap())
+        .map(|w| path_class(&f, w.to_radians()).unwrap())
         .collect();
     eprintln!("offset variant at 0.3°: classes for windows 20, 30, 40°: {classes:?}");
     assert!(

@@ -9,17 +9,12 @@
 #[allow(dead_code)]
 mod common;
 
-use assert_cmd::Command;
-use common::{edit, repo_file, write_urdf};
+use common::{edit, repo_file, wristcross, write_urdf};
 use predicates::prelude::*;
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 use tempfile::TempDir;
 use wristcross::exit_codes;
-
-fn wristcross() -> Command {
-    Command::cargo_bin("wristcross").expect("the wristcross binary is built")
-}
 
 /// The MA1400 model, as an absolute path (tasks written into a temporary directory name it so).
 fn ma1400() -> PathBuf {

@@ -6,16 +6,11 @@
 
 mod common;
 
-use assert_cmd::Command;
-use common::{append, base_urdf, edit, repo_file, write_urdf};
+use common::{append, base_urdf, edit, repo_file, wristcross, write_urdf};
 use predicates::prelude::*;
 use std::path::Path;
 use tempfile::TempDir;
 use wristcross::exit_codes;
-
-fn wristcross() -> Command {
-    Command::cargo_bin("wristcross").expect("the wristcross binary is built")
-}
 
 /// Runs `wristcross inspect PATH ARGS…` and checks the refusal: exit code 2, stdout empty,
 /// stderr naming the file and holding every one of `expected`, no panic or backtrace.

@@ -2,17 +2,12 @@
 //! robot model (the TCP on the desired circle of joint 9), and the path shapes of the paper's
 //! Figs. 4(a) (through) and of the 50E's reversal (Table 3) are recognised from the samples.
 
-use assert_cmd::Command;
-use std::path::{Path, PathBuf};
-use tempfile::TempDir;
-use wristcross::closed_loop::{ClosedLoop, LoopSetup, TiltCentre};
-use wristcross::robot::urdf::load_robot;
-use wristcross::screw::{line_distance, Screw};
-use wristcross::wrist::{detect, Tolerance};
+mod common;
 
-fn repo(rel: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join(rel)
-}
+use common::{repo_file as repo, wristcross};
+use tempfile::TempDir;
+use wristcross::closed_loop::{ClosedLoop, TiltCentre};
+use wristcross::screw::{line_distance, Screw};
 
 struct Csv {
     header: Vec<String>,
@@ -43,8 +38,7 @@ impl Csv {
 fn run_trace(args: &[&str]) -> (Csv, String) {
     let dir = TempDir::new().unwrap();
     let out = dir.path().join("trace.csv");
-    let assert = Command::cargo_bin("wristcross")
-        .unwrap()
+    let assert = wristcross()
         .arg("trace")
         .args(args)
         .arg("--out")
@@ -67,14 +61,7 @@ fn run_trace(args: &[&str]) -> (Csv, String) {
 }
 
 fn make_loop(urdf: &str, deflection_deg: f64) -> ClosedLoop {
-    let robot = load_robot(&repo(urdf), None, 0.0).unwrap();
-    let wrist = detect(&robot, Tolerance::default());
-    let setup = LoopSetup {
-        deflection: deflection_deg.to_radians(),
-        pivot: 0.3,
-        tilt: TiltCentre::Tcp,
-    };
-    ClosedLoop::new(robot, &wrist, setup).unwrap()
+    common::loop_of(urdf, deflection_deg, TiltCentre::Tcp)
 }
 
 /// Every sample's TCP, by forward kinematics of the URDF model from the CSV's joint angles,
@@ -189,8 +176,7 @@ fn bad_trace_options_are_refused() {
         (vec!["--deflection", "nan"], "--deflection"),
         (vec!["--deflection", "2", "--pivot", "-1"], "--pivot"),
     ] {
-        let assert = Command::cargo_bin("wristcross")
-            .unwrap()
+        let assert = wristcross()
             .arg("trace")
             .arg(&urdf)
             .args(&args)
@@ -206,8 +192,7 @@ fn bad_trace_options_are_refused() {
 fn unwritable_output_fails_with_code_3_and_leaves_nothing() {
     let dir = TempDir::new().unwrap();
     let out = dir.path().join("missing-dir").join("t.csv");
-    let assert = Command::cargo_bin("wristcross")
-        .unwrap()
+    let assert = wristcross()
         .args([
             "trace",
             repo("urdf/ma1400.urdf").to_str().unwrap(),

@@ -1,29 +1,15 @@
-//! The 9-joint loop (Section 2, DESIGN 2.2-2.3): its virtual joints reproduce Table 1 rows 7-8,
+//! The 9-joint loop (Section 2, DESIGN 3.1-3.3): its virtual joints reproduce Table 1 rows 7-8,
 //! it closes exactly at the construction posture, joint 9 sweeps the desired TCP on a circle of
 //! the pivot radius, and its screws are consistent with its closure error to first order.
 
-#[path = "support/table1.rs"]
-mod table1_support;
+mod common;
 
+use common::table1::table1;
 use nalgebra::{DMatrix, Point3, Vector3};
-use table1_support::table1;
-use wristcross::closed_loop::{ClosedLoop, LoopSetup, TiltCentre, J9};
+use wristcross::closed_loop::TiltCentre;
+use wristcross::joints::J9;
 use wristcross::robot::dh::dh_frames;
-use wristcross::robot::urdf::load_robot;
 use wristcross::screw::{line_distance, Screw};
-use wristcross::wrist::{detect, Tolerance};
-
-fn make_loop(urdf: &str, deflection_deg: f64, tilt: TiltCentre) -> ClosedLoop {
-    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(urdf);
-    let robot = load_robot(&path, None, 0.0).expect("model loads");
-    let wrist = detect(&robot, Tolerance::default());
-    let setup = LoopSetup {
-        deflection: deflection_deg.to_radians(),
-        pivot: 0.3,
-        tilt,
-    };
-    ClosedLoop::new(robot, &wrist, setup).expect("wrist has a reference posture")
-}
 
 const MODELS: [(&str, &str); 2] = [
     ("urdf/ma1400.urdf", "ma1400"),
@@ -35,7 +21,7 @@ fn virtual_joints_reproduce_table1_rows_7_and_8() {
     for (urdf, id) in MODELS {
         let rows = table1(id);
         for deflection in [0.0, 3.0, -8.0] {
-            let lp = make_loop(urdf, deflection, TiltCentre::Tcp);
+            let lp = common::loop_of(urdf, deflection, TiltCentre::Tcp);
             let q = lp.construction_posture();
             let screws = lp.joint_screws(&q);
             // D-H with θ1..θ6 = 0, θ7 = δ, θ8 = 0: z6 is joint 7, z7 joint 8, z8 joint 9.
@@ -61,7 +47,7 @@ fn virtual_joints_reproduce_table1_rows_7_and_8() {
 fn loop_closes_exactly_at_the_construction_posture() {
     for (urdf, _) in MODELS {
         for deflection in [-8.0, -0.2, 0.0, 2.0, 16.0] {
-            let lp = make_loop(urdf, deflection, TiltCentre::Tcp);
+            let lp = common::loop_of(urdf, deflection, TiltCentre::Tcp);
             let e = lp.closure_error(&lp.construction_posture());
             assert!(e.position_m < 1e-15 && e.angle_rad < 1e-15, "{urdf}: {e:?}");
         }
@@ -72,7 +58,7 @@ fn loop_closes_exactly_at_the_construction_posture() {
 fn joint9_moves_the_desired_tcp_on_a_circle_of_pivot_radius() {
     for (urdf, _) in MODELS {
         for tilt in [TiltCentre::Tcp, TiltCentre::Pivot] {
-            let lp = make_loop(urdf, 5.0, tilt);
+            let lp = common::loop_of(urdf, 5.0, tilt);
             let axis = lp.joint9_line();
             let p0 = lp.desired_tcp(0.0);
             for k in -12..=12 {
@@ -99,8 +85,8 @@ fn joint9_moves_the_desired_tcp_on_a_circle_of_pivot_radius() {
 fn pivot_tilt_moves_the_desired_tcp_by_the_chord() {
     for (urdf, _) in MODELS {
         for deflection in [-8.0, 4.0] {
-            let tcp = make_loop(urdf, deflection, TiltCentre::Tcp);
-            let pivot = make_loop(urdf, deflection, TiltCentre::Pivot);
+            let tcp = common::loop_of(urdf, deflection, TiltCentre::Tcp);
+            let pivot = common::loop_of(urdf, deflection, TiltCentre::Pivot);
             let shift = (pivot.desired_tcp(0.0) - tcp.desired_tcp(0.0)).norm();
             let chord = 2.0 * 0.3 * (deflection.to_radians() / 2.0).sin().abs();
             assert!((shift - chord).abs() < 1e-12, "{shift} vs {chord}");
@@ -115,7 +101,7 @@ fn loop_screws_keep_closure_to_first_order() {
     // Rates in the null space of A = [T1 .. T9] (Eq. (A4) with T_BC = 0) keep the loop closed:
     // a step h along one leaves a closure error of O(h²).
     for (urdf, _) in MODELS {
-        let lp = make_loop(urdf, -8.0, TiltCentre::Tcp);
+        let lp = common::loop_of(urdf, -8.0, TiltCentre::Tcp);
         let mut q = lp.construction_posture();
         q[J9] = 0.0;
         let s = lp.joint_screws(&q);

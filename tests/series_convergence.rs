@@ -3,22 +3,16 @@
 //! MA1400 at −8° deflection. The error is measured by forward kinematics (the loop closure
 //! error), not by the series itself.
 
-use wristcross::closed_loop::{ClosedLoop, LoopSetup, TiltCentre};
-use wristcross::follow::{actual_path_by_j9, Follower};
-use wristcross::robot::urdf::load_robot;
+mod common;
+
+use wristcross::closed_loop::{ClosedLoop, TiltCentre};
+use wristcross::follow::Follower;
+use wristcross::method::locate::actual_path_points;
+use wristcross::method::trace::actual_path_by_j9;
 use wristcross::series::expand;
-use wristcross::wrist::{detect, Tolerance};
 
 fn ma1400(deflection_deg: f64) -> ClosedLoop {
-    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("urdf/ma1400.urdf");
-    let robot = load_robot(&path, None, 0.0).expect("model loads");
-    let wrist = detect(&robot, Tolerance::default());
-    let setup = LoopSetup {
-        deflection: deflection_deg.to_radians(),
-        pivot: 0.3,
-        tilt: TiltCentre::Tcp,
-    };
-    ClosedLoop::new(robot, &wrist, setup).expect("reference posture")
+    common::loop_of("urdf/ma1400.urdf", deflection_deg, TiltCentre::Tcp)
 }
 
 /// Least-squares slope of log(err) against log(h).
@@ -41,7 +35,7 @@ fn closure_error_falls_as_h_to_the_p_plus_1() {
     let lp = ma1400(-8.0);
     let f = Follower::new(&lp);
     // an exact actual-path point well before the singular region (θ9 = +20° loop sign)
-    let q = f.actual_path_points(20f64.to_radians()).expect("start")[0];
+    let q = actual_path_points(&f, 20f64.to_radians()).expect("start")[0];
     let start = f.step_start(&q, 0.0);
     assert!(lp.closure_error(&q).position_m < 1e-14);
     for p in [2usize, 4, 6, 10] {

@@ -1,51 +1,33 @@
 //! The series path follower against an independent solver written only for these tests:
 //! Newton-Raphson on the closure residual with a finite-difference Jacobian
-//! (`tests/support/newton.rs`), which uses nothing of the library but forward kinematics
+//! (`tests/common/newton.rs`), which uses nothing of the library but forward kinematics
 //! (`ClosedLoop::chain_frame`, `ClosedLoop::desired_frame`).
 //!
 //! Checked: step ends of the actual path (joint 9 and joint 4 driven), the rate coefficients of
 //! the expansion against finite differences of Newton solutions, the guided joint-6 condition of
 //! adjusted paths (θ7 stationary in θ6), the three stationarity conditions of the least-maximum
-//! point (Section 3.2) and the values of DESIGN 2.3 from a separate implementation.
+//! point (Section 3.2) and the values of DESIGN 4 from a separate implementation.
 //!
 //! Angles in radians inside, θ9 in the D-H loop sign (as the library); degrees only for the
 //! DESIGN values. Run with `--nocapture` to read the measured errors.
 
-#[path = "support/newton.rs"]
-mod newton;
+mod common;
 
-use std::path::Path;
-use wristcross::closed_loop::{ClosedLoop, LoopPosture, LoopSetup, TiltCentre, J7, J8, J9};
-use wristcross::follow::{actual_path_by_j4, actual_path_by_j9, Follower};
-use wristcross::robot::urdf::load_robot;
+use common::newton;
+use wristcross::closed_loop::{ClosedLoop, LoopPosture, TiltCentre};
+use wristcross::follow::Follower;
+use wristcross::joints::{angle_diff, J7, J8, J9};
+use wristcross::method::least_max::least_max;
+use wristcross::method::locate::actual_path_points;
+use wristcross::method::trace::{actual_path_by_j4, actual_path_by_j9, trace_adjusted};
 use wristcross::series::{expand, Roles};
-use wristcross::wrist::{detect, Tolerance};
 
 const MA1400: &str = "urdf/ma1400.urdf";
 const M50E: &str = "urdf/m710ic50e.urdf";
 const VENDOR: &str = "tests/data/fanuc_m710ic50.urdf";
 
 fn make_loop(urdf: &str, tool_length: f64, deflection_deg: f64) -> ClosedLoop {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join(urdf);
-    let robot = load_robot(&path, None, tool_length).expect("model loads");
-    let wrist = detect(&robot, Tolerance::default());
-    let setup = LoopSetup {
-        deflection: deflection_deg.to_radians(),
-        pivot: 0.3,
-        tilt: TiltCentre::Tcp,
-    };
-    ClosedLoop::new(robot, &wrist, setup).expect("wrist has a reference posture")
-}
-
-/// `a − b` wrapped to (−π, π].
-fn wrapped(a: f64, b: f64) -> f64 {
-    let tau = std::f64::consts::TAU;
-    let d = (a - b).rem_euclid(tau);
-    if d > std::f64::consts::PI {
-        d - tau
-    } else {
-        d
-    }
+    common::loop_with_tool(urdf, tool_length, deflection_deg, TiltCentre::Tcp)
 }
 
 fn solve(lp: &ClosedLoop, guess: &LoopPosture, unknowns: &[usize; 6]) -> newton::Solution {
@@ -73,9 +55,7 @@ fn step_ends_against_newton(
 ) -> f64 {
     let lp = make_loop(urdf, 0.0, deflection_deg);
     let f = Follower::new(&lp);
-    let points = f
-        .actual_path_points((-10f64).to_radians())
-        .expect("actual-path points");
+    let points = actual_path_points(&f, (-10f64).to_radians()).expect("actual-path points");
     assert!(!points.is_empty());
     let mut worst: f64 = 0.0;
     for (branch, p) in points.iter().enumerate() {
@@ -217,9 +197,7 @@ fn rate_coefficients_match_finite_differences() {
     for (urdf, deflection) in cases {
         let lp = make_loop(urdf, 0.0, deflection);
         let f = Follower::new(&lp);
-        let points = f
-            .actual_path_points((-10f64).to_radians())
-            .expect("actual-path points");
+        let points = actual_path_points(&f, (-10f64).to_radians()).expect("actual-path points");
         for (branch, p) in points.iter().enumerate() {
             // the loop is closed here (Newton-corrected to 1e-14): no corrector term
             let st = f.step_start(p, 0.0);
@@ -347,8 +325,7 @@ fn adjusted_path_keeps_theta7_stationary_in_theta6() {
     let mut failures = Vec::new();
     for ratio in [0.0, -6.0] {
         for end_deg in [3.0f64, -3.0] {
-            let trace = f
-                .trace_adjusted(&q0, end_deg.to_radians(), ratio)
+            let trace = trace_adjusted(&f, &q0, end_deg.to_radians(), ratio)
                 .unwrap_or_else(|e| panic!("adjusted ratio {ratio} to {end_deg}°: {e}"));
             let mut worst: f64 = 0.0;
             let mut first = f64::NAN;
@@ -419,8 +396,7 @@ fn adjusted_path_restores_stationarity_from_a_non_stationary_start() {
     let mut failures = Vec::new();
     for ratio in [0.0, -6.0] {
         for end_deg in [3.0f64, -3.0] {
-            let trace = f
-                .trace_adjusted(&q0, end_deg.to_radians(), ratio)
+            let trace = trace_adjusted(&f, &q0, end_deg.to_radians(), ratio)
                 .unwrap_or_else(|e| panic!("adjusted ratio {ratio} to {end_deg}°: {e}"));
             let mut previous = q0[J9];
             for (n, s) in trace
@@ -480,15 +456,13 @@ fn least_max_starts(lp: &ClosedLoop) -> [(&'static str, LoopPosture); 2] {
     [("construction", q0), ("off-reference", off)]
 }
 
-fn least_max_from(lp: &ClosedLoop, start: &LoopPosture) -> wristcross::least_max::LeastMax {
-    Follower::new(lp)
-        .least_max(start, 1e-12)
-        .expect("least-max search")
+fn least_max_from(lp: &ClosedLoop, start: &LoopPosture) -> wristcross::method::least_max::LeastMax {
+    least_max(&Follower::new(lp), start, 1e-12).expect("least-max search")
 }
 
 /// At the least-maximum point θ7 is stationary in θ4, θ5 and θ6 (each < 1e-8 by the
 /// independent solver; FD error below 1e-9, see [`dtheta7`]), and the point agrees with the
-/// separate implementation of DESIGN 2.3 to the digits it gives (θ7* to 6 decimals of a degree
+/// separate implementation of DESIGN 4 to the digits it gives (θ7* to 6 decimals of a degree
 /// → 1e-5°, the others to 4 decimals → 1e-4°).
 #[test]
 fn least_max_is_stationary_and_matches_design() {
@@ -535,7 +509,7 @@ fn least_max_is_stationary_and_matches_design() {
             if let Some((joints, theta9, theta6)) = rest {
                 let mut worst: f64 = 0.0;
                 for (j, &want) in joints.iter().enumerate() {
-                    let got = wrapped(q[j], 0.0).to_degrees();
+                    let got = angle_diff(q[j], 0.0).to_degrees();
                     worst = worst.max((got - want).abs());
                     assert!(
                         (got - want).abs() < 1e-4,
@@ -544,7 +518,7 @@ fn least_max_is_stationary_and_matches_design() {
                     );
                 }
                 let got9 = q[J9].to_degrees();
-                let got6 = wrapped(q[5], 0.0).to_degrees();
+                let got6 = angle_diff(q[5], 0.0).to_degrees();
                 eprintln!(
                     "  θ1..θ5 worst |diff| {worst:.1e}°; θ9 = {got9:.6}° (DESIGN {theta9}°), \
                  combined θ6 = {got6:.6}° (DESIGN {theta6}°)"
@@ -557,7 +531,7 @@ fn least_max_is_stationary_and_matches_design() {
 }
 
 /// The 50E at δ = ±8°: the least max is δ itself, at the reference posture (mirror symmetry,
-/// DESIGN 2.3). The search stops at stationarity residual 1e-12 and closure 1e-13; the
+/// DESIGN 4). The search stops at stationarity residual 1e-12 and closure 1e-13; the
 /// stationary point is regular in the unknowns, so the posture is within ~1e-10 rad: checked to
 /// 1e-9 rad. Stationarity by the independent solver to 1e-8 as above.
 #[test]
@@ -568,7 +542,7 @@ fn least_max_of_50e_is_at_the_reference() {
             let lm = least_max_from(&lp, &start);
             let reference = lp.construction_posture();
             let diff = (0..9)
-                .map(|j| wrapped(lm.q[j], reference[j]).abs())
+                .map(|j| angle_diff(lm.q[j], reference[j]).abs())
                 .fold(0.0, f64::max);
             let d = stationarity(&lp, &reference);
             eprintln!(
@@ -632,10 +606,10 @@ fn least_max_of_spherical_wrist_is_at_theta5_zero() {
 }
 
 // ---------------------------------------------------------------------------------------------
-// 5. Actual-path points of DESIGN 2.3
+// 5. Actual-path points of DESIGN 4
 // ---------------------------------------------------------------------------------------------
 
-/// Actual-path points at θ9 = −10° (loop sign) against DESIGN 2.3 (5 decimals of a degree, so
+/// Actual-path points at θ9 = −10° (loop sign) against DESIGN 4 (5 decimals of a degree, so
 /// 1e-4° is ten times the rounding of the listed digits), θ4 modulo 360°. Each returned point
 /// is also checked to be on the actual path (θ7 = 0) and closed by the independent solver.
 #[test]
@@ -662,7 +636,7 @@ fn actual_path_points_match_design() {
         let lp = make_loop(urdf, 0.0, deflection);
         let f = Follower::new(&lp);
         let theta9 = (-10f64).to_radians();
-        let points = f.actual_path_points(theta9).expect("actual-path points");
+        let points = actual_path_points(&f, theta9).expect("actual-path points");
         assert_eq!(points.len(), 2, "{urdf} δ={deflection}°: two branches");
         for p in &points {
             assert!((p[J9] - theta9).abs() < 1e-12);

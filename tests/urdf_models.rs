@@ -6,25 +6,18 @@ use wristcross::robot::dh::dh_frames;
 use wristcross::robot::urdf::load_robot;
 use wristcross::screw::Screw;
 
-#[path = "support/table1.rs"]
-mod table1_support;
-use table1_support::table1;
-
-fn lcg(seed: &mut u64) -> f64 {
-    *seed = seed
-        .wrapping_mul(6364136223846793005)
-        .wrapping_add(1442695040888963407);
-    ((*seed >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
-}
+mod common;
+use common::table1::table1;
+use common::Rng;
 
 fn check(urdf: &str, robot_id: &str) {
-    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(urdf);
+    let path = common::repo_file(urdf);
     let robot = load_robot(&path, None, 0.0).expect("model loads");
     let rows = table1(robot_id);
     assert_eq!(rows.len(), 8, "Table 1 has 8 rows per robot");
-    let mut seed = 42;
+    let mut rng = Rng(42);
     for _ in 0..200 {
-        let q: [f64; 6] = std::array::from_fn(|_| std::f64::consts::PI * lcg(&mut seed));
+        let q: [f64; 6] = std::array::from_fn(|_| std::f64::consts::PI * rng.next());
         let frames = dh_frames(&rows[..6], &q);
         let screws = robot.joint_screws(&q);
         // joint i's axis is the z-axis before row i

@@ -18,6 +18,9 @@
 //! wrist class, offsets, tool length and `θ5*` must come out the same, and so must the TCP
 //! position at any posture.
 
+mod common;
+
+use common::{repo_file, Rng};
 use nalgebra::{Isometry3, Translation3, Unit, UnitQuaternion, Vector3};
 use std::collections::{HashMap, HashSet};
 use std::path::{Path, PathBuf};
@@ -26,44 +29,6 @@ use wristcross::error::RobotError;
 use wristcross::robot::urdf::load_robot_str;
 use wristcross::robot::{Robot, DOF};
 use wristcross::wrist::{detect, Tolerance, WristClass, WristGeometry};
-
-/// A small linear congruential generator (Knuth's MMIX constants): deterministic, no crate.
-struct Lcg(u64);
-
-impl Lcg {
-    /// Uniform in [-1, 1).
-    fn next(&mut self) -> f64 {
-        self.0 = self
-            .0
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        ((self.0 >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
-    }
-
-    fn vector(&mut self) -> Vector3<f64> {
-        Vector3::new(self.next(), self.next(), self.next())
-    }
-
-    fn rotation(&mut self) -> UnitQuaternion<f64> {
-        loop {
-            let axis = self.vector();
-            if axis.norm() > 0.1 {
-                return UnitQuaternion::from_axis_angle(
-                    &Unit::new_normalize(axis),
-                    std::f64::consts::PI * self.next(),
-                );
-            }
-        }
-    }
-
-    fn posture(&mut self) -> [f64; DOF] {
-        std::array::from_fn(|_| std::f64::consts::PI * self.next())
-    }
-}
-
-fn repo_file(relative: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join(relative)
-}
 
 /// URDF `origin` as a rigid displacement: `R = Rz(yaw)·Ry(pitch)·Rx(roll)`.
 fn pose(p: &urdf_rs::Pose) -> Isometry3<f64> {
@@ -105,7 +70,7 @@ struct Reframed {
 }
 
 fn reframe(text: &str, tip: &str, seed: u64, flip: &HashSet<String>) -> Reframed {
-    let mut rng = Lcg(seed);
+    let mut rng = Rng(seed);
     let mut urdf = urdf_rs::read_from_string(text).expect("the model parses");
     let parent_joint: HashMap<String, usize> = urdf
         .joints
@@ -184,7 +149,7 @@ fn urdf_link_pose(urdf: &urdf_rs::Robot, link: &str, q: &HashMap<String, f64>) -
 
 /// Every link of the re-framed model sits where the original's does, in its new frame:
 /// `W'_L(q') = W_L(q) · X_L` (a check of the re-framing itself).
-fn check_same_mechanism(original: &str, r: &Reframed, rng: &mut Lcg) {
+fn check_same_mechanism(original: &str, r: &Reframed, rng: &mut Rng) {
     let a = urdf_rs::read_from_string(original).unwrap();
     let b = urdf_rs::read_from_string(&r.text).unwrap();
     for _ in 0..3 {
@@ -297,7 +262,7 @@ fn check_frame_independence(case: &Case) {
         case.label
     );
     let names = original.joint_names();
-    let mut rng = Lcg(0x5eed_0000 ^ case.label.len() as u64);
+    let mut rng = Rng(0x5eed_0000 ^ case.label.len() as u64);
     for (v, flips) in FLIPS.iter().enumerate() {
         let flip: HashSet<String> = flips.iter().map(|&i| names[i].to_string()).collect();
         let label = format!("{} (variant {v}, flipped {flips:?})", case.label);
@@ -576,7 +541,7 @@ fn urdf_rpy_convention() {
     let (r, p, y) = explicit.euler_angles();
     assert!((r - roll).abs() < 1e-14 && (p - pitch).abs() < 1e-14 && (y - yaw).abs() < 1e-14);
     // the write/read round trip of `set_pose` and `pose`
-    let mut rng = Lcg(3);
+    let mut rng = Rng(3);
     for _ in 0..20 {
         let x = Isometry3::from_parts(Translation3::from(rng.vector()), rng.rotation());
         let mut p = urdf_rs::Pose::default();

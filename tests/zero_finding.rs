@@ -1,5 +1,5 @@
 //! Appendix B's `findZeroAngleDerivative(d)` along real paths, each zero checked by an
-//! independent Newton-Raphson solver on forward kinematics (`tests/support/newton.rs`) and
+//! independent Newton-Raphson solver on forward kinematics (`tests/common/newton.rs`) and
 //! finite differences of its solutions:
 //! - d = 1: the turning point of the 50E's reversal at 4° (C9 = 0 with joint 4 driving):
 //!   θ9(θ4) is stationary there;
@@ -7,24 +7,19 @@
 //!   driving): the second difference of θ4(θ9) vanishes;
 //! - d = 0: the intercept of an adjusted path with the actual path (θ7 = 0).
 
-#[path = "support/newton.rs"]
-mod newton;
+mod common;
 
-use wristcross::closed_loop::{ClosedLoop, LoopPosture, LoopSetup, TiltCentre, J7, J9};
-use wristcross::follow::{actual_path_by_j4, actual_path_by_j9, Follower};
-use wristcross::robot::urdf::load_robot;
-use wristcross::wrist::{detect, Tolerance};
+use common::newton;
+use wristcross::closed_loop::{ClosedLoop, LoopPosture, TiltCentre};
+use wristcross::follow::Follower;
+use wristcross::joints::{J7, J9};
+use wristcross::method::intercept::intercept;
+use wristcross::method::least_max::least_max;
+use wristcross::method::locate::actual_path_points;
+use wristcross::method::trace::{actual_path_by_j4, actual_path_by_j9};
 
 fn make_loop(urdf: &str, deflection_deg: f64) -> ClosedLoop {
-    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(urdf);
-    let robot = load_robot(&path, None, 0.0).expect("model");
-    let wrist = detect(&robot, Tolerance::default());
-    let setup = LoopSetup {
-        deflection: deflection_deg.to_radians(),
-        pivot: 0.3,
-        tilt: TiltCentre::Tcp,
-    };
-    ClosedLoop::new(robot, &wrist, setup).expect("loop")
+    common::loop_of(urdf, deflection_deg, TiltCentre::Tcp)
 }
 
 /// θ(driver = x) by Newton from `q`, with `unknowns` solved.
@@ -47,7 +42,7 @@ fn turning_point_of_the_50e_reversal() {
     let lp = make_loop("urdf/m710ic50e.urdf", 4.0);
     let f = Follower::new(&lp);
     // an actual-path point before the turning point (θ9 = −10° paper sign = +10° loop)
-    let q0 = f.actual_path_points(10f64.to_radians()).unwrap()[0];
+    let q0 = actual_path_points(&f, 10f64.to_radians()).unwrap()[0];
     // joint 4 drives towards the turning point: the direction in which θ9 (loop) decreases
     let e =
         wristcross::series::expand(&f.step_start(&q0, 0.0), &actual_path_by_j4(1.0), 10).unwrap();
@@ -81,7 +76,7 @@ fn turning_point_of_the_50e_reversal() {
 fn inflection_of_the_ma1400_through_path() {
     let lp = make_loop("urdf/ma1400.urdf", -8.0);
     let f = Follower::new(&lp);
-    let q0 = f.actual_path_points(10f64.to_radians()).unwrap()[0];
+    let q0 = actual_path_points(&f, 10f64.to_radians()).unwrap()[0];
     // joint 9 drives towards the singular region (loop θ9 decreasing)
     let roles = |_: &LoopPosture, _: f64| actual_path_by_j9(-1.0);
     let q = f
@@ -112,10 +107,9 @@ fn inflection_of_the_ma1400_through_path() {
 fn intercept_of_an_adjusted_path_with_the_actual_path() {
     let lp = make_loop("urdf/ma1400.urdf", -8.0);
     let f = Follower::new(&lp);
-    let lm = f.least_max(&lp.construction_posture(), 1e-12).unwrap();
+    let lm = least_max(&f, &lp.construction_posture(), 1e-12).unwrap();
     let end = lm.q[J9] - 30f64.to_radians();
-    let q = f
-        .intercept(&lm.q, end, -6.0)
+    let q = intercept(&f, &lm.q, end, -6.0)
         .unwrap()
         .expect("θ7 reaches zero");
     // on the actual path: θ7 = 0 and the loop closed (independently: Newton leaves it in place)

@@ -3,10 +3,9 @@
 
 use crate::error::RobotError;
 use crate::robot::{urdf::load_robot, Robot};
-use crate::wrist::{detect, Tolerance, WristClass, WristGeometry};
+use crate::wrist::{detect, Tolerance, WristGeometry};
 use nalgebra::Isometry3;
 use serde::Serialize;
-use std::fmt::Write as _;
 use std::path::PathBuf;
 
 /// What to inspect.
@@ -17,7 +16,7 @@ pub struct InspectOptions {
     /// Tip link, if not the default.
     pub tip: Option<String>,
     /// Tool length beyond the tip link origin along the joint-6 axis (m).
-    pub tool_length: f64,
+    pub tool_length_m: f64,
 }
 
 /// One joint of the chain at the zero posture, in the root frame.
@@ -68,7 +67,7 @@ pub struct InspectReport {
 
 /// Loads and classifies the robot.
 pub fn inspect(opts: &InspectOptions) -> Result<InspectReport, RobotError> {
-    let robot = load_robot(&opts.urdf, opts.tip.as_deref(), opts.tool_length)?;
+    let robot = load_robot(&opts.urdf, opts.tip.as_deref(), opts.tool_length_m)?;
     let wrist = detect(&robot, Tolerance::default());
     Ok(report(&robot, wrist, opts.urdf.display().to_string()))
 }
@@ -135,65 +134,14 @@ fn report(robot: &Robot, wrist: WristGeometry, file: String) -> InspectReport {
     }
 }
 
-/// The report as an aligned text listing.
-pub fn format_text(r: &InspectReport) -> String {
-    let mut s = String::new();
-    let _ = writeln!(s, "robot        {} ({})", r.robot, r.file);
-    let _ = writeln!(s, "chain        {} -> {}", r.root_link, r.tip_link);
-    let _ = writeln!(
-        s,
-        "  {:<3} {:<24} {:<11} {:>27} {:>30}",
-        "#", "joint", "type", "axis (zero posture)", "position at zero (m)"
-    );
-    for j in &r.chain {
-        let num = j.number.map_or("-".to_string(), |n| n.to_string());
-        let axis = j.axis.map_or(String::new(), |a| {
-            format!("({:>7.4}, {:>7.4}, {:>7.4})", a[0], a[1], a[2])
-        });
-        let p = j.position_m;
-        let _ = writeln!(
-            s,
-            "  {:<3} {:<24} {:<11} {:>27} ({:>8.4}, {:>8.4}, {:>8.4})",
-            num, j.name, j.kind, axis, p[0], p[1], p[2]
-        );
+impl InspectReport {
+    /// The report as an aligned text listing.
+    pub fn text(&self) -> String {
+        crate::report::text::inspect_listing(self)
     }
-    let w = &r.wrist;
-    let _ = writeln!(s, "wrist        {}", r.wrist_description);
-    match w.class {
-        WristClass::Spherical => {}
-        _ => {
-            let _ = writeln!(
-                s,
-                "offset       {:.6} m ({:.6} m along the joint-5 axis, {:.6} m perpendicular)",
-                w.offset_m, w.offset_along_j5_m, w.offset_perpendicular_j5_m
-            );
-        }
+
+    /// The report as JSON.
+    pub fn json(&self) -> Result<String, crate::report::ReportError> {
+        crate::report::json::to_json(self)
     }
-    let _ = writeln!(
-        s,
-        "axis gaps    joint 4-5: {:.6} m, joint 5-6: {:.6} m",
-        w.distance_j4_j5_m, w.distance_j5_j6_m
-    );
-    match r.theta5_parallel_deg {
-        Some(t) => {
-            let _ = writeln!(s, "ω4 ∥ ω6      at joint 5 = {t:.6}° (joints 1-4, 6 at 0)");
-        }
-        None => {
-            let _ = writeln!(s, "ω4 ∥ ω6      at no joint-5 angle");
-        }
-    }
-    let _ = writeln!(
-        s,
-        "tool         {:.6} m from the wrist point on the joint-6 axis to the TCP ({:.6} m beyond \
-         the tip link)",
-        r.tool_length_m, r.tool_beyond_tip_m
-    );
-    let d = r.tool_direction_at_zero;
-    let t = r.tcp_at_zero_m;
-    let _ = writeln!(
-        s,
-        "TCP at zero  ({:.4}, {:.4}, {:.4}) m, tool direction ({:.4}, {:.4}, {:.4})",
-        t[0], t[1], t[2], d[0], d[1], d[2]
-    );
-    s
 }

@@ -2,17 +2,18 @@
 //! over a θ9 interval, on every inverse-kinematic branch, as CSV: the curves of Figs. 4-7.
 //!
 //! θ9 and C4/C9 are reported with the paper's sign of θ9 (the opposite of the loop sign used
-//! inside, DESIGN 2.3); joint 6 is the physical angle θ6W = θ6 + θ8.
+//! inside, DESIGN 3.4); joint 6 is the physical angle θ6W = θ6 + θ8.
 
-use crate::closed_loop::{
-    paper_theta9, physical_joints, ClosedLoop, LoopSetup, TiltCentre, J7, J9,
-};
-use crate::error::{RobotError, SeriesError};
-use crate::follow::{FollowSettings, Follower};
-use crate::output::{num, Table};
-use crate::robot::urdf::load_robot;
-use crate::trace::{Exit, Sample, Trace};
-use crate::wrist::{detect, Tolerance};
+use crate::closed_loop::{ClosedLoop, LoopSetup, TiltCentre};
+use crate::error::{LoopError, SeriesError};
+use crate::follow::{order_is_followable, FollowSettings, Follower, MIN_FOLLOW_ORDER};
+use crate::joints::{ratio_loop, theta9_loop};
+use crate::method::locate::closed_start;
+use crate::method::trace::{actual_path_segments, trace_adjusted, Exit, Sample, Trace};
+use crate::report::csv::{to_csv, TraceRow};
+use crate::report::view::TraceView;
+use crate::report::{text, ReportError};
+use crate::series::MAX_ORDER;
 use std::path::PathBuf;
 
 /// Which path to trace.
@@ -20,10 +21,10 @@ use std::path::PathBuf;
 pub enum PathKind {
     /// θ7 = 0.
     Actual,
-    /// Constant C4/C9 (paper sign of θ9), θ7 free and stationary in θ6.
+    /// Constant C4/C9, θ7 free and stationary in θ6.
     Adjusted {
-        /// The ratio C4/C9.
-        ratio: f64,
+        /// The ratio C4/C9 (paper sign of θ9).
+        ratio_paper: f64,
     },
 }
 
@@ -35,15 +36,15 @@ pub struct TraceOptions {
     /// Tip link.
     pub tip: Option<String>,
     /// Tool length beyond the tip link (m).
-    pub tool_length: f64,
+    pub tool_length_m: f64,
     /// Tool deflection (rad).
-    pub deflection: f64,
+    pub deflection_rad: f64,
     /// Deflection construction.
     pub tilt: TiltCentre,
     /// Joint-9 pivot distance (m).
-    pub pivot: f64,
+    pub pivot_m: f64,
     /// θ9 interval, paper sign (rad).
-    pub theta9: (f64, f64),
+    pub theta9_paper_rad: (f64, f64),
     /// Series order.
     pub order: usize,
     /// Which path.
@@ -52,16 +53,69 @@ pub struct TraceOptions {
 
 /// Why `trace` failed.
 #[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
 pub enum TraceError {
-    /// Bad robot description.
+    /// Bad robot description, or no loop for it.
     #[error(transparent)]
-    Robot(#[from] RobotError),
-    /// Bad option.
-    #[error("{0}")]
-    Input(String),
+    Loop(#[from] LoopError),
+    /// The θ9 interval is empty or not finite.
+    #[error("--theta9: FROM must be below TO (got {from_deg}:{to_deg})")]
+    Interval {
+        /// FROM (deg).
+        from_deg: f64,
+        /// TO (deg).
+        to_deg: f64,
+    },
+    /// The series order is one path following cannot use.
+    #[error(
+        "--order {order} is outside {min}..={max} (path following estimates the truncation \
+         error from the last two series terms)"
+    )]
+    Order {
+        /// The order given.
+        order: usize,
+        /// The lowest accepted.
+        min: usize,
+        /// The highest accepted.
+        max: usize,
+    },
+    /// The deflection is not finite or not within ±90°.
+    #[error("--deflection {deg}° must be finite and within ±90°")]
+    Deflection {
+        /// The deflection given (deg).
+        deg: f64,
+    },
+    /// The pivot distance is not a positive number.
+    #[error("--pivot {m} m must be a positive number")]
+    Pivot {
+        /// The distance given (m).
+        m: f64,
+    },
+    /// The ratio is not finite.
+    #[error("--ratio {ratio} must be a finite number")]
+    Ratio {
+        /// The ratio given.
+        ratio: f64,
+    },
     /// The method failed.
     #[error("tracing failed: {0}")]
     Series(#[from] SeriesError),
+    /// The CSV could not be rendered.
+    #[error(transparent)]
+    Report(#[from] ReportError),
+}
+
+impl TraceError {
+    /// The process exit code for this error: bad input for the options and the robot, an
+    /// internal failure for the method.
+    pub fn exit_code(&self) -> i32 {
+        match self {
+            TraceError::Series(e) => e.exit_code(),
+            TraceError::Report(e) => e.exit_code(),
+            TraceError::Loop(e) => e.exit_code(),
+            _ => crate::exit_codes::BAD_INPUT,
+        }
+    }
 }
 
 /// One traced segment.
@@ -82,75 +136,58 @@ pub struct TraceReport {
 
 /// Runs the trace.
 pub fn trace(opts: &TraceOptions) -> Result<TraceReport, TraceError> {
-    let (from, to) = opts.theta9;
+    let (from, to) = opts.theta9_paper_rad;
     if !(from.is_finite() && to.is_finite()) || from >= to {
-        return Err(TraceError::Input(format!(
-            "--theta9: FROM must be below TO (got {}:{})",
-            from.to_degrees(),
-            to.to_degrees()
-        )));
+        return Err(TraceError::Interval {
+            from_deg: from.to_degrees(),
+            to_deg: to.to_degrees(),
+        });
     }
-    if !(crate::follow::MIN_FOLLOW_ORDER..=crate::series::MAX_ORDER).contains(&opts.order) {
-        return Err(TraceError::Input(format!(
-            "--order {} is outside {}..={} (path following estimates the truncation error \
-             from the last two series terms)",
-            opts.order,
-            crate::follow::MIN_FOLLOW_ORDER,
-            crate::series::MAX_ORDER
-        )));
+    if !order_is_followable(opts.order) {
+        return Err(TraceError::Order {
+            order: opts.order,
+            min: MIN_FOLLOW_ORDER,
+            max: MAX_ORDER,
+        });
     }
-    if !opts.deflection.is_finite() || opts.deflection.abs() >= std::f64::consts::FRAC_PI_2 {
-        return Err(TraceError::Input(format!(
-            "--deflection {}° must be finite and within ±90°",
-            opts.deflection.to_degrees()
-        )));
+    if !opts.deflection_rad.is_finite() || opts.deflection_rad.abs() >= std::f64::consts::FRAC_PI_2
+    {
+        return Err(TraceError::Deflection {
+            deg: opts.deflection_rad.to_degrees(),
+        });
     }
-    if !(opts.pivot.is_finite() && opts.pivot > 0.0) {
-        return Err(TraceError::Input(format!(
-            "--pivot {} m must be a positive number",
-            opts.pivot
-        )));
+    if !(opts.pivot_m.is_finite() && opts.pivot_m > 0.0) {
+        return Err(TraceError::Pivot { m: opts.pivot_m });
     }
-    if let PathKind::Adjusted { ratio } = opts.path {
-        if !ratio.is_finite() {
-            return Err(TraceError::Input(format!(
-                "--ratio {ratio} must be a finite number"
-            )));
+    if let PathKind::Adjusted { ratio_paper } = opts.path {
+        if !ratio_paper.is_finite() {
+            return Err(TraceError::Ratio { ratio: ratio_paper });
         }
     }
-    let robot = load_robot(&opts.urdf, opts.tip.as_deref(), opts.tool_length)?;
-    let wrist = detect(&robot, Tolerance::default());
     let setup = LoopSetup {
-        deflection: opts.deflection,
-        pivot: opts.pivot,
+        deflection_rad: opts.deflection_rad,
+        pivot_m: opts.pivot_m,
         tilt: opts.tilt,
     };
-    let lp = ClosedLoop::new(robot, &wrist, setup).ok_or_else(|| {
-        TraceError::Input(format!(
-            "{}: {}; the method needs a posture with ω4 ∥ ω6",
-            opts.urdf.display(),
-            wrist.class.describe()
-        ))
-    })?;
+    let lp = ClosedLoop::from_urdf(&opts.urdf, opts.tip.as_deref(), opts.tool_length_m, setup)?;
     let settings = FollowSettings {
         order: opts.order,
         ..FollowSettings::default()
     };
     let f = Follower { lp: &lp, settings };
-    // loop sign inside: θ9_loop = −θ9_paper
-    let (a, b) = (-from, -to);
+    let (a, b) = (theta9_loop(from), theta9_loop(to));
     let mut segments = Vec::new();
     match opts.path {
         PathKind::Actual => {
-            for trace in f.actual_path_segments(a, b, 4)? {
+            for trace in actual_path_segments(&f, a, b, 4)? {
                 segments.push(Segment { trace });
             }
         }
-        PathKind::Adjusted { ratio } => {
-            let q0 = f.closed_start()?;
-            let loop_ratio = -ratio;
-            let back = f.trace_adjusted(&q0, a, loop_ratio)?;
-            let fwd = f.trace_adjusted(&q0, b, loop_ratio)?;
+        PathKind::Adjusted { ratio_paper } => {
+            let q0 = closed_start(&f)?;
+            let ratio = ratio_loop(ratio_paper);
+            let back = trace_adjusted(&f, &q0, a, ratio)?;
+            let fwd = trace_adjusted(&f, &q0, b, ratio)?;
             let mut samples: Vec<Sample> = back.samples.into_iter().rev().collect();
             samples.extend(fwd.samples.into_iter().skip(1));
             segments.push(Segment {
@@ -166,79 +203,22 @@ pub fn trace(opts: &TraceOptions) -> Result<TraceReport, TraceError> {
     Ok(TraceReport { lp, segments })
 }
 
-/// The samples as a CSV table (θ9 in the paper's sign).
-pub fn trace_table(r: &TraceReport) -> Table {
-    let mut header = vec![
-        "segment".to_string(),
-        "step_end".to_string(),
-        "theta9_deg".to_string(),
-    ];
-    for name in r.lp.robot.joint_names() {
-        header.push(format!("{name}_deg"));
+impl TraceReport {
+    /// The paper-sign, degree view of the segments.
+    pub fn view(&self) -> TraceView {
+        let traces: Vec<Trace> = self.segments.iter().map(|s| s.trace.clone()).collect();
+        TraceView::new(self.lp.robot.joint_names(), &traces)
     }
-    header.extend(
-        [
-            "theta7_deg",
-            "c4_per_c9_rad_per_rad",
-            "closure_position_m",
-            "closure_angle_deg",
-        ]
-        .map(String::from),
-    );
-    let mut rows = Vec::new();
-    for (i, seg) in r.segments.iter().enumerate() {
-        for s in &seg.trace.samples {
-            let mut row = vec![
-                (i + 1).to_string(),
-                (s.step_end as u8).to_string(),
-                num(paper_theta9(s.q[J9]).to_degrees()),
-            ];
-            for v in physical_joints(&s.q) {
-                row.push(num(v.to_degrees()));
-            }
-            row.push(num(s.q[J7].to_degrees()));
-            row.push(num(-s.c4_per_c9));
-            row.push(num(s.closure.position_m));
-            row.push(num(s.closure.angle_rad.to_degrees()));
-            rows.push(row);
-        }
-    }
-    Table { header, rows }
-}
 
-/// A one-line summary per segment.
-pub fn summary(r: &TraceReport) -> String {
-    let mut s = String::new();
-    for (i, seg) in r.segments.iter().enumerate() {
-        let t = &seg.trace;
-        let first = t.samples.first().map_or(f64::NAN, |x| x.q[J9]);
-        let last = t.samples.last().map_or(f64::NAN, |x| x.q[J9]);
-        let max_c = t
-            .samples
-            .iter()
-            .map(|x| x.closure.position_m)
-            .fold(0.0, f64::max);
-        let max_r = t
-            .samples
-            .iter()
-            .map(|x| x.c4_per_c9.abs())
-            .filter(|x| x.is_finite())
-            .fold(0.0, f64::max);
-        s.push_str(&format!(
-            "segment {}: θ9 {:.3}° -> {:.3}° ({}), {} steps, {} samples, peak |C4/C9| {:.2}, max closure {:.2e} m\n",
-            i + 1,
-            paper_theta9(first).to_degrees(),
-            paper_theta9(last).to_degrees(),
-            match t.exit {
-                Exit::End => "through to the far end",
-                Exit::Start => "turns back: path reversal",
-                Exit::Event => "stopped at a located singularity",
-            },
-            t.steps,
-            t.samples.len(),
-            max_r,
-            max_c
-        ));
+    /// The samples as CSV (θ9 in the paper's sign).
+    pub fn csv(&self) -> Result<String, ReportError> {
+        let v = self.view();
+        let names = std::array::from_fn(|i| v.joint_names[i].as_str());
+        to_csv(&TraceRow::header(&names), &TraceRow::rows(&v))
     }
-    s
+
+    /// A one-line summary per segment.
+    pub fn summary(&self) -> String {
+        text::trace_summary(&self.view())
+    }
 }

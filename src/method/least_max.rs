@@ -1,4 +1,4 @@
-//! The least-maximum tool deviation (Section 3.2): the posture on a path through ω4 ∥ ω6 where
+//! Section 3.2, *Find the least-maximum tool deviation*: the posture on a path through ω4 ∥ ω6 where
 //! θ7 is stationary with respect to θ4, θ5 and θ6 at once, found by a multi-guided displacement
 //! (Appendix A, three guiding coefficients).
 //!
@@ -8,10 +8,21 @@
 //! regular as θ7 → 0). Each step restores their joint-7 virtual rates linearly to zero over the
 //! step ("achieved and maintained"); the steps repeat until all three are below tolerance.
 
-use crate::closed_loop::{LoopPosture, J7, J8, J9};
-use crate::error::SeriesError;
+//!
+//! Also here: the two saddles (the reference posture's and the flipped wrist's, one per
+//! inverse-kinematic branch) and the deflection at which a saddle's deviation vanishes (a
+//! bifurcation of Tables 2 and 3), by secant iteration.
+
+use crate::closed_loop::{LoopPosture, CLOSED_AT_LEAST_MAX};
+use crate::error::{Move, SeriesError};
 use crate::follow::Follower;
+use crate::joints::{theta9_paper, ADJUSTED, J4, J5, J6, J7, J9, LEAST_MAX};
+use crate::method::locate::locate;
 use crate::series::{expand, Role, Roles, SideCondition, VirtualDisplacement, VirtualDriver};
+
+/// Stationarity residual at which the least-maximum search stops: the largest
+/// |∂θ7/∂θ4|, |∂θ7/∂θ5|, |∂θ7/∂θ6p| left (dimensionless).
+pub const STATIONARITY_TOL: f64 = 1e-12;
 
 /// The result of the least-maximum search.
 #[derive(Clone, Copy, Debug)]
@@ -24,22 +35,19 @@ pub struct LeastMax {
     pub steps: usize,
 }
 
-/// Passive set of Section 3.2.
-const PASSIVE: [usize; 6] = [0, 1, 2, J7, J8, J9];
-
 /// Roles of the least-maximum search at restoring length `over`.
 pub fn least_max_roles(over: f64) -> Roles {
     let mut passive = [false; 9];
-    for j in PASSIVE {
+    for j in LEAST_MAX {
         passive[j] = true;
     }
-    let mut roles = Roles::with_passive(&PASSIVE)
-        .set(3, Role::Guided(0))
-        .set(4, Role::Guided(1))
-        .set(5, Role::Guided(2));
+    let mut roles = Roles::with_passive(&LEAST_MAX)
+        .set(J4, Role::Guided(0))
+        .set(J5, Role::Guided(1))
+        .set(J6, Role::Guided(2));
     for driver in [
-        VirtualDriver::Joint(3),
-        VirtualDriver::Joint(4),
+        VirtualDriver::Joint(J4),
+        VirtualDriver::Joint(J5),
         VirtualDriver::Joint6p,
     ] {
         roles.virtuals.push(VirtualDisplacement {
@@ -52,30 +60,79 @@ pub fn least_max_roles(over: f64) -> Roles {
     roles
 }
 
-impl Follower<'_> {
-    /// Finds the least-maximum deviation from `start` (e.g. the construction posture, where
-    /// ω4 ∥ ω6), to stationarity residual `tol`.
-    pub fn least_max(&self, start: &LoopPosture, tol: f64) -> Result<LeastMax, SeriesError> {
-        let mut q = *start;
-        let mut over = 1.0;
-        for steps in 0..self.settings.max_steps {
-            let st = self.step_start(&q, over);
-            let e = expand(&st, &least_max_roles(over), self.settings.order)?;
-            let residual = (0..3).map(|r| e.cv[r][J7][0].abs()).fold(0.0, f64::max);
-            let closure = self.lp.closure_error(&q);
-            if residual < tol && closure.position_m < 1e-13 && closure.angle_rad < 1e-13 {
-                return Ok(LeastMax { q, residual, steps });
-            }
-            let mut h = self.allowed_step(&e, over);
-            let step = self.finish_step(&q, e, &mut h)?;
-            q = step.end;
-            // restore over the next step length the series allows (at most 1)
-            over = (2.0 * step.h).min(1.0);
+/// Finds the least-maximum deviation from `start` (e.g. the located posture, where ω4 ∥ ω6), to
+/// stationarity residual `tol`: each step restores the three virtual rates of joint 7 linearly
+/// to zero over the step the series allows, until all three are below `tol` and the loop is
+/// closed to [`CLOSED_AT_LEAST_MAX`].
+pub fn least_max(f: &Follower, start: &LoopPosture, tol: f64) -> Result<LeastMax, SeriesError> {
+    let mut q = *start;
+    let mut over = 1.0;
+    for steps in 0..f.settings.max_steps {
+        let st = f.step_start(&q, over);
+        let e = expand(&st, &least_max_roles(over), f.settings.order)?;
+        let residual = (0..3).map(|r| e.cv[r][J7][0].abs()).fold(0.0, f64::max);
+        let closure = f.lp.closure_error(&q);
+        if residual < tol && closure.below(CLOSED_AT_LEAST_MAX) {
+            return Ok(LeastMax { q, residual, steps });
         }
-        Err(SeriesError::TooManySteps {
-            what: "the least-maximum search".into(),
-            steps: self.settings.max_steps,
-            theta9_deg: crate::closed_loop::paper_theta9(q[J9]).to_degrees(),
-        })
+        let mut h = f.allowed_step(&e, over);
+        let step = f.finish_step(&q, e, &mut h)?;
+        q = step.end;
+        // restore over the next step length the series allows (at most 1)
+        over = (2.0 * step.h).min(1.0);
     }
+    Err(SeriesError::TooManySteps {
+        what: Move::LeastMax,
+        steps: f.settings.max_steps,
+        theta9_deg: theta9_paper(q[J9]).to_degrees(),
+    })
+}
+
+/// Which least-maximum saddle: the one at the reference posture (θ4 = θ4*), or the one of the
+/// flipped wrist (θ4 + π, θ6 − π), the other inverse-kinematic branch.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Saddle {
+    /// From the located posture.
+    Reference,
+    /// From the flipped wrist.
+    Flipped,
+}
+
+/// The least-maximum point of one saddle, from the located posture (Section 3.1).
+pub fn least_max_of(f: &Follower, saddle: Saddle) -> Result<LeastMax, SeriesError> {
+    let q0 = locate(f)?;
+    let start = match saddle {
+        Saddle::Reference => q0,
+        Saddle::Flipped => {
+            let mut q = q0;
+            q[J4] += std::f64::consts::PI;
+            q[J6] -= std::f64::consts::PI;
+            // close the loop again with joints 1, 2, 3, 5, 7, 8 (4, 6, 9 held)
+            f.correct(&q, &ADJUSTED)?
+        }
+    };
+    least_max(f, &start, STATIONARITY_TOL)
+}
+
+/// The deflection (rad) at which the least-maximum deviation of a saddle vanishes: there the
+/// path meets a true singularity (a bifurcation, Tables 2 and 3). Secant iteration from `guess`
+/// on `deviation(δ)`; returns the deflection and the least-maximum posture there.
+pub fn zero_deviation_deflection(
+    least_max_at: &dyn Fn(f64) -> Result<LeastMax, SeriesError>,
+    guess: f64,
+) -> Result<(f64, LeastMax), SeriesError> {
+    let (mut a, mut b) = (guess, guess + 1e-4);
+    let (mut fa, mut lb) = (least_max_at(a)?.q[J7], least_max_at(b)?);
+    for _ in 0..30 {
+        let fb = lb.q[J7];
+        if fb.abs() < 1e-13 || fb == fa {
+            break;
+        }
+        let c = b - fb * (b - a) / (fb - fa);
+        a = b;
+        fa = fb;
+        b = c;
+        lb = least_max_at(b)?;
+    }
+    Ok((b, lb))
 }

@@ -1,5 +1,27 @@
-//! The method of the paper, stage by stage (Sections 3 and 4).
+//! The method of the paper, one module per stage, in the paper's order. Each module opens with
+//! the section it implements; all of them are free functions or small types over the stepping
+//! engine [`crate::follow::Follower`].
+//!
+//! | paper | module | what |
+//! |---|---|---|
+//! | 3.1 | [`locate`] | a closed posture with ω4 ∥ ω6 at the deflection; points on the actual path |
+//! | 3.2 | [`least_max`] | the least-maximum deviation (three guiding coefficients), the two saddles, the zero-deviation secant |
+//! | 3, 3.4, 4 | [`trace`] | actual paths (θ7 = 0) and adjusted paths (constant C4/C9) over a θ9 interval, with their turning points and inflections |
+//! | 3.3, 4.1 | [`intercept`] | adjusted paths outward from the least-maximum point to θ7 = 0; the acceptance rule |
+//! | 3.4 | [`singular`] | θ9sing from each intercept; the 0.3 step fractions; true singularities (σ) |
+//! | 4 | [`classes`] | Through, s-curves, Reversal, Inflected, Bifurcated; class boundaries |
+//! | 4.1.1 | [`model`] | the fit of Eqs. (4)-(5), the real roots of Eq. (6) |
+//! | 4 | [`limits`] | the rate-limit rule (48 halved below the peak) |
+//! | 3.4.1-3.5 | [`maneuver`] | the avoidance maneuver (filled by `plan`) |
+//! | 3.1-4.1.1 | [`case`] | one case through every stage, timed |
 
+pub mod case;
 pub mod classes;
+pub mod intercept;
 pub mod least_max;
+pub mod limits;
+pub mod locate;
+pub mod maneuver;
+pub mod model;
+pub mod singular;
 pub mod trace;

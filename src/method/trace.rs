@@ -1,5 +1,6 @@
-//! Tracing the actual path (θ7 = 0) and adjusted paths over a θ9 interval: the curves of the
-//! paper's Figs. 4-7 (Section 3.4, 4).
+//! Tracing the actual path (θ7 = 0) and adjusted paths over a θ9 interval (Sections 3, 3.4, 4):
+//! the curves of the paper's Figs. 4-7, and what the classes (Section 4), the intercepts
+//! (Section 3.3) and θ9sing (Section 3.4) are read from.
 //!
 //! The actual path is followed with joint 9 active while `|C4/C9| ≤ 3`; where joint 4 turns
 //! faster, the path parameter switches to joint 4 (joint 9 passive, Section 3.4) and back when
@@ -11,12 +12,54 @@
 //! (Appendix A) so that θ7 is stationary with respect to θ6 (the least deviation for that
 //! posture), with joint 6p as the virtual driver where |θ7| is small (Section 3.2).
 
-use crate::closed_loop::{ClosureError, LoopPosture, J7, J8, J9};
-use crate::error::SeriesError;
-use crate::follow::{actual_path_by_j4, actual_path_by_j9, Follower, Step};
+use crate::closed_loop::{physical_joints, ClosureError, LoopPosture};
+use crate::error::{Move, SeriesError};
+use crate::follow::{Follower, Step};
+use crate::joints::{
+    angle_diff, theta9_paper, ACTUAL_BY_J4, ACTUAL_BY_J9, ADJUSTED, J4, J6, J7, J9,
+};
+use crate::method::locate::actual_path_points;
+use crate::method::singular::step_fraction_cap;
 use crate::series::{
     expand, Expansion, Role, Roles, SideCondition, VirtualDisplacement, VirtualDriver,
 };
+
+/// Roles of the actual path (θ7 = θ8 = 0 locked) driven by joint 9 at rate `rate`.
+pub fn actual_path_by_j9(rate: f64) -> Roles {
+    Roles::with_passive(&ACTUAL_BY_J9).set(J9, Role::rate(rate))
+}
+
+/// Roles of the actual path driven by joint 4 at rate `rate`, joint 9 passive (Section 3.4).
+pub fn actual_path_by_j4(rate: f64) -> Roles {
+    Roles::with_passive(&ACTUAL_BY_J4).set(J4, Role::rate(rate))
+}
+
+/// Roles of an adjusted path: joint 9 at rate `rate`, joint 4 at `ratio · rate` (C4/C9 in the
+/// loop sign), joint 6 guided so that θ7 is stationary with respect to θ6 (restoring over
+/// `h_plan`), passive 1, 2, 3, 5, 7, 8; the virtual displacement is driven by joint 6p where
+/// |θ7| < [`USE_6P_BELOW`] (Section 3.2).
+pub fn adjusted_roles(q: &LoopPosture, rate: f64, ratio: f64, h_plan: f64) -> Roles {
+    let mut passive = [false; 9];
+    for j in ADJUSTED {
+        passive[j] = true;
+    }
+    let driver = if q[J7].abs() < USE_6P_BELOW {
+        VirtualDriver::Joint6p
+    } else {
+        VirtualDriver::Joint(J6)
+    };
+    let mut roles = Roles::with_passive(&ADJUSTED)
+        .set(J9, Role::rate(rate))
+        .set(J4, Role::rate(rate * ratio))
+        .set(J6, Role::Guided(0));
+    roles.virtuals.push(VirtualDisplacement {
+        driver,
+        passive,
+        target: J7,
+        condition: SideCondition::Restore { over: h_plan },
+    });
+    roles
+}
 
 /// Switch the actual path to joint 4 as parameter above this |C4/C9|.
 pub const SWITCH_TO_J4: f64 = 3.0;
@@ -136,7 +179,7 @@ fn step_events(e: &Expansion, q0: &LoopPosture, h: f64, param: Param) -> Vec<Eve
             scan(J9, 1, EventKind::Turning, &mut found);
             scan(J9, 2, EventKind::Inflection, &mut found);
         }
-        Param::J9(_) => scan(3, 2, EventKind::Inflection, &mut found),
+        Param::J9(_) => scan(J4, 2, EventKind::Inflection, &mut found),
     }
     found.sort_by(|a, b| a.0.total_cmp(&b.0));
     found
@@ -169,7 +212,7 @@ enum Param {
 }
 
 fn ratio(e: &Expansion, t: f64) -> f64 {
-    e.rate(3, t) / e.rate(J9, t)
+    e.rate(J4, t) / e.rate(J9, t)
 }
 
 /// The first `t` in `(0, h]` where `theta9(t)` reaches `lo` or `hi`, if any: the first root
@@ -195,259 +238,267 @@ fn first_exit(e: &Expansion, q0: &LoopPosture, h: f64, lo: f64, hi: f64) -> Opti
     }
 }
 
-impl Follower<'_> {
-    fn push_samples(&self, out: &mut Vec<Sample>, step: &Step, sub: usize) {
-        for i in 1..=sub {
-            let t = step.h * i as f64 / sub as f64;
-            let q = if i == sub {
-                step.end
-            } else {
-                step.expansion.angles_at(&step.start, t)
-            };
-            out.push(Sample {
-                q,
-                c4_per_c9: ratio(&step.expansion, t),
-                closure: self.lp.closure_error(&q),
-                step_end: i == sub,
+fn push_samples(f: &Follower, out: &mut Vec<Sample>, step: &Step, sub: usize) {
+    for i in 1..=sub {
+        let t = step.h * i as f64 / sub as f64;
+        let q = if i == sub {
+            step.end
+        } else {
+            step.expansion.angles_at(&step.start, t)
+        };
+        out.push(Sample {
+            q,
+            c4_per_c9: ratio(&step.expansion, t),
+            closure: f.lp.closure_error(&q),
+            step_end: i == sub,
+        });
+    }
+}
+
+/// Traces the actual path from `start` (on it, θ7 = 0) towards `theta9_end` (rad, loop
+/// sign), writing `sub` samples per step.
+pub fn trace_actual(
+    f: &Follower,
+    start: &LoopPosture,
+    theta9_end: f64,
+    sub: usize,
+) -> Result<Trace, SeriesError> {
+    trace_actual_with(f, start, theta9_end, sub, false)
+}
+
+/// As [`trace_actual`], stopping after the step where the first singular feature
+/// ([`Event::is_singular_feature`]) is located (Section 3.4: θ9sing).
+pub fn trace_actual_to_event(
+    f: &Follower,
+    start: &LoopPosture,
+    theta9_end: f64,
+) -> Result<Trace, SeriesError> {
+    trace_actual_with(f, start, theta9_end, 1, true)
+}
+
+fn trace_actual_with(
+    f: &Follower,
+    start: &LoopPosture,
+    theta9_end: f64,
+    sub: usize,
+    stop_at_event: bool,
+) -> Result<Trace, SeriesError> {
+    let dir = (theta9_end - start[J9]).signum();
+    let (lo, hi) = if dir > 0.0 {
+        (start[J9], theta9_end)
+    } else {
+        (theta9_end, start[J9])
+    };
+    let tiny = 1e-12;
+    let mut q = *start;
+    let mut samples = vec![Sample {
+        q,
+        c4_per_c9: f64::NAN,
+        closure: f.lp.closure_error(&q),
+        step_end: true,
+    }];
+    let mut param = Param::J9(dir);
+    let mut switched = false;
+    let mut events = Vec::new();
+    let mut h_plan = 0.01;
+    let mut steps = 0;
+    let theta4_start = q[J4];
+    while steps < f.settings.max_steps {
+        let roles = match param {
+            Param::J9(s) => actual_path_by_j9(s),
+            Param::J4(s) => actual_path_by_j4(s),
+        };
+        let st = f.step_start(&q, h_plan);
+        let e = crate::series::expand(&st, &roles, f.settings.order)?;
+        let r = e.c[J4][0] / e.c[J9][0];
+        if samples.len() == 1 {
+            samples[0].c4_per_c9 = r;
+        }
+        // switch the path parameter at most once per step: right at a true singularity the
+        // two parameterisations can disagree on the ratio, which would otherwise ping-pong
+        if !switched {
+            match param {
+                Param::J9(_) if r.abs() > SWITCH_TO_J4 => {
+                    param = Param::J4(e.c[J4][0].signum());
+                    switched = true;
+                    continue;
+                }
+                Param::J4(_) if r.abs() < SWITCH_TO_J9 => {
+                    param = Param::J9(e.c[J9][0].signum());
+                    switched = true;
+                    continue;
+                }
+                _ => {}
+            }
+        }
+        switched = false;
+        let mut cap = f64::INFINITY;
+        if let Param::J9(s) = param {
+            cap = if s > 0.0 { hi - q[J9] } else { q[J9] - lo };
+        }
+        // Section 3.4: steps limited to a fraction of the distance to the located singular point
+        let mut fraction = f64::INFINITY;
+        if let Some(point) = f.settings.singular_point {
+            fraction = step_fraction_cap(&point, &q, matches!(param, Param::J4(_)));
+        }
+        let cap_fraction = cap.min(fraction);
+        let mut h = f.series_step(&e, cap_fraction.min(2.0 * h_plan), &q)?;
+        let mut done = false;
+        if let Param::J4(_) = param {
+            if let Some(t) = first_exit(&e, &q, h, lo - tiny, hi + tiny) {
+                h = t;
+                done = true;
+            }
+        } else if (h - cap).abs() <= 1e-15 || cap <= 1e-15 {
+            done = true;
+        }
+        let h_try = h;
+        let step = f.finish_step(&q, e, &mut h)?;
+        if step.h < h_try {
+            done = false;
+        }
+        events.extend(step_events(&step.expansion, &step.start, step.h, param));
+        h_plan = step.h.max(1e-9);
+        steps += 1;
+        push_samples(f, &mut samples, &step, sub.max(1));
+        q = step.end;
+        if stop_at_event && events.iter().any(Event::is_singular_feature) {
+            return Ok(Trace {
+                samples,
+                exit: Exit::Event,
+                steps,
+                events,
+            });
+        }
+        if (q[J4] - theta4_start).abs() > 4.0 * std::f64::consts::TAU {
+            return Err(SeriesError::TooManySteps {
+                what: Move::ActualPathSpinning,
+                steps,
+                theta9_deg: theta9_paper(q[J9]).to_degrees(),
+            });
+        }
+        let out_hi = q[J9] >= hi - tiny;
+        let out_lo = q[J9] <= lo + tiny;
+        if done || (steps > 1 && (out_hi || out_lo)) {
+            let at_end = if dir > 0.0 { out_hi } else { out_lo };
+            return Ok(Trace {
+                samples,
+                exit: if at_end { Exit::End } else { Exit::Start },
+                steps,
+                events,
             });
         }
     }
+    Err(SeriesError::TooManySteps {
+        what: Move::ActualPath,
+        steps,
+        theta9_deg: theta9_paper(q[J9]).to_degrees(),
+    })
+}
 
-    /// Traces the actual path from `start` (on it, θ7 = 0) towards `theta9_end` (rad, loop
-    /// sign), writing `sub` samples per step.
-    pub fn trace_actual(
-        &self,
-        start: &LoopPosture,
-        theta9_end: f64,
-        sub: usize,
-    ) -> Result<Trace, SeriesError> {
-        self.trace_actual_with(start, theta9_end, sub, false)
-    }
-
-    /// As [`Follower::trace_actual`], stopping after the step where the first singular feature
-    /// ([`Event::is_singular_feature`]) is located (Section 3.4: θ9sing).
-    pub fn trace_actual_to_event(
-        &self,
-        start: &LoopPosture,
-        theta9_end: f64,
-    ) -> Result<Trace, SeriesError> {
-        self.trace_actual_with(start, theta9_end, 1, true)
-    }
-
-    fn trace_actual_with(
-        &self,
-        start: &LoopPosture,
-        theta9_end: f64,
-        sub: usize,
-        stop_at_event: bool,
-    ) -> Result<Trace, SeriesError> {
-        let dir = (theta9_end - start[J9]).signum();
-        let (lo, hi) = if dir > 0.0 {
-            (start[J9], theta9_end)
-        } else {
-            (theta9_end, start[J9])
-        };
-        let tiny = 1e-12;
-        let mut q = *start;
-        let mut samples = vec![Sample {
-            q,
-            c4_per_c9: f64::NAN,
-            closure: self.lp.closure_error(&q),
-            step_end: true,
-        }];
-        let mut param = Param::J9(dir);
-        let mut switched = false;
-        let mut events = Vec::new();
-        let mut h_plan = 0.01;
-        let mut steps = 0;
-        let theta4_start = q[3];
-        while steps < self.settings.max_steps {
-            let roles = match param {
-                Param::J9(s) => actual_path_by_j9(s),
-                Param::J4(s) => actual_path_by_j4(s),
-            };
-            let st = self.step_start(&q, h_plan);
-            let e = crate::series::expand(&st, &roles, self.settings.order)?;
-            let r = e.c[3][0] / e.c[J9][0];
-            if samples.len() == 1 {
-                samples[0].c4_per_c9 = r;
+/// Follows an adjusted path with constant `ratio` = C4/C9 from `start` to `theta9_end`
+/// (rad, loop sign).
+pub fn trace_adjusted(
+    f: &Follower,
+    start: &LoopPosture,
+    theta9_end: f64,
+    ratio: f64,
+) -> Result<Trace, SeriesError> {
+    let mut q = *start;
+    let mut samples = vec![Sample {
+        q,
+        c4_per_c9: ratio,
+        closure: f.lp.closure_error(&q),
+        step_end: true,
+    }];
+    let mut h_plan = 0.01;
+    let mut steps = 0;
+    while steps < f.settings.max_steps {
+        let remaining = theta9_end - q[J9];
+        if remaining.abs() < 1e-14 {
+            return Ok(Trace {
+                samples,
+                exit: Exit::End,
+                steps,
+                events: Vec::new(),
+            });
+        }
+        // size the step with the restoring length planned, then restore over exactly the
+        // step taken, so that the side condition is met at every step end
+        let rate = remaining.signum();
+        let cap = remaining.abs().min(2.0 * h_plan);
+        let st = f.step_start(&q, h_plan);
+        let e = expand(
+            &st,
+            &adjusted_roles(&q, rate, ratio, h_plan),
+            f.settings.order,
+        )?;
+        let mut h = f.series_step(&e, cap, &q)?;
+        // a shorter restoring length makes the series larger, which may shorten the step
+        // again: repeat until the step the series allows is the restoring length
+        let mut e = e;
+        for _ in 0..8 {
+            let st = f.step_start(&q, h);
+            e = expand(&st, &adjusted_roles(&q, rate, ratio, h), f.settings.order)?;
+            let h2 = f.allowed_step(&e, h);
+            if h2 >= h * (1.0 - 1e-12) {
+                break;
             }
-            // switch the path parameter at most once per step: right at a true singularity the
-            // two parameterisations can disagree on the ratio, which would otherwise ping-pong
-            if !switched {
-                match param {
-                    Param::J9(_) if r.abs() > SWITCH_TO_J4 => {
-                        param = Param::J4(e.c[3][0].signum());
-                        switched = true;
-                        continue;
-                    }
-                    Param::J4(_) if r.abs() < SWITCH_TO_J9 => {
-                        param = Param::J9(e.c[J9][0].signum());
-                        switched = true;
-                        continue;
-                    }
-                    _ => {}
+            h = h2;
+        }
+        let step = f.finish_step(&q, e, &mut h)?;
+        h_plan = step.h.max(1e-9);
+        steps += 1;
+        push_samples(f, &mut samples, &step, 4);
+        q = step.end;
+    }
+    Err(SeriesError::TooManySteps {
+        what: Move::AdjustedPath,
+        steps,
+        theta9_deg: theta9_paper(q[J9]).to_degrees(),
+    })
+}
+
+/// Whether two actual-path postures are the same robot posture (physical joints, θ4 and θ6
+/// modulo a turn) at the same θ9.
+pub fn same_robot_posture(a: &LoopPosture, b: &LoopPosture) -> bool {
+    let pa = physical_joints(a);
+    let pb = physical_joints(b);
+    (0..6).all(|j| angle_diff(pa[j], pb[j]).abs() < 1e-6) && (a[J9] - b[J9]).abs() < 1e-9
+}
+
+/// Traces the actual path between θ9 = `first` and θ9 = `second` (rad, loop sign) on every
+/// branch: from each branch point at `first` towards `second`, then from the branch points at
+/// `second` that no trace has ended on back towards `first`; `sub` samples per step.
+pub fn actual_path_segments(
+    f: &Follower,
+    first: f64,
+    second: f64,
+    sub: usize,
+) -> Result<Vec<Trace>, SeriesError> {
+    let ends = [
+        actual_path_points(f, first)?,
+        actual_path_points(f, second)?,
+    ];
+    let mut covered = [vec![false; ends[0].len()], vec![false; ends[1].len()]];
+    let mut out = Vec::new();
+    for (pass, target) in [(0, second), (1, first)] {
+        for i in 0..ends[pass].len() {
+            if covered[pass][i] {
+                continue;
+            }
+            let s = ends[pass][i];
+            let tr = trace_actual(f, &s, target, sub)?;
+            let end = tr.samples.last().map_or(s, |x| x.q);
+            // the trace ended at one of the two ends: mark the branch point it ended on
+            let at = usize::from((end[J9] - first).abs() > (end[J9] - second).abs());
+            for (k, p) in ends[at].iter().enumerate() {
+                if same_robot_posture(p, &end) {
+                    covered[at][k] = true;
                 }
             }
-            switched = false;
-            let mut cap = f64::INFINITY;
-            if let Param::J9(s) = param {
-                cap = if s > 0.0 { hi - q[J9] } else { q[J9] - lo };
-            }
-            // Section 3.4: steps limited to 0.3 of the distance to the located singular point
-            let mut fraction = f64::INFINITY;
-            if let Some((t9, t4)) = self.settings.singular_point {
-                let dist = match param {
-                    Param::J9(_) => (q[J9] - t9).abs(),
-                    Param::J4(_) => crate::follow::angle_diff(q[3], t4).abs(),
-                };
-                fraction = (0.3 * dist).max(crate::follow::MIN_FRACTION_STEP);
-            }
-            let cap_fraction = cap.min(fraction);
-            let mut h = self.series_step(&e, cap_fraction.min(2.0 * h_plan), &q)?;
-            let mut done = false;
-            if let Param::J4(_) = param {
-                if let Some(t) = first_exit(&e, &q, h, lo - tiny, hi + tiny) {
-                    h = t;
-                    done = true;
-                }
-            } else if (h - cap).abs() <= 1e-15 || cap <= 1e-15 {
-                done = true;
-            }
-            let h_try = h;
-            let step = self.finish_step(&q, e, &mut h)?;
-            if step.h < h_try {
-                done = false;
-            }
-            events.extend(step_events(&step.expansion, &step.start, step.h, param));
-            h_plan = step.h.max(1e-9);
-            steps += 1;
-            self.push_samples(&mut samples, &step, sub.max(1));
-            q = step.end;
-            if stop_at_event && events.iter().any(Event::is_singular_feature) {
-                return Ok(Trace {
-                    samples,
-                    exit: Exit::Event,
-                    steps,
-                    events,
-                });
-            }
-            if (q[3] - theta4_start).abs() > 4.0 * std::f64::consts::TAU {
-                return Err(SeriesError::TooManySteps {
-                    what: "the actual path (joint 4 spinning)".into(),
-                    steps,
-                    theta9_deg: crate::closed_loop::paper_theta9(q[J9]).to_degrees(),
-                });
-            }
-            let out_hi = q[J9] >= hi - tiny;
-            let out_lo = q[J9] <= lo + tiny;
-            if done || (steps > 1 && (out_hi || out_lo)) {
-                let at_end = if dir > 0.0 { out_hi } else { out_lo };
-                return Ok(Trace {
-                    samples,
-                    exit: if at_end { Exit::End } else { Exit::Start },
-                    steps,
-                    events,
-                });
-            }
+            out.push(tr);
         }
-        Err(SeriesError::TooManySteps {
-            what: "the actual path".into(),
-            steps,
-            theta9_deg: crate::closed_loop::paper_theta9(q[J9]).to_degrees(),
-        })
     }
-
-    /// Roles of an adjusted path: joint 9 at rate `rate`, joint 4 at `ratio · rate`, joint 6
-    /// guided so that θ7 is stationary with respect to θ6 (restoring over `h_plan`), passive
-    /// 1, 2, 3, 5, 7, 8.
-    pub fn adjusted_roles(&self, q: &LoopPosture, rate: f64, ratio: f64, h_plan: f64) -> Roles {
-        let mut passive = [false; 9];
-        for j in [0, 1, 2, 4, J7, J8] {
-            passive[j] = true;
-        }
-        let driver = if q[J7].abs() < USE_6P_BELOW {
-            VirtualDriver::Joint6p
-        } else {
-            VirtualDriver::Joint(5)
-        };
-        let mut roles = Roles::with_passive(&[0, 1, 2, 4, J7, J8])
-            .set(J9, Role::rate(rate))
-            .set(3, Role::rate(rate * ratio))
-            .set(5, Role::Guided(0));
-        roles.virtuals.push(VirtualDisplacement {
-            driver,
-            passive,
-            target: J7,
-            condition: SideCondition::Restore { over: h_plan },
-        });
-        roles
-    }
-
-    /// Follows an adjusted path with constant `ratio` = C4/C9 from `start` to `theta9_end`
-    /// (rad, loop sign).
-    pub fn trace_adjusted(
-        &self,
-        start: &LoopPosture,
-        theta9_end: f64,
-        ratio: f64,
-    ) -> Result<Trace, SeriesError> {
-        let mut q = *start;
-        let mut samples = vec![Sample {
-            q,
-            c4_per_c9: ratio,
-            closure: self.lp.closure_error(&q),
-            step_end: true,
-        }];
-        let mut h_plan = 0.01;
-        let mut steps = 0;
-        while steps < self.settings.max_steps {
-            let remaining = theta9_end - q[J9];
-            if remaining.abs() < 1e-14 {
-                return Ok(Trace {
-                    samples,
-                    exit: Exit::End,
-                    steps,
-                    events: Vec::new(),
-                });
-            }
-            // size the step with the restoring length planned, then restore over exactly the
-            // step taken, so that the side condition is met at every step end
-            let rate = remaining.signum();
-            let cap = remaining.abs().min(2.0 * h_plan);
-            let st = self.step_start(&q, h_plan);
-            let e = expand(
-                &st,
-                &self.adjusted_roles(&q, rate, ratio, h_plan),
-                self.settings.order,
-            )?;
-            let mut h = self.series_step(&e, cap, &q)?;
-            // a shorter restoring length makes the series larger, which may shorten the step
-            // again: repeat until the step the series allows is the restoring length
-            let mut e = e;
-            for _ in 0..8 {
-                let st = self.step_start(&q, h);
-                e = expand(
-                    &st,
-                    &self.adjusted_roles(&q, rate, ratio, h),
-                    self.settings.order,
-                )?;
-                let h2 = self.allowed_step(&e, h);
-                if h2 >= h * (1.0 - 1e-12) {
-                    break;
-                }
-                h = h2;
-            }
-            let step = self.finish_step(&q, e, &mut h)?;
-            h_plan = step.h.max(1e-9);
-            steps += 1;
-            self.push_samples(&mut samples, &step, 4);
-            q = step.end;
-        }
-        Err(SeriesError::TooManySteps {
-            what: "the adjusted path".into(),
-            steps,
-            theta9_deg: crate::closed_loop::paper_theta9(q[J9]).to_degrees(),
-        })
-    }
+    Ok(out)
 }

@@ -1,9 +1,86 @@
-//! Shared helpers of the integration tests: a valid base URDF (the structure of
-//! `urdf/ma1400.urdf`) that tests break by small string edits, and a writer that puts a URDF
-//! into a temporary directory.
+//! The one toolbox of the integration tests (each test file includes it with `mod common;`):
+//!
+//! - [`wristcross`]: the command under test; [`repo_file`]: a file of the repository;
+//! - [`Rng`]: the one seeded pseudo-random generator;
+//! - [`loop_of`]: the 9-joint loop of a shipped model at a deflection;
+//! - a valid base URDF (the structure of `urdf/ma1400.urdf`) that tests break by small string
+//!   edits, and a writer that puts a URDF into a temporary directory;
+//! - [`newton`]: an independent loop solver on forward kinematics; [`table1`]: the paper's
+//!   Table 1 from its transcription.
 
+#![allow(dead_code)]
+
+pub mod newton;
+pub mod table1;
+
+use assert_cmd::Command;
+use nalgebra::{Unit, UnitQuaternion, Vector3};
 use std::path::{Path, PathBuf};
 use tempfile::TempDir;
+use wristcross::closed_loop::{ClosedLoop, LoopSetup, TiltCentre, DEFAULT_PIVOT_M};
+
+/// The `wristcross` binary of this build.
+pub fn wristcross() -> Command {
+    Command::cargo_bin("wristcross").expect("the wristcross binary is built")
+}
+
+/// The 9-joint loop of the shipped model `urdf` (a path from the crate root, tool length 0) at
+/// `deflection_deg` with the `tilt` construction and the default pivot (0.3 m).
+pub fn loop_of(urdf: &str, deflection_deg: f64, tilt: TiltCentre) -> ClosedLoop {
+    loop_with_tool(urdf, 0.0, deflection_deg, tilt)
+}
+
+/// As [`loop_of`], with the TCP `tool_length_m` beyond the tip link.
+pub fn loop_with_tool(
+    urdf: &str,
+    tool_length_m: f64,
+    deflection_deg: f64,
+    tilt: TiltCentre,
+) -> ClosedLoop {
+    let setup = LoopSetup {
+        deflection_rad: deflection_deg.to_radians(),
+        pivot_m: DEFAULT_PIVOT_M,
+        tilt,
+    };
+    ClosedLoop::from_urdf(&repo_file(urdf), None, tool_length_m, setup).expect("loop")
+}
+
+/// A small linear congruential generator (Knuth's MMIX constants): deterministic, no crate.
+pub struct Rng(pub u64);
+
+impl Rng {
+    /// Uniform in [-1, 1).
+    pub fn next(&mut self) -> f64 {
+        self.0 = self
+            .0
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        ((self.0 >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
+    }
+
+    /// A vector with components uniform in [-1, 1).
+    pub fn vector(&mut self) -> Vector3<f64> {
+        Vector3::new(self.next(), self.next(), self.next())
+    }
+
+    /// A rotation about a random axis by an angle uniform in [-π, π).
+    pub fn rotation(&mut self) -> UnitQuaternion<f64> {
+        loop {
+            let axis = self.vector();
+            if axis.norm() > 0.1 {
+                return UnitQuaternion::from_axis_angle(
+                    &Unit::new_normalize(axis),
+                    std::f64::consts::PI * self.next(),
+                );
+            }
+        }
+    }
+
+    /// Six joint angles uniform in [-π, π) (rad).
+    pub fn posture(&mut self) -> [f64; 6] {
+        std::array::from_fn(|_| std::f64::consts::PI * self.next())
+    }
+}
 
 /// A valid 6R URDF with the structure and numbers of `urdf/ma1400.urdf`: links `base_link`,
 /// `link_1_s` … `link_6_t`, `tcp`; joints `joint_1_s` … `joint_6_t` (revolute) and the fixed

@@ -5,10 +5,9 @@
 //! carried by joints 1-8) and [`ClosedLoop::desired_frame`] (the frame carried by joint 9). No
 //! joint screws, no Jacobian, no series, no follower.
 
-#![allow(dead_code)]
-
 use nalgebra::{Matrix6, Vector6};
 use wristcross::closed_loop::{ClosedLoop, LoopPosture};
+use wristcross::joints::J9;
 
 /// Step of the central-difference Jacobian (rad). The columns are then accurate to about
 /// `h²·|f'''| + 1e-16/h ≈ 1e-9` relative, which only slows Newton's quadratic convergence to a
@@ -22,7 +21,7 @@ const MAX_ITERATIONS: usize = 60;
 /// the chain frame. Zero when the loop is closed.
 pub fn residual6(lp: &ClosedLoop, q: &LoopPosture) -> Vector6<f64> {
     let w = lp.chain_frame(q);
-    let d = lp.desired_frame(q[8]);
+    let d = lp.desired_frame(q[J9]);
     let r = w.inverse() * d;
     let a = r.rotation.scaled_axis();
     let t = r.translation.vector;

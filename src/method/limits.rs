@@ -1,0 +1,29 @@
+//! The rate-limit rules of Section 4: the avoidance maneuver is evaluated at a high rate limit
+//! (C4/C9 = ±48) that "is subsequently reduced as needed to be below what is measured on the
+//! actual path, otherwise, the avoidance maneuver isn't needed". The maneuver's own limits
+//! (Eqs. (1)-(3)) belong to [`crate::method::maneuver`].
+
+/// The paper's Limit rule for a through path (DESIGN 4.5): the rate limit (|C4/C9|,
+/// dimensionless) halved until it is below the peak |C4/C9| of the actual path, with the
+/// peak's sign. Reproduces the Limit of every MA1400 through row of Table 2.
+pub fn halving_limit(rate_limit: f64, peak: f64) -> f64 {
+    let mut limit = rate_limit;
+    while limit > peak.abs() && limit > 1e-6 {
+        limit *= 0.5;
+    }
+    limit * peak.signum()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::halving_limit;
+
+    #[test]
+    fn table2_through_rows() {
+        // peak |C4/C9| of the MA1400 through rows (DESIGN 4.5) and the paper's Limit
+        for (peak, limit) in [(8.3, 6.0), (17.2, 12.0), (37.0, 24.0), (86.9, 48.0)] {
+            assert_eq!(halving_limit(48.0, peak), limit);
+            assert_eq!(halving_limit(48.0, -peak), -limit);
+        }
+    }
+}

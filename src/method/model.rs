@@ -1,0 +1,189 @@
+//! Section 4.1.1, *Kinematic model of path reversal*: the fit of Eqs. (4)-(5),
+//! `s = d(θ) tan θ` with `d(θ) = d0 + dc cos θ + ds sin θ`, to the traced actual path, and the
+//! number of real roots of Eq. (6), the quartic in `t = tan(θ/2)`, against the number of traced
+//! points at the same θ9 (DESIGN 7.11). Angles in radians; s and θ9 in the paper's sign.
+
+use crate::closed_loop::LoopPosture;
+use crate::joints::{angle_diff, theta9_paper, J4, J9};
+use crate::method::trace::Trace;
+use nalgebra::{Matrix4, Vector4};
+use serde::Serialize;
+
+/// Fit of the kinematic model of Section 4.1.1: `s − s0 = d(θ) tan θ`,
+/// `d = d0 + dc cos θ + ds sin θ` (rad), with `θ = θ4 − θ4ref − offset` and `s = θ9 − θ9ref`
+/// (paper sign): linear least squares over the inner third of the window for each θ4 offset of
+/// a scan, keeping the best.
+#[derive(Clone, Copy, Debug, Serialize)]
+pub struct ModelFit {
+    /// d0 (rad).
+    pub d0: f64,
+    /// dc (rad).
+    pub dc: f64,
+    /// ds (rad).
+    pub ds: f64,
+    /// Offset of s (rad): the paper lets the offsets of θ9 and θ4 move too (Fig. 7(b) shifts
+    /// θ9 by 6.5° and takes θ4ref = 141.5°); both are fitted here.
+    pub s0: f64,
+    /// Offset of θ from θ4 − θ4ref (rad).
+    pub theta4_offset: f64,
+    /// RMS residual of s (rad).
+    pub rms: f64,
+    /// Largest number of real roots of Eq. (6) over the window.
+    pub max_roots: usize,
+    /// Largest number of traced actual-path points at one θ9 over the window.
+    pub max_traced: usize,
+    /// Fraction of θ9 grid values where the two counts agree.
+    pub agreement: f64,
+}
+
+/// Least-squares fit of Eqs. (4)-(5) and root counts of Eq. (6) (Section 4.1.1).
+pub fn fit_model(segments: &[Trace], lm: &LoopPosture, window: f64) -> Option<ModelFit> {
+    let s_ref = theta9_paper(lm[J9]);
+    // the θ4 offset enters nonlinearly: scan it on a 5° grid over ±90°, then refine twice
+    // around the best (0.5°, then 0.05°)
+    let mut best: Option<(f64, Vector4<f64>, f64)> = None;
+    let consider = |offset: f64, best: &mut Option<(f64, Vector4<f64>, f64)>| {
+        if let Some((x, rms)) = fit_model_at(segments, lm[J4] + offset, s_ref, window) {
+            if best.as_ref().is_none_or(|b| rms < b.2) {
+                *best = Some((offset, x, rms));
+            }
+        }
+    };
+    for k in -18..=18 {
+        consider((5.0 * k as f64).to_radians(), &mut best);
+    }
+    for grid in [0.5f64, 0.05] {
+        let centre = best.as_ref()?.0;
+        for k in -10..=10 {
+            consider(centre + (grid * k as f64).to_radians(), &mut best);
+        }
+    }
+    let (offset, x, rms) = best?;
+    let (d0, dc, ds, s0) = (x[0], x[1], x[2], x[3]);
+    let n = 61;
+    let mut agree = 0;
+    let mut max_roots = 0;
+    let mut max_traced = 0;
+    for i in 0..n {
+        // stay just inside the window so the end samples do not count twice
+        let s = (-0.98 + 1.96 * i as f64 / (n - 1) as f64) * window / 3.0;
+        let roots = quartic_real_roots(s - s0, d0, dc, ds);
+        let traced: usize = segments
+            .iter()
+            .map(|seg| {
+                seg.samples
+                    .windows(2)
+                    .filter(|w| {
+                        let a = theta9_paper(w[0].q[J9]) - s_ref - s;
+                        let b = theta9_paper(w[1].q[J9]) - s_ref - s;
+                        a * b <= 0.0 && a != b
+                    })
+                    .count()
+            })
+            .sum();
+        max_roots = max_roots.max(roots);
+        max_traced = max_traced.max(traced);
+        if roots == traced {
+            agree += 1;
+        }
+    }
+    Some(ModelFit {
+        d0,
+        dc,
+        ds,
+        s0,
+        theta4_offset: offset,
+        rms,
+        max_roots,
+        max_traced,
+        agreement: agree as f64 / n as f64,
+    })
+}
+
+/// Linear least squares of `s = s0 + d0 tan θ + dc sin θ + ds sin θ tan θ` with
+/// `θ = θ4 − theta4_ref`; the coefficients `(d0, dc, ds, s0)` and the RMS residual.
+fn fit_model_at(
+    segments: &[Trace],
+    theta4_ref: f64,
+    s_ref: f64,
+    window: f64,
+) -> Option<(Vector4<f64>, f64)> {
+    let mut ata = Matrix4::<f64>::zeros();
+    let mut atb = Vector4::<f64>::zeros();
+    let mut pts = Vec::new();
+    for seg in segments {
+        for smp in seg.samples.iter() {
+            let th = angle_diff(smp.q[J4], theta4_ref);
+            let s = theta9_paper(smp.q[J9]) - s_ref;
+            // the model describes the singular region (Fig. 7(b) fits it locally): the inner
+            // third of the window, away from the poles of tan θ
+            if th.cos().abs() < 0.17 || s.abs() > window / 3.0 {
+                continue;
+            }
+            let row = Vector4::new(th.tan(), th.sin(), th.sin() * th.tan(), 1.0);
+            ata += row * row.transpose();
+            atb += row * s;
+            pts.push((row, s));
+        }
+    }
+    if pts.len() < 8 {
+        return None;
+    }
+    let x = ata.lu().solve(&atb)?;
+    let rms = (pts
+        .iter()
+        .map(|(r, s)| (r.dot(&x) - s).powi(2))
+        .sum::<f64>()
+        / pts.len() as f64)
+        .sqrt();
+    Some((x, rms))
+}
+
+/// Number of real roots `t` of Eq. (6): `s t⁴ + 2(d0 − dc) t³ + 4 ds t² + 2(d0 + dc) t − s = 0`.
+pub fn quartic_real_roots(s: f64, d0: f64, dc: f64, ds: f64) -> usize {
+    let c = [-s, 2.0 * (d0 + dc), 4.0 * ds, 2.0 * (d0 - dc), s];
+    // leading coefficient s; for s = 0 the polynomial has a root at t = 0 and lower degree
+    let lead = c[4];
+    if lead.abs() < 1e-15 {
+        // s = 0: t = 0 and the roots of 2(d0 − dc) t² + 4 ds t + 2(d0 + dc)
+        let (a, b, cc) = (c[3], c[2], c[1]);
+        return 1 + if a.abs() < 1e-15 {
+            usize::from(b.abs() > 1e-15)
+        } else if b * b - 4.0 * a * cc >= 0.0 {
+            2
+        } else {
+            0
+        };
+    }
+    // companion matrix of the monic quartic
+    #[rustfmt::skip]
+    let m = Matrix4::from_row_slice(&[
+        0.0, 0.0, 0.0, -c[0] / lead,
+        1.0, 0.0, 0.0, -c[1] / lead,
+        0.0, 1.0, 0.0, -c[2] / lead,
+        0.0, 0.0, 1.0, -c[3] / lead,
+    ]);
+    let ev = m.complex_eigenvalues();
+    ev.iter()
+        .filter(|z| z.im.abs() <= 1e-7 * z.re.abs().max(1.0))
+        .count()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::quartic_real_roots;
+
+    #[test]
+    fn eq6_root_counts_match_the_spherical_and_reversal_models() {
+        // d constant (spherical, Eq. (4)): s = d tan θ has two solutions θ in (−π, π] for every
+        // s, i.e. two real t = tan(θ/2)
+        for s in [-0.5, -0.01, 0.01, 0.3] {
+            assert_eq!(quartic_real_roots(s, 0.1, 0.0, 0.0), 2, "s = {s}");
+        }
+        // s = 0: θ = 0 and θ = π (t = 0 and t = ∞, the latter not a finite root) plus none
+        assert_eq!(quartic_real_roots(0.0, 0.1, 0.0, 0.0), 1);
+        // a d(θ) that changes sign (the reversal model of Section 4.1.1, d = d0 + dc cos θ with
+        // |dc| > |d0|): four solutions for small s
+        assert_eq!(quartic_real_roots(0.001, 0.01, 0.1, 0.0), 4);
+    }
+}

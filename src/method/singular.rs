@@ -1,0 +1,129 @@
+//! Section 3.4, *Locate singularities along the actual path*: from each intercept (Section
+//! 3.3) the actual path is followed towards the singular region, with joint 9 passive in place
+//! of joint 4 where joint 4 turns fast, until the first singular feature: a minimum of C9 per
+//! unit θ4 (an inflection, the spherical kind of near-singularity) or C9 = 0 (a turning point,
+//! a path reversal). Its θ9 is θ9sing. Steps are limited to 0.3 of the distance to the
+//! least-maximum point, in θ9 (joint 9 driving) or θ4 (joint 4 driving).
+//!
+//! Also here: the measure of a *true* singularity met on the actual path, the smallest singular
+//! value of the screw matrix of joints 1-6 and 9 (DESIGN 7.9).
+
+use crate::closed_loop::LoopPosture;
+use crate::error::SeriesError;
+use crate::follow::{FollowSettings, Follower, SingularPoint};
+use crate::joints::{angle_diff, theta9_paper, ACTUAL_PATH_SCREWS, J4, J9};
+use crate::method::intercept::{find_intercept, Intercept};
+use crate::method::least_max::LeastMax;
+use crate::method::trace::{trace_actual_to_event, Event};
+use nalgebra::Matrix6;
+use serde::Serialize;
+
+/// The fraction of the distance to the singular point that bounds an actual-path step
+/// (Section 3.4: "limited to 0.3 (θ9 − θ9ref)", and "0.3 (θ4 − θ4ref)" with joint 4 driving).
+pub const SINGULAR_STEP_FRACTION: f64 = 0.3;
+
+/// Floor of the fractional step limit (rad): the series' own estimate governs closer in, so a
+/// trace can pass the point (DESIGN 7.4).
+pub const MIN_FRACTION_STEP: f64 = 1e-3;
+
+/// Smallest singular value of the actual path's screw matrix below which it meets a true
+/// singularity (a numerical zero for unit screws with moments of order 1 m).
+pub const BIFURCATION_SIGMA: f64 = 1e-7;
+
+/// The step cap (rad) at `q` from the singular point: [`SINGULAR_STEP_FRACTION`] of the
+/// distance in θ4 (`by_j4`, joint 4 driving) or in θ9 (joint 9 driving), at least
+/// [`MIN_FRACTION_STEP`].
+pub fn step_fraction_cap(point: &SingularPoint, q: &LoopPosture, by_j4: bool) -> f64 {
+    let dist = if by_j4 {
+        angle_diff(q[J4], point.theta4_rad).abs()
+    } else {
+        (q[J9] - point.theta9_loop_rad).abs()
+    };
+    (SINGULAR_STEP_FRACTION * dist).max(MIN_FRACTION_STEP)
+}
+
+/// `f` with the least-maximum point of `lm` as its singular point: its actual-path steps are
+/// then limited as Section 3.4 says.
+pub fn located<'a>(f: &Follower<'a>, lm: &LeastMax) -> Follower<'a> {
+    Follower {
+        lp: f.lp,
+        settings: FollowSettings {
+            singular_point: Some(SingularPoint {
+                theta9_loop_rad: lm.q[J9],
+                theta4_rad: lm.q[J4],
+            }),
+            ..f.settings
+        },
+    }
+}
+
+/// Which side of the singularity.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+pub enum Side {
+    /// Before the singularity (smaller θ9, paper sign).
+    Before,
+    /// After it.
+    After,
+}
+
+impl Side {
+    /// The direction of θ9 in the loop sign that leads away from the singularity on this side
+    /// (paper-sign before = smaller paper θ9 = larger loop θ9).
+    pub fn outward_loop(&self) -> f64 {
+        match self {
+            Side::Before => 1.0,
+            Side::After => -1.0,
+        }
+    }
+}
+
+/// The singular feature found on one side (Section 3.4).
+#[derive(Clone, Copy, Debug)]
+pub struct SideSingularity {
+    /// The intercept of the adjusted path with the actual path (θ7 = 0).
+    pub intercept: LoopPosture,
+    /// The intercept ratio C4/C9 used (loop sign of θ9).
+    pub ratio_loop: f64,
+    /// The first turning point or inflection from the intercept towards the singularity.
+    pub event: Option<Event>,
+}
+
+impl SideSingularity {
+    /// θ9sing, paper sign (rad), if a singular feature was found.
+    pub fn theta9_sing_paper(&self) -> Option<f64> {
+        self.event.map(|e| theta9_paper(e.q[J9]))
+    }
+}
+
+/// The stage of Section 3.4 for one side: the accepted intercept (Section 3.3,
+/// [`find_intercept`]) and the first singular feature from there towards the singularity.
+/// `None` when no intercept is accepted within `window` (rad of θ9).
+pub fn side_singularity(
+    f: &Follower,
+    lm: &LoopPosture,
+    side: Side,
+    window: f64,
+) -> Result<Option<SideSingularity>, SeriesError> {
+    let Some(Intercept { q, ratio_loop }) = find_intercept(f, lm, side, window)? else {
+        return Ok(None);
+    };
+    let toward = lm[J9] - side.outward_loop() * window;
+    let tr = trace_actual_to_event(f, &q, toward)?;
+    Ok(Some(SideSingularity {
+        intercept: q,
+        ratio_loop,
+        event: tr.events.iter().find(|e| e.is_singular_feature()).copied(),
+    }))
+}
+
+/// Smallest singular value of the 6×7 matrix of joint screws 1-6 and 9 at `q`: zero where the
+/// actual path meets a true singularity.
+pub fn actual_path_sigma(f: &Follower, q: &LoopPosture) -> f64 {
+    let s = f.lp.joint_screws(q);
+    let mut m = Matrix6::<f64>::zeros();
+    for &c in &ACTUAL_PATH_SCREWS {
+        let v = s[c].to_vector();
+        m += v * v.transpose();
+    }
+    m.symmetric_eigenvalues().min().max(0.0).sqrt()
+}

@@ -1,0 +1,321 @@
+//! The Markdown exporter: `compare`'s comparison of the analysis with the paper's Tables 2 and 3,
+//! row by row, under both deflection constructions (DESIGN 5). Every finding in it is computed
+//! from the reports it is given: nothing about the numerics is written here by hand.
+
+use super::view::CaseView;
+use crate::reference::PaperRow;
+use std::fmt::Write as _;
+
+/// One task analysed under both constructions, against its reference table.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Comparison {
+    /// The robot's file name.
+    pub robot: String,
+    /// The task file, as given.
+    pub task_file: String,
+    /// The reference table, as resolved.
+    pub reference: String,
+    /// The task's |C4/C9| limit the halving rule starts from.
+    pub rate_limit: f64,
+    /// The cases under `tcp`.
+    pub tcp: Vec<CaseView>,
+    /// The same cases under `pivot`.
+    pub pivot: Vec<CaseView>,
+}
+
+impl Comparison {
+    /// The paper's rows of the cases, in case order.
+    fn paper_rows(&self) -> Vec<&PaperRow> {
+        self.tcp.iter().filter_map(|c| c.paper.as_ref()).collect()
+    }
+
+    /// Whether the paper's table has s-curve rows (the MA1400's does, the 50E's does not).
+    fn paper_has_s_curves(&self) -> bool {
+        self.paper_rows()
+            .iter()
+            .any(|p| p.actual_path.contains("s-curve"))
+    }
+
+    fn paper_bifurcation(&self) -> Option<f64> {
+        let rows: Vec<PaperRow> = self.paper_rows().into_iter().cloned().collect();
+        crate::reference::bifurcation_deg(&rows)
+    }
+
+    /// The note letters of one row (tcp), where it differs from the paper.
+    fn notes(&self, c: &CaseView) -> String {
+        let (Some(p), Ok(v)) = (&c.paper, &c.values) else {
+            return String::new();
+        };
+        let mut out = Vec::new();
+        if v.class.to_string() != p.actual_path {
+            if p.actual_path == "Inflected" {
+                out.push("c");
+            } else if self.paper_has_s_curves() {
+                out.push("a");
+            } else if self
+                .paper_bifurcation()
+                .is_some_and(|b| (p.deflection_deg - b).abs() <= 0.1)
+            {
+                out.push("b");
+            }
+        }
+        if limit_differs(c) {
+            out.push("d");
+        }
+        out.join(", ")
+    }
+}
+
+/// Whether a through row's halving-rule Limit differs from the paper's.
+fn limit_differs(c: &CaseView) -> bool {
+    match (&c.paper, &c.values) {
+        (Some(p), Ok(v)) => {
+            p.actual_path == "Through" && v.limit.is_some_and(|l| l != p.limit_c4_c9)
+        }
+        _ => false,
+    }
+}
+
+fn deviation(c: &CaseView) -> String {
+    c.values
+        .as_ref()
+        .map_or("failed".into(), |v| format!("{:.3}", v.deviation_deg))
+}
+
+fn limit(c: &CaseView) -> String {
+    match &c.values {
+        Ok(v) => v.limit.map_or("(plan)".into(), |l| format!("{l}")),
+        Err(_) => "failed".into(),
+    }
+}
+
+/// Least-squares line `y = a + b x` through the points; `(a, b)`.
+fn line(points: &[(f64, f64)]) -> Option<(f64, f64)> {
+    let n = points.len() as f64;
+    if points.len() < 2 {
+        return None;
+    }
+    let (sx, sy) = points
+        .iter()
+        .fold((0.0, 0.0), |(a, b), (x, y)| (a + x, b + y));
+    let (mx, my) = (sx / n, sy / n);
+    let sxx: f64 = points.iter().map(|(x, _)| (x - mx).powi(2)).sum();
+    let sxy: f64 = points.iter().map(|(x, y)| (x - mx) * (y - my)).sum();
+    (sxx > 0.0).then(|| (my - sxy / sxx * mx, sxy / sxx))
+}
+
+/// The slope of deviation over deflection through the origin, over the cases with |δ| ≥ 1°.
+fn slope_through_origin(cases: &[CaseView]) -> Option<f64> {
+    let pts: Vec<(f64, f64)> = cases
+        .iter()
+        .filter(|c| c.deflection_deg.abs() >= 1.0)
+        .filter_map(|c| {
+            c.values
+                .as_ref()
+                .ok()
+                .map(|v| (c.deflection_deg, v.deviation_deg))
+        })
+        .collect();
+    let sxx: f64 = pts.iter().map(|(x, _)| x * x).sum();
+    (sxx > 0.0).then(|| pts.iter().map(|(x, y)| x * y).sum::<f64>() / sxx)
+}
+
+/// The comparison of each task with its reference table, as Markdown.
+pub fn comparison(tasks: &[Comparison]) -> String {
+    let mut s = String::new();
+    for t in tasks {
+        let _ = writeln!(s, "## {}\n", t.robot);
+        let _ = writeln!(
+            s,
+            "Task `{}`; paper's values from `{}`. Deviation and class depend only on the geometry \
+             and the deflection construction; Limit is the paper's rate limit, which for a \
+             through path is 48 halved until it is below the path's peak |C4/C9| (for other \
+             classes it comes from the planning stage, `plan`).\n",
+            t.task_file, t.reference
+        );
+        let _ = writeln!(
+            s,
+            "| δ (°) | deviation paper | tcp | pivot | class paper | tcp | pivot | Limit paper | \
+             tcp | pivot | note |"
+        );
+        let _ = writeln!(s, "|---|---|---|---|---|---|---|---|---|---|---|");
+        let mut matches = 0;
+        let mut rows = 0;
+        for (a, b) in t.tcp.iter().zip(&t.pivot) {
+            let Some(p) = &a.paper else { continue };
+            rows += 1;
+            if a.class_text() == p.actual_path {
+                matches += 1;
+            }
+            let _ = writeln!(
+                s,
+                "| {} | {:.3} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
+                p.deflection_deg,
+                p.deviation_deg,
+                deviation(a),
+                deviation(b),
+                p.actual_path,
+                a.class_text(),
+                b.class_text(),
+                p.limit_c4_c9,
+                limit(a),
+                limit(b),
+                t.notes(a)
+            );
+        }
+        let _ = writeln!(
+            s,
+            "\nClasses as the paper's under `tcp`: {matches} of {rows} rows.\n"
+        );
+    }
+    let _ = writeln!(s, "## Notes\n");
+    notes(&mut s, tasks);
+    s
+}
+
+/// The notes: the deviation lines and the reasons behind each letter, from the reports.
+fn notes(s: &mut String, tasks: &[Comparison]) {
+    let _ = writeln!(
+        s,
+        "Deviation, by least squares over the rows (ours through the origin, over |δ| ≥ 1°):\n"
+    );
+    for t in tasks {
+        let paper: Vec<(f64, f64)> = t
+            .paper_rows()
+            .iter()
+            .map(|p| (p.deflection_deg, p.deviation_deg))
+            .collect();
+        let paper_line = line(&paper).map_or("-".into(), |(a, b)| {
+            format!("{b:.3} (δ − δ0), δ0 = {:.3}°", -a / b)
+        });
+        let ours = |cases: &[CaseView]| {
+            slope_through_origin(cases).map_or("-".into(), |k| format!("{k:.4} δ"))
+        };
+        let _ = writeln!(
+            s,
+            "- {}: paper {paper_line}; `tcp` {}; `pivot` {}.",
+            t.robot,
+            ours(&t.tcp),
+            ours(&t.pivot)
+        );
+    }
+    let _ = writeln!(s);
+    let _ = writeln!(
+        s,
+        "Reasons for the differences (the construction and the search behind them: DESIGN 5):\n"
+    );
+    for t in tasks {
+        let rows = t.paper_rows();
+        let reversal: Vec<f64> = rows
+            .iter()
+            .filter(|p| p.actual_path == "Reversal")
+            .map(|p| p.deflection_deg)
+            .collect();
+        let bif = t
+            .paper_bifurcation()
+            .map_or("-".into(), |b| format!("{b}°"));
+        let letters: Vec<String> = t.tcp.iter().map(|c| t.notes(c)).collect();
+        let has = |l: &str| letters.iter().any(|n| n.split(", ").any(|x| x == l));
+        if has("a") {
+            let lo = reversal.iter().copied().fold(f64::INFINITY, f64::min);
+            let hi = reversal.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+            let _ = writeln!(
+                s,
+                "- (a) {}: the paper has a reversal window ({lo}°, {hi}°) with s-curves on both \
+                 sides and its bifurcation at {bif}; neither construction reproduces it (our \
+                 class boundaries: DESIGN 4.3).",
+                t.robot
+            );
+        }
+        if has("b") {
+            let _ = writeln!(
+                s,
+                "- (b) {}: within 0.1° of the paper's bifurcation ({bif}); ours is where the \
+                 least-maximum deviation vanishes (DESIGN 4.2), the paper's loop differs in a \
+                 detail the text does not give.",
+                t.robot
+            );
+        }
+        if has("c") {
+            let ours: Vec<String> = t
+                .tcp
+                .iter()
+                .filter(|c| {
+                    c.paper
+                        .as_ref()
+                        .is_some_and(|p| p.actual_path == "Inflected")
+                })
+                .map(|c| format!("{} at {}°", c.class_text(), c.deflection_deg))
+                .collect();
+            let _ = writeln!(
+                s,
+                "- (c) {}: Inflected is a reversal whose segment has slope inflections (Fig. 7); \
+                 ours is {} (our reversal range: DESIGN 4.2).",
+                t.robot,
+                ours.join(", ")
+            );
+        }
+        if has("d") {
+            let through = t
+                .tcp
+                .iter()
+                .filter(|c| {
+                    c.paper.as_ref().is_some_and(|p| p.actual_path == "Through")
+                        && c.values.as_ref().is_ok_and(|v| v.limit.is_some())
+                })
+                .count();
+            let differ = t.tcp.iter().filter(|c| limit_differs(c)).count();
+            let _ = writeln!(
+                s,
+                "- (d) {}: the halving rule from {} gives the paper's Limit on {} of {through} \
+                 through rows; on the others the paper reduced the limit further, which the \
+                 analysis does not explain: the paper's limit comes from its planning stage.",
+                t.robot,
+                t.rate_limit,
+                through - differ
+            );
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::view::tests::synthetic_case_views;
+    use super::*;
+
+    /// The comparison's format, pinned on a synthetic report.
+    #[test]
+    fn comparison_snapshot() {
+        let cases = synthetic_case_views();
+        let c = Comparison {
+            robot: "robot.urdf".into(),
+            task_file: "tasks/t.yaml".into(),
+            reference: "tests/data/t.csv".into(),
+            rate_limit: 48.0,
+            tcp: cases.clone(),
+            pivot: cases,
+        };
+        let got = comparison(&[c]);
+        let want = "\
+## robot.urdf
+
+Task `tasks/t.yaml`; paper's values from `tests/data/t.csv`. Deviation and class depend only on the geometry and the deflection construction; Limit is the paper's rate limit, which for a through path is 48 halved until it is below the path's peak |C4/C9| (for other classes it comes from the planning stage, `plan`).
+
+| δ (°) | deviation paper | tcp | pivot | class paper | tcp | pivot | Limit paper | tcp | pivot | note |
+|---|---|---|---|---|---|---|---|---|---|---|
+| -8 | -9.476 | -7.996 | -7.996 | Through | Through | Through | 6 | 6 | 6 |  |
+
+Classes as the paper's under `tcp`: 1 of 1 rows.
+
+## Notes
+
+Deviation, by least squares over the rows (ours through the origin, over |δ| ≥ 1°):
+
+- robot.urdf: paper -; `tcp` 0.9995 δ; `pivot` 0.9995 δ.
+
+Reasons for the differences (the construction and the search behind them: DESIGN 5):
+
+";
+        assert_eq!(got, want, "\n{got}");
+    }
+}

@@ -1,0 +1,184 @@
+//! The text exporter: aligned tables and listings for the terminal. `analyze`'s table in the
+//! shape of the paper's Tables 2/3 with the paper's values beside ours, `trace`'s one-line
+//! summary per segment, and `inspect`'s listing of the chain and wrist.
+
+use super::view::{CaseView, TraceView};
+use crate::commands::inspect::InspectReport;
+use crate::method::trace::Exit;
+use crate::wrist::WristClass;
+use std::fmt::Write as _;
+
+/// `analyze`'s table: one line per case, the paper's deviation, class and Limit beside ours.
+pub fn analyze_table(cases: &[CaseView]) -> String {
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "{:<10} {:>9} {:>10} {:>9}  {:<12} {:<12} {:>9} {:>9} {:>9} {:>9} {:>9} {:>7} {:>7}",
+        "case",
+        "defl°",
+        "deviat°",
+        "paper",
+        "actual path",
+        "paper",
+        "θ9ref°",
+        "θ4ref°",
+        "θ9sing-",
+        "θ9sing+",
+        "peakC4/C9",
+        "limit",
+        "paper"
+    );
+    for c in cases {
+        let p = c.paper.as_ref();
+        let pd = p.map_or(String::new(), |p| format!("{:.3}", p.deviation_deg));
+        let pc = p.map_or(String::new(), |p| p.actual_path.clone());
+        let pl = p.map_or(String::new(), |p| format!("{}", p.limit_c4_c9));
+        match &c.values {
+            Ok(v) => {
+                let f = |x: Option<f64>| x.map_or("-".to_string(), |v| format!("{v:.3}"));
+                let limit = v.limit.map_or("-".into(), |l| format!("{l}"));
+                let _ = writeln!(
+                    s,
+                    "{:<10} {:>9.3} {:>10.6} {:>9}  {:<12} {:<12} {:>9.4} {:>9.3} {:>9} {:>9} {:>9.2} {:>7} {:>7}",
+                    c.name,
+                    c.deflection_deg,
+                    v.deviation_deg,
+                    pd,
+                    v.class.to_string(),
+                    pc,
+                    v.theta9_ref_deg,
+                    v.theta4_ref_deg,
+                    f(v.theta9_sing_deg[0]),
+                    f(v.theta9_sing_deg[1]),
+                    v.peak_ratio_paper,
+                    limit,
+                    pl
+                );
+            }
+            Err(e) => {
+                let _ = writeln!(s, "{:<10} {:>9.3} FAILED: {e}", c.name, c.deflection_deg);
+            }
+        }
+    }
+    s
+}
+
+/// `trace`'s summary: one line per segment.
+pub fn trace_summary(t: &TraceView) -> String {
+    let mut s = String::new();
+    for (i, seg) in t.segments.iter().enumerate() {
+        let first = seg.samples.first().map_or(f64::NAN, |x| x.theta9_deg);
+        let last = seg.samples.last().map_or(f64::NAN, |x| x.theta9_deg);
+        let max_c = seg
+            .samples
+            .iter()
+            .map(|x| x.closure_position_m)
+            .fold(0.0, f64::max);
+        let max_r = seg
+            .samples
+            .iter()
+            .map(|x| x.c4_per_c9.abs())
+            .filter(|x| x.is_finite())
+            .fold(0.0, f64::max);
+        let _ = writeln!(
+            s,
+            "segment {}: θ9 {:.3}° -> {:.3}° ({}), {} steps, {} samples, peak |C4/C9| {:.2}, max closure {:.2e} m",
+            i + 1,
+            first,
+            last,
+            match seg.exit {
+                Exit::End => "through to the far end",
+                Exit::Start => "turns back: path reversal",
+                Exit::Event => "stopped at a located singularity",
+            },
+            seg.steps,
+            seg.samples.len(),
+            max_r,
+            max_c
+        );
+    }
+    s
+}
+
+/// `inspect`'s listing.
+pub fn inspect_listing(r: &InspectReport) -> String {
+    let mut s = String::new();
+    let _ = writeln!(s, "robot        {} ({})", r.robot, r.file);
+    let _ = writeln!(s, "chain        {} -> {}", r.root_link, r.tip_link);
+    let _ = writeln!(
+        s,
+        "  {:<3} {:<24} {:<11} {:>27} {:>30}",
+        "#", "joint", "type", "axis (zero posture)", "position at zero (m)"
+    );
+    for j in &r.chain {
+        let num = j.number.map_or("-".to_string(), |n| n.to_string());
+        let axis = j.axis.map_or(String::new(), |a| {
+            format!("({:>7.4}, {:>7.4}, {:>7.4})", a[0], a[1], a[2])
+        });
+        let p = j.position_m;
+        let _ = writeln!(
+            s,
+            "  {:<3} {:<24} {:<11} {:>27} ({:>8.4}, {:>8.4}, {:>8.4})",
+            num, j.name, j.kind, axis, p[0], p[1], p[2]
+        );
+    }
+    let w = &r.wrist;
+    let _ = writeln!(s, "wrist        {}", r.wrist_description);
+    match w.class {
+        WristClass::Spherical => {}
+        _ => {
+            let _ = writeln!(
+                s,
+                "offset       {:.6} m ({:.6} m along the joint-5 axis, {:.6} m perpendicular)",
+                w.offset_m, w.offset_along_j5_m, w.offset_perpendicular_j5_m
+            );
+        }
+    }
+    let _ = writeln!(
+        s,
+        "axis gaps    joint 4-5: {:.6} m, joint 5-6: {:.6} m",
+        w.distance_j4_j5_m, w.distance_j5_j6_m
+    );
+    match r.theta5_parallel_deg {
+        Some(t) => {
+            let _ = writeln!(s, "ω4 ∥ ω6      at joint 5 = {t:.6}° (joints 1-4, 6 at 0)");
+        }
+        None => {
+            let _ = writeln!(s, "ω4 ∥ ω6      at no joint-5 angle");
+        }
+    }
+    let _ = writeln!(
+        s,
+        "tool         {:.6} m from the wrist point on the joint-6 axis to the TCP ({:.6} m beyond \
+         the tip link)",
+        r.tool_length_m, r.tool_beyond_tip_m
+    );
+    let d = r.tool_direction_at_zero;
+    let t = r.tcp_at_zero_m;
+    let _ = writeln!(
+        s,
+        "TCP at zero  ({:.4}, {:.4}, {:.4}) m, tool direction ({:.4}, {:.4}, {:.4})",
+        t[0], t[1], t[2], d[0], d[1], d[2]
+    );
+    s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::view::tests::synthetic_case_views;
+    use super::*;
+
+    /// The table's format, pinned on a synthetic report: columns, widths, the paper's values,
+    /// absent values and a failed case.
+    #[test]
+    fn analyze_table_snapshot() {
+        let got = analyze_table(&synthetic_case_views());
+        let want = "\
+case           defl°    deviat°     paper  actual path  paper           θ9ref°    θ4ref°   θ9sing-   θ9sing+ peakC4/C9   limit   paper
+t2_r01        -8.000  -7.996201    -9.476  Through      Through         1.6338     0.238     1.391     1.397      8.34       6       6
+defl_4         4.000   4.000000            Reversal                     1.6338     0.238    -3.250         -       inf       -        
+bad           89.000 FAILED: least-maximum deviation (Section 3.2): it failed
+";
+        assert_eq!(got, want, "\n{got}");
+    }
+}

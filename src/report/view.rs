@@ -1,0 +1,308 @@
+//! The paper-sign, degree view of the results, built once for every exporter: θ9 and C4/C9 with
+//! the paper's sign ([`crate::joints::theta9_paper`]), angles in degrees, times in ms, the
+//! paper's row beside ours where the task has a reference.
+
+use crate::closed_loop::physical_joints;
+use crate::commands::analyze::CaseResult;
+use crate::joints::{ratio_paper, theta9_paper, J7, J9};
+use crate::method::case::CaseAnalysis;
+use crate::method::classes::PathClass;
+use crate::method::limits::halving_limit;
+use crate::method::singular::Side;
+use crate::method::trace::{EventKind, Exit, Trace};
+use crate::reference::PaperRow;
+
+/// One case of `analyze`, in the paper's sign and degrees.
+#[derive(Clone, Debug, PartialEq)]
+pub struct CaseView {
+    /// Case name.
+    pub name: String,
+    /// Tool deflection (deg).
+    pub deflection_deg: f64,
+    /// The values, or why the case failed (the error's message).
+    pub values: Result<CaseValues, String>,
+    /// The paper's row at this deflection.
+    pub paper: Option<PaperRow>,
+}
+
+/// The values of a case that succeeded.
+#[derive(Clone, Debug, PartialEq)]
+pub struct CaseValues {
+    /// Least-maximum deviation θ7* (deg).
+    pub deviation_deg: f64,
+    /// Class of the actual path.
+    pub class: PathClass,
+    /// θ9ref (deg, paper sign).
+    pub theta9_ref_deg: f64,
+    /// θ4ref (deg).
+    pub theta4_ref_deg: f64,
+    /// θ9sing before and after (deg, paper sign).
+    pub theta9_sing_deg: [Option<f64>; 2],
+    /// What the singular feature is, before and after.
+    pub sing_kind: [SingKind; 2],
+    /// Peak C4/C9 on the actual path (paper sign; `inf` with a turning point).
+    pub peak_ratio_paper: f64,
+    /// The halving rule's Limit for a through path (paper sign).
+    pub limit: Option<f64>,
+    /// Smallest singular value of the actual path's screw matrix.
+    pub min_sigma: f64,
+    /// The Section 4.1.1 model, in degrees.
+    pub model: Option<ModelView>,
+    /// Stage times: locate, least maximum, actual path, intercepts and θ9sing, model (ms).
+    pub times_ms: [f64; 5],
+}
+
+/// What was found as θ9sing on one side.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum SingKind {
+    /// Nothing found.
+    None,
+    /// A turning point (path reversal).
+    Turning,
+    /// An inflection (the C9 minimum).
+    Inflection,
+    /// The deviation is zero: θ9sing = θ9ref (Section 3.4.1).
+    ZeroDeviation,
+}
+
+impl std::fmt::Display for SingKind {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            SingKind::None => "",
+            SingKind::Turning => "turning",
+            SingKind::Inflection => "inflection",
+            SingKind::ZeroDeviation => "at theta9_ref (zero deviation)",
+        })
+    }
+}
+
+/// The fit of Section 4.1.1 in degrees.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ModelView {
+    /// d0 (deg).
+    pub d0_deg: f64,
+    /// dc (deg).
+    pub dc_deg: f64,
+    /// ds (deg).
+    pub ds_deg: f64,
+    /// RMS residual (deg).
+    pub rms_deg: f64,
+    /// Largest number of real roots of Eq. (6).
+    pub max_roots: usize,
+    /// Largest number of traced points at one θ9.
+    pub max_traced: usize,
+    /// Fraction of θ9 values where the counts agree.
+    pub agreement: f64,
+}
+
+impl CaseValues {
+    /// The view of one analysis; `rate_limit` is the case's |C4/C9| limit.
+    pub fn new(a: &CaseAnalysis, rate_limit: f64) -> Self {
+        let kind = |side: Side| {
+            if a.zero_deviation() {
+                return SingKind::ZeroDeviation;
+            }
+            a.sides[side as usize]
+                .as_ref()
+                .and_then(|s| s.event)
+                .map_or(SingKind::None, |e| match e.kind {
+                    EventKind::Turning => SingKind::Turning,
+                    EventKind::Inflection => SingKind::Inflection,
+                })
+        };
+        let deg = |x: Option<f64>| x.map(f64::to_degrees);
+        let t = a.times;
+        CaseValues {
+            deviation_deg: a.deviation().to_degrees(),
+            class: a.class,
+            theta9_ref_deg: a.theta9_ref().to_degrees(),
+            theta4_ref_deg: a.theta4_ref().to_degrees(),
+            theta9_sing_deg: [
+                deg(a.theta9_sing(Side::Before)),
+                deg(a.theta9_sing(Side::After)),
+            ],
+            sing_kind: [kind(Side::Before), kind(Side::After)],
+            peak_ratio_paper: a.peak_ratio_paper(),
+            limit: (a.class == PathClass::Through)
+                .then(|| halving_limit(rate_limit, a.peak_ratio_paper())),
+            min_sigma: a.min_sigma,
+            model: a.model.map(|m| ModelView {
+                d0_deg: m.d0.to_degrees(),
+                dc_deg: m.dc.to_degrees(),
+                ds_deg: m.ds.to_degrees(),
+                rms_deg: m.rms.to_degrees(),
+                max_roots: m.max_roots,
+                max_traced: m.max_traced,
+                agreement: m.agreement,
+            }),
+            times_ms: [
+                t.locate_s,
+                t.least_max_s,
+                t.actual_path_s,
+                t.singularities_s,
+                t.model_s,
+            ]
+            .map(|v| v * 1e3),
+        }
+    }
+}
+
+impl CaseView {
+    /// The view of one case result.
+    pub fn new(c: &CaseResult) -> Self {
+        CaseView {
+            name: c.case.name.clone(),
+            deflection_deg: c.case.deflection.to_degrees(),
+            values: match &c.outcome {
+                Ok(a) => Ok(CaseValues::new(a, c.case.rate_limit)),
+                Err(e) => Err(e.to_string()),
+            },
+            paper: c.paper.clone(),
+        }
+    }
+
+    /// The class as text, or `failed`.
+    pub fn class_text(&self) -> String {
+        self.values
+            .as_ref()
+            .map_or("failed".into(), |v| v.class.to_string())
+    }
+}
+
+/// A traced path, in the paper's sign and degrees.
+#[derive(Clone, Debug, PartialEq)]
+pub struct TraceView {
+    /// The URDF joint names of joints 1-6.
+    pub joint_names: [String; 6],
+    /// The connected pieces of path.
+    pub segments: Vec<SegmentView>,
+}
+
+/// One traced segment.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SegmentView {
+    /// How it ended.
+    pub exit: Exit,
+    /// Series steps taken.
+    pub steps: usize,
+    /// The samples in path order.
+    pub samples: Vec<SampleView>,
+}
+
+/// One sample of a traced path.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SampleView {
+    /// Whether it is a step end.
+    pub step_end: bool,
+    /// θ9 (deg, paper sign).
+    pub theta9_deg: f64,
+    /// θ1..θ6 (deg; θ6 the physical angle θ6W = θ6 + θ8).
+    pub joints_deg: [f64; 6],
+    /// θ7 (deg).
+    pub theta7_deg: f64,
+    /// C4/C9 (paper sign).
+    pub c4_per_c9: f64,
+    /// Closure error, position (m).
+    pub closure_position_m: f64,
+    /// Closure error, angle (deg).
+    pub closure_angle_deg: f64,
+}
+
+impl TraceView {
+    /// The view of traced segments of a robot with joints `joint_names`.
+    pub fn new(joint_names: [&str; 6], segments: &[Trace]) -> Self {
+        TraceView {
+            joint_names: joint_names.map(String::from),
+            segments: segments
+                .iter()
+                .map(|t| SegmentView {
+                    exit: t.exit,
+                    steps: t.steps,
+                    samples: t
+                        .samples
+                        .iter()
+                        .map(|s| SampleView {
+                            step_end: s.step_end,
+                            theta9_deg: theta9_paper(s.q[J9]).to_degrees(),
+                            joints_deg: physical_joints(&s.q).map(f64::to_degrees),
+                            theta7_deg: s.q[J7].to_degrees(),
+                            c4_per_c9: ratio_paper(s.c4_per_c9),
+                            closure_position_m: s.closure.position_m,
+                            closure_angle_deg: s.closure.angle_rad.to_degrees(),
+                        })
+                        .collect(),
+                })
+                .collect(),
+        }
+    }
+}
+
+#[cfg(test)]
+pub(crate) mod tests {
+    use super::*;
+
+    /// Three synthetic cases, one of each kind of row: with a paper row, without, and failed.
+    pub(crate) fn synthetic_case_views() -> Vec<CaseView> {
+        let paper = PaperRow {
+            deflection_deg: -8.0,
+            deviation_deg: -9.476,
+            actual_path: "Through".into(),
+            limit_c4_c9: 6.0,
+            avoid_start_deg: -8.3,
+            avoid_end_deg: 7.0,
+            closure_position_um: 1.071,
+            closure_angle_udeg: 39.637,
+        };
+        let values = CaseValues {
+            deviation_deg: -7.99620125,
+            class: PathClass::Through,
+            theta9_ref_deg: 1.63381234,
+            theta4_ref_deg: 0.2379,
+            theta9_sing_deg: [Some(1.39112), Some(1.397)],
+            sing_kind: [SingKind::Inflection, SingKind::Inflection],
+            peak_ratio_paper: 8.3412,
+            limit: Some(6.0),
+            min_sigma: 0.0123,
+            model: Some(ModelView {
+                d0_deg: 1.5,
+                dc_deg: -0.25,
+                ds_deg: 0.125,
+                rms_deg: 0.001,
+                max_roots: 2,
+                max_traced: 2,
+                agreement: 0.95,
+            }),
+            times_ms: [0.05, 0.5, 1.25, 2.0, 0.1],
+        };
+        let reversal = CaseValues {
+            class: PathClass::Reversal,
+            deviation_deg: 4.0,
+            theta9_sing_deg: [Some(-3.25), None],
+            sing_kind: [SingKind::Turning, SingKind::None],
+            peak_ratio_paper: f64::INFINITY,
+            limit: None,
+            model: None,
+            ..values.clone()
+        };
+        vec![
+            CaseView {
+                name: "t2_r01".into(),
+                deflection_deg: -8.0,
+                values: Ok(values),
+                paper: Some(paper),
+            },
+            CaseView {
+                name: "defl_4".into(),
+                deflection_deg: 4.0,
+                values: Ok(reversal),
+                paper: None,
+            },
+            CaseView {
+                name: "bad".into(),
+                deflection_deg: 89.0,
+                values: Err("least-maximum deviation (Section 3.2): it failed".into()),
+                paper: None,
+            },
+        ]
+    }
+}
