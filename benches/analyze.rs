@@ -3,6 +3,9 @@
 //! path, intercepts and θ9sing, model) are the stage timers of the analysis, averaged over the
 //! cases of a final pass and printed. The paper's Java: 0.038 ms locate + 0.514 ms plan per case.
 
+// criterion_group! and criterion_main! generate public functions without documentation.
+#![allow(missing_docs)]
+
 use criterion::{criterion_group, criterion_main, Criterion};
 use std::hint::black_box;
 use wristcross::closed_loop::RobotModel;

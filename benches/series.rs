@@ -5,6 +5,9 @@
 //! - a full actual-path trace of the MA1400 at −8° over θ9 = −30°..30° (one branch);
 //! - the least-maximum search of the MA1400 at −8° from the construction posture.
 
+// criterion_group! and criterion_main! generate public functions without documentation.
+#![allow(missing_docs)]
+
 use criterion::{criterion_group, criterion_main, Criterion};
 use std::hint::black_box;
 use wristcross::closed_loop::{ClosedLoop, LoopSetup, TiltCentre, DEFAULT_PIVOT_M};

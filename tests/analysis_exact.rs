@@ -74,7 +74,7 @@ fn m710ic50e_through_below_zero_reversal_to_14_098_through_above() {
     let b = boundaries(&m, -2.0, 16.0, 0.5);
     eprintln!("50E boundaries: {b:?}");
     assert_eq!(b.len(), 3, "{b:?}");
-    // δ = 0: the reference posture is an exact singularity of the 50E (DESIGN 4); the sweep
+    // δ = 0: the reference posture is an exact singularity of the 50E (DESIGN 4.2); the sweep
     // lands on it, so the transition shows the Bifurcated point between its two neighbours
     assert_eq!(
         (b[0].0, b[0].1),
@@ -181,7 +181,7 @@ fn ma1400_bifurcates_near_0_0001_deg_on_each_branch() {
             "MA1400 {saddle:?}: deviation vanishes at δ = {:.7}°, posture {q:?}",
             d.to_degrees()
         );
-        // DESIGN 4: "both bifurcations (one per branch) at δ ≈ +0.0001°, with θ5 ≈ 2.967°"
+        // DESIGN 4.3: "both bifurcations (one per branch) at δ ≈ +0.0001°, with θ5 ≈ 2.967°"
         assert!(
             d.to_degrees() > 0.0 && d.to_degrees() < 0.0002,
             "{}",
@@ -204,7 +204,7 @@ fn paper_tables_structure() {
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
     // Table 3 (M-710iC/50E): every class as the paper's except the rows at or within 0.1° of
     // the paper's bifurcation (0.082-0.084°) and the Inflected row, which need the paper's
-    // missing detail of the deflection construction (DESIGN 4).
+    // missing detail of the deflection construction (DESIGN 5).
     let r = analyze(
         &dir.join("tasks/table3_m710ic50e.yaml"),
         &Overrides::default(),
@@ -266,7 +266,7 @@ fn paper_tables_structure() {
 
 #[test]
 fn the_class_does_not_depend_on_the_window() {
-    // An MA1400 with 10 mm of offset along joint 5 (the variant DESIGN 4 names) has a reversal
+    // An MA1400 with 10 mm of offset along joint 5 (the variant DESIGN 5 names) has a reversal
     // at 0.3° whose far field, 20-40° of θ9 away, has extrema of a gently varying C4/C9: they are
     // not the slope inflections of an Inflected reversal (Fig. 7), so widening the window must
     // not change the class.

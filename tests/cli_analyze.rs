@@ -5,8 +5,6 @@
 //! lose the others (exit code 1); the spherical wrist of Section 3.2 behaves as the paper says;
 //! help and unwritable outputs.
 
-// Not every shared helper is used here.
-#[allow(dead_code)]
 mod common;
 
 use common::{edit, repo_file, wristcross, write_urdf};
@@ -568,7 +566,7 @@ fn spherical_rows(out: &Path) -> (i32, Vec<HashMap<String, String>>) {
 }
 
 /// Section 3.2: on a spherical wrist the least-maximum θ7 occurs at θ5 = 0; with the tcp tilt
-/// (DESIGN 3) the loop closes there with θ7 = δ, so the deviation equals the deflection, and
+/// (DESIGN 3.3) the loop closes there with θ7 = δ, so the deviation equals the deflection, and
 /// every path passing near the singularity is a through path (Fig. 4(a) text: "The through
 /// condition occurs on all paths passing nearby the singularity of a spherical wrist").
 #[test]
@@ -594,7 +592,7 @@ fn spherical_wrist_deviation_is_the_deflection_and_paths_are_through() {
 }
 
 /// At δ = 0 the path passes exactly through the singular posture of the spherical wrist: the
-/// least-maximum deviation is 0 and the class is Bifurcated (DESIGN 6: "a least-maximum
+/// least-maximum deviation is 0 and the class is Bifurcated (DESIGN 7.9: "a least-maximum
 /// deviation below 1e-9 rad"), and the whole sweep succeeds.
 #[test]
 fn spherical_wrist_on_the_singularity_is_bifurcated() {

@@ -129,7 +129,7 @@ fn ma1400_minus_8_is_a_through_path_on_both_branches() {
             - seg.iter().map(|r| r[t4]).fold(f64::MAX, f64::min);
         assert!(span > 120.0 && span < 200.0, "θ4 span {span}");
     }
-    // DESIGN 2.3 (independent implementation): peak |dθ4/dθ9| 8.3 on the through path, and
+    // DESIGN 4.5 (independent implementation): peak |dθ4/dθ9| 8.3 on the through path, and
     // positive for a negative deflection in the paper's sign
     let peak = csv
         .rows

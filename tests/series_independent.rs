@@ -609,7 +609,7 @@ fn least_max_of_spherical_wrist_is_at_theta5_zero() {
 // 5. Actual-path points of DESIGN 4
 // ---------------------------------------------------------------------------------------------
 
-/// Actual-path points at θ9 = −10° (loop sign) against DESIGN 4 (5 decimals of a degree, so
+/// Actual-path points at θ9 = −10° (loop sign) against DESIGN 4.4 (5 decimals of a degree, so
 /// 1e-4° is ten times the rounding of the listed digits), θ4 modulo 360°. Each returned point
 /// is also checked to be on the actual path (θ7 = 0) and closed by the independent solver.
 #[test]

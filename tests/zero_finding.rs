@@ -68,7 +68,7 @@ fn turning_point_of_the_50e_reversal() {
     );
     assert!(slope.abs() < 1e-8, "slope {slope}");
     assert!(curvature.abs() > 1e-3, "a turning point, not an inflection");
-    // it is the reversal of DESIGN 2.3 / Table 3: θ9 turns back between 0° and −10°
+    // it is the reversal of DESIGN 4.2 / Table 3: θ9 turns back between 0° and −10°
     assert!(-q[J9].to_degrees() > -10.0 && -q[J9].to_degrees() < 0.0);
 }
 
@@ -99,7 +99,7 @@ fn inflection_of_the_ma1400_through_path() {
         second.abs() < 1e-4 * first.abs().max(1.0),
         "second derivative {second}"
     );
-    // the steepest point of the through path: |dθ4/dθ9| is the path's peak 8.3 (DESIGN 2.3)
+    // the steepest point of the through path: |dθ4/dθ9| is the path's peak 8.3 (DESIGN 4.5)
     assert!((first.abs() - 8.3).abs() < 0.05, "peak slope {first}");
 }
 
