@@ -19,7 +19,7 @@ fn benches(c: &mut Criterion) {
     for t in ["tasks/table2_ma1400.yaml", "tasks/table3_m710ic50e.yaml"] {
         let task = load_task(&dir.join(t)).expect("task");
         let model =
-            RobotModel::load(&task.robot, task.tip.as_deref(), task.tool_length).expect("robot");
+            RobotModel::load(&task.robot, task.tip.as_deref(), task.tool_length_m).expect("robot");
         work.push((task, model));
     }
     let run = || {

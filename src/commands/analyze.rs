@@ -89,8 +89,8 @@ pub fn analyze_case(
     case: &Case,
 ) -> Result<CaseAnalysis, SeriesError> {
     let setup = LoopSetup {
-        deflection_rad: case.deflection,
-        pivot_m: task.pivot,
+        deflection_rad: case.deflection_rad,
+        pivot_m: task.pivot_m,
         tilt: task.tilt,
     };
     let lp = model.closed_loop(setup);
@@ -104,7 +104,7 @@ pub fn analyze_case(
     analyze_loop(
         &f,
         &AnalysisSettings {
-            window_rad: task.window,
+            window_rad: task.window_rad,
         },
     )
 }
@@ -131,7 +131,7 @@ pub fn analyze(
     if let Some(t) = overrides.tilt {
         task.tilt = t;
     }
-    let model = RobotModel::load(&task.robot, task.tip.as_deref(), task.tool_length)?;
+    let model = RobotModel::load(&task.robot, task.tip.as_deref(), task.tool_length_m)?;
     let reference = match &task.reference {
         Some(p) => read_reference(p)?,
         None => Vec::new(),
@@ -140,7 +140,7 @@ pub fn analyze(
     let mut cases = Vec::with_capacity(total);
     for (i, case) in task.cases.iter().enumerate() {
         let outcome = analyze_case(&model, &task, case);
-        let paper = row_at(&reference, case.deflection.to_degrees()).cloned();
+        let paper = row_at(&reference, case.deflection_rad.to_degrees()).cloned();
         cases.push(CaseResult {
             case: case.clone(),
             outcome,

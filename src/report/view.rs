@@ -152,7 +152,7 @@ impl CaseView {
     pub fn new(c: &CaseResult) -> Self {
         CaseView {
             name: c.case.name.clone(),
-            deflection_deg: c.case.deflection.to_degrees(),
+            deflection_deg: c.case.deflection_rad.to_degrees(),
             values: match &c.outcome {
                 Ok(a) => Ok(CaseValues::new(a, c.case.rate_limit)),
                 Err(e) => Err(e.to_string()),

@@ -1,15 +1,16 @@
-//! The task file (DESIGN 4): one robot and a batch of cases, read by `analyze` now and `plan`
+//! The task file (DESIGN 8): one robot and a batch of cases, read by `analyze` now and `plan`
 //! later.
 //!
 //! A task is a YAML mapping (every level refuses unknown keys). Lengths are in metres; angles are
-//! in degrees in the file and in radians in the validated [`Task`]. Relative paths are resolved
+//! in degrees in the file and in radians in the validated [`Task`], whose field names carry the
+//! unit (`window_rad`, `pivot_m`, `sample_period_s`). Relative paths are resolved
 //! against the task file's directory, not the working directory.
 //!
 //! ```yaml
 //! robot: ../urdf/ma1400.urdf   # required
 //! tip: tcp                     # optional tip link (default: chosen as `inspect` does)
 //! tool_length: 0.0             # m beyond the tip link along the joint-6 axis, ≥ 0, default 0
-//! tilt_about: tcp              # tcp | pivot, default tcp (DESIGN 2.3)
+//! tilt_about: tcp              # tcp | pivot, default tcp (DESIGN 3.3)
 //! pivot: 0.3                   # m, > 0, default 0.3 (Table 1, row J8)
 //! traversal_rate: 1.0          # C9 (rad/s), > 0, default 1
 //! rate_limit: 48               # |C4/C9| limit, > 0, default 48 (Section 4)
@@ -32,11 +33,21 @@
 //! line and column (`file:line:column: ...`); so do value errors, located by a second pass over
 //! the YAML events.
 
-use crate::closed_loop::{TiltCentre, DEFAULT_PIVOT_M};
-use serde::de::{self, DeserializeSeed, IgnoredAny, MapAccess, SeqAccess, Visitor};
-use std::collections::HashMap;
-use std::fmt;
+//!
+//! By concern: `schema.rs` is the file as written (serde types), `validate.rs` the checks and
+//! the defaults, `locate.rs` everything that depends on serde_yaml (parsing, and the position
+//! locator that reads serde_yaml's error text), `error.rs` the refusals.
+
+use crate::closed_loop::TiltCentre;
 use std::path::{Path, PathBuf};
+
+mod error;
+mod locate;
+mod schema;
+mod validate;
+
+pub use error::{Position, TaskError};
+pub use validate::default_case_name;
 
 /// Default tool length beyond the tip link (m).
 pub const DEFAULT_TOOL_LENGTH_M: f64 = 0.0;
@@ -46,13 +57,9 @@ pub const DEFAULT_TRAVERSAL_RATE: f64 = 1.0;
 pub const DEFAULT_RATE_LIMIT: f64 = 48.0;
 /// Default joint-4 acceleration limit at C9 = 1 rad/s (rad/s², Section 4 of the paper).
 pub const DEFAULT_ACCELERATION_LIMIT: f64 = 5000.0;
-/// Default order of the power series (Appendix A).
-pub const DEFAULT_ORDER: usize = 10;
-/// Highest series order accepted.
-pub const MAX_ORDER: usize = 24;
-/// Lowest series order accepted for path following: the step control estimates the
-/// truncation error from the last two series terms, and below 4 the steps that keep it under
-/// tolerance are too short to cross a window (the expansion itself works at any order ≥ 1).
+/// Default order, highest order accepted: those of the series engine (one source).
+pub use crate::series::{DEFAULT_ORDER, MAX_ORDER};
+/// Lowest series order accepted: path following's ([`crate::follow::MIN_FOLLOW_ORDER`]).
 pub const MIN_ORDER: usize = crate::follow::MIN_FOLLOW_ORDER;
 /// Default half-width of the θ9 window analysed around the singularity (deg).
 pub const DEFAULT_WINDOW_DEG: f64 = 30.0;
@@ -81,27 +88,27 @@ pub struct Task {
     /// The tip link (`tip`); `None` (the default) lets the URDF loader choose, as `inspect` does.
     pub tip: Option<String>,
     /// Tool length beyond the tip link along the joint-6 axis (`tool_length`, m, ≥ 0, default 0).
-    pub tool_length: f64,
+    pub tool_length_m: f64,
     /// Where the deflection tilt is centred (`tilt_about: tcp | pivot`, default `tcp`).
     pub tilt: TiltCentre,
     /// Distance of the joint-9 pivot beyond the TCP (`pivot`, m, > 0, default 0.3).
-    pub pivot: f64,
+    pub pivot_m: f64,
     /// Tool traversal rate C9 (`traversal_rate`, rad/s, > 0, default 1).
-    pub traversal_rate: f64,
+    pub traversal_rate_rad_s: f64,
     /// Default limit of |C4/C9| for the cases (`rate_limit`, dimensionless, > 0, default 48).
     pub rate_limit: f64,
     /// Default joint-4 acceleration limit at C9 = 1 rad/s (`acceleration_limit`, rad/s², > 0,
     /// default 5000).
-    pub acceleration_limit: f64,
+    pub acceleration_limit_rad_s2: f64,
     /// Series order (`order`, 4..=24, default 10).
     pub order: usize,
     /// Half-width of the θ9 window analysed around the singularity (`window`, given in degrees,
     /// 0 < w ≤ 90, default 30; stored in rad).
-    pub window: f64,
+    pub window_rad: f64,
     /// Output directory (`output`, default `out`), resolved against the task file's directory.
     pub output: PathBuf,
     /// Sample period of the trajectory CSV (`sample_period`, s, > 0, default 0.001).
-    pub sample_period: f64,
+    pub sample_period_s: f64,
     /// The paper's table to compare with (`reference`, optional, default none): a CSV with the
     /// columns of `tests/data/table2_ma1400.csv`, resolved against the task file's directory;
     /// it exists.
@@ -117,594 +124,12 @@ pub struct Case {
     /// `defl_<deflection in degrees>`, e.g. `defl_-8`, `defl_0.49`.
     pub name: String,
     /// Tool deflection δ (given in degrees, |δ| < 90; stored in rad).
-    pub deflection: f64,
+    pub deflection_rad: f64,
     /// Limit of |C4/C9| (dimensionless, > 0): the case's `rate_limit` or the task's.
     pub rate_limit: f64,
     /// Joint-4 acceleration limit at C9 = 1 rad/s (rad/s², > 0): the case's
     /// `acceleration_limit` or the task's.
-    pub acceleration_limit: f64,
-}
-
-/// A position in the task file (both 1-based; u32 keeps [`TaskError`] small).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct Position {
-    /// Line, from 1.
-    pub line: u32,
-    /// Column, from 1.
-    pub column: u32,
-}
-
-impl Position {
-    fn of(l: serde_yaml::Location) -> Position {
-        let n = |v: usize| u32::try_from(v).unwrap_or(u32::MAX);
-        Position {
-            line: n(l.line()),
-            column: n(l.column()),
-        }
-    }
-}
-
-/// Why a task file was refused. Every message starts with `file:line:column:` (or `file:` where
-/// no position applies) and names the field at fault.
-#[derive(Debug, thiserror::Error)]
-#[non_exhaustive]
-pub enum TaskError {
-    /// The file could not be read.
-    #[error("{path}: cannot read the task file: {source}")]
-    Io {
-        /// The task file.
-        path: PathBuf,
-        /// The operating system's reason.
-        source: std::io::Error,
-    },
-    /// YAML syntax error, wrong type, unknown or missing key (the YAML parser's message, which
-    /// names the field and, for an unknown key, the key and the keys allowed).
-    #[error("{}: {message}", place(path, at))]
-    Yaml {
-        /// The task file.
-        path: PathBuf,
-        /// Where, when the parser knows.
-        at: Option<Position>,
-        /// The parser's message, without its own position suffix.
-        message: String,
-    },
-    /// A number is NaN or infinite.
-    #[error("{}: {field}: {value} is not a finite number", place(path, at))]
-    NonFinite {
-        /// The task file.
-        path: PathBuf,
-        /// Where the value is.
-        at: Option<Position>,
-        /// The field, e.g. `cases[3].deflection`.
-        field: String,
-        /// The value read.
-        value: f64,
-    },
-    /// A number is outside its range.
-    #[error(
-        "{}: {field}: {value} is out of range: expected {expected}",
-        place(path, at)
-    )]
-    OutOfRange {
-        /// The task file.
-        path: PathBuf,
-        /// Where the value is.
-        at: Option<Position>,
-        /// The field, e.g. `pivot`.
-        field: String,
-        /// The value read, with its unit.
-        value: String,
-        /// The accepted range, with its unit.
-        expected: String,
-    },
-    /// A string field is empty.
-    #[error("{}: {field}: must not be empty", place(path, at))]
-    Empty {
-        /// The task file.
-        path: PathBuf,
-        /// Where the value is.
-        at: Option<Position>,
-        /// The field.
-        field: String,
-    },
-    /// A file the task names (`robot`, `reference`) is missing, or not a file.
-    #[error(
-        "{}: {field}: {resolved} {problem} ({})",
-        place(path, at),
-        file_note(*relative, path)
-    )]
-    MissingFile {
-        /// The task file.
-        path: PathBuf,
-        /// Where the value is.
-        at: Option<Position>,
-        /// The field: `robot` or `reference`.
-        field: &'static str,
-        /// The path, resolved against the task file's directory.
-        resolved: PathBuf,
-        /// Whether the path was written relative (to the task file's directory).
-        relative: bool,
-        /// What is wrong with it, e.g. `does not exist`.
-        problem: String,
-    },
-    /// Both `cases` and `sweep` are given.
-    #[error(
-        "{}: cases, sweep: the task has both `cases` and `sweep`; give exactly one of the two",
-        place(path, at)
-    )]
-    CasesAndSweep {
-        /// The task file.
-        path: PathBuf,
-        /// Where the sweep is.
-        at: Option<Position>,
-    },
-    /// Neither `cases` nor `sweep` is given.
-    #[error(
-        "{path}: cases, sweep: the task has neither `cases` (a list of deflections) nor `sweep` \
-         (from, to, step); give exactly one of the two"
-    )]
-    NoCases {
-        /// The task file.
-        path: PathBuf,
-    },
-    /// `cases` is an empty list.
-    #[error(
-        "{}: cases: the list is empty; give at least one case",
-        place(path, at)
-    )]
-    EmptyCases {
-        /// The task file.
-        path: PathBuf,
-        /// Where the list is.
-        at: Option<Position>,
-    },
-    /// The sweep cannot generate cases (zero step, step of the wrong sign, too many cases).
-    #[error("{}: {field}: {reason}", place(path, at))]
-    BadSweep {
-        /// The task file.
-        path: PathBuf,
-        /// Where the value is.
-        at: Option<Position>,
-        /// The field, e.g. `sweep.step`.
-        field: String,
-        /// What is wrong.
-        reason: String,
-    },
-    /// A case name cannot be used as a file name.
-    #[error(
-        "{}: {field}: '{name}' cannot be used as a case name: {reason}",
-        place(path, at)
-    )]
-    BadName {
-        /// The task file.
-        path: PathBuf,
-        /// Where the name is.
-        at: Option<Position>,
-        /// The field, e.g. `cases[2].name`.
-        field: String,
-        /// The name.
-        name: String,
-        /// What is wrong.
-        reason: String,
-    },
-    /// Two cases have the same name (ignoring case).
-    #[error(
-        "{}: {field}: case name '{name}'{} is already used by cases[{first}]; case names must be \
-         unique, ignoring case, since each names an output file",
-        place(path, at),
-        if *derived { " (derived from the deflection; set `name` to choose another)" } else { "" }
-    )]
-    DuplicateName {
-        /// The task file.
-        path: PathBuf,
-        /// Where the second case is.
-        at: Option<Position>,
-        /// The second case's field, e.g. `cases[3].name`.
-        field: String,
-        /// The name.
-        name: String,
-        /// Whether the name is the default one, derived from the deflection.
-        derived: bool,
-        /// The index of the case that has it first (in [`Task::cases`], which is the file's
-        /// `cases` list).
-        first: usize,
-    },
-}
-
-/// `file:line:column`, or `file` without a position.
-fn place(path: &Path, at: &Option<Position>) -> String {
-    match at {
-        Some(p) => format!("{}:{}:{}", path.display(), p.line, p.column),
-        None => path.display().to_string(),
-    }
-}
-
-/// How a path in the task was resolved, for [`TaskError::MissingFile`].
-fn file_note(relative: bool, task: &Path) -> String {
-    if relative {
-        let dir = task.parent().unwrap_or(Path::new(""));
-        format!(
-            "the path is relative to the task file's directory '{}'",
-            shown_dir(dir).display()
-        )
-    } else {
-        "an absolute path".to_string()
-    }
-}
-
-/// The directory as a user reads it: `.` for the working directory.
-fn shown_dir(dir: &Path) -> &Path {
-    if dir.as_os_str().is_empty() {
-        Path::new(".")
-    } else {
-        dir
-    }
-}
-
-/// The file as written (named for serde's messages: "expected struct Case").
-mod raw {
-    use super::TiltCentre;
-    use serde::{de, Deserialize};
-
-    #[derive(Deserialize)]
-    #[serde(deny_unknown_fields)]
-    pub struct Task {
-        pub robot: String,
-        pub tip: Option<String>,
-        pub tool_length: Option<f64>,
-        pub tilt_about: Option<TiltCentre>,
-        pub pivot: Option<f64>,
-        pub traversal_rate: Option<f64>,
-        pub rate_limit: Option<f64>,
-        pub acceleration_limit: Option<f64>,
-        pub order: Option<usize>,
-        pub window: Option<f64>,
-        pub output: Option<String>,
-        pub sample_period: Option<f64>,
-        pub reference: Option<String>,
-        #[serde(default, deserialize_with = "present_list")]
-        pub cases: Option<Vec<Case>>,
-        #[serde(default, deserialize_with = "present")]
-        pub sweep: Option<Sweep>,
-    }
-
-    #[derive(Deserialize)]
-    #[serde(deny_unknown_fields)]
-    pub struct Case {
-        pub deflection: f64,
-        pub name: Option<String>,
-        pub rate_limit: Option<f64>,
-        pub acceleration_limit: Option<f64>,
-    }
-
-    #[derive(Deserialize)]
-    #[serde(deny_unknown_fields)]
-    pub struct Sweep {
-        pub from: f64,
-        pub to: f64,
-        pub step: f64,
-    }
-
-    /// `cases:` with no value is an empty list (refused as such), not an absent key.
-    fn present_list<'de, D: de::Deserializer<'de>>(d: D) -> Result<Option<Vec<Case>>, D::Error> {
-        Ok(Some(
-            Option::<Vec<Case>>::deserialize(d)?.unwrap_or_default(),
-        ))
-    }
-
-    /// A key that is written is present, even with no value.
-    fn present<'de, D: de::Deserializer<'de>, T: Deserialize<'de>>(
-        d: D,
-    ) -> Result<Option<T>, D::Error> {
-        T::deserialize(d).map(Some)
-    }
-}
-
-// ---------------------------------------------------------------------------------------------
-// Field paths and their positions.
-
-/// One step of a field path.
-#[derive(Clone, Copy, Debug)]
-enum Seg {
-    Key(&'static str),
-    Index(usize),
-}
-
-/// `cases[3].deflection`.
-fn field_name(segs: &[Seg]) -> String {
-    let mut s = String::new();
-    for seg in segs {
-        match seg {
-            Seg::Key(k) => {
-                if !s.is_empty() {
-                    s.push('.');
-                }
-                s.push_str(k);
-            }
-            Seg::Index(i) => s.push_str(&format!("[{i}]")),
-        }
-    }
-    s
-}
-
-/// The marker the locating pass raises at the node sought; serde_yaml attaches the node's mark.
-const HERE: &str = "wristcross task locator: node found";
-
-/// Walks the YAML events down `segs` and fails, with the node's position, on reaching it.
-struct Nav<'a>(&'a [Seg]);
-
-impl<'de> DeserializeSeed<'de> for Nav<'_> {
-    type Value = ();
-    fn deserialize<D: de::Deserializer<'de>>(self, d: D) -> Result<(), D::Error> {
-        match self.0.first() {
-            None => d.deserialize_any(Here),
-            Some(Seg::Key(_)) => d.deserialize_map(self),
-            Some(Seg::Index(_)) => d.deserialize_seq(self),
-        }
-    }
-}
-
-impl<'de> Visitor<'de> for Nav<'_> {
-    type Value = ();
-    fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
-        f.write_str("a mapping or sequence")
-    }
-    fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<(), A::Error> {
-        let (Some(Seg::Key(key)), rest) = (self.0.first(), &self.0[1..]) else {
-            return Ok(());
-        };
-        while let Some(k) = map.next_key::<String>()? {
-            if k == *key {
-                map.next_value_seed(Nav(rest))?;
-            } else {
-                map.next_value::<IgnoredAny>()?;
-            }
-        }
-        Ok(())
-    }
-    fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<(), A::Error> {
-        let (Some(Seg::Index(index)), rest) = (self.0.first(), &self.0[1..]) else {
-            return Ok(());
-        };
-        let mut i = 0;
-        loop {
-            let more = if i == *index {
-                seq.next_element_seed(Nav(rest))?.is_some()
-            } else {
-                seq.next_element::<IgnoredAny>()?.is_some()
-            };
-            if !more {
-                return Ok(());
-            }
-            i += 1;
-        }
-    }
-}
-
-/// Refuses whatever node it is given, so that the error carries the node's position.
-struct Here;
-
-impl Visitor<'_> for Here {
-    type Value = ();
-    fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
-        f.write_str(HERE)
-    }
-}
-
-/// The position of the node at `segs` in `text`, if it is there.
-fn locate(text: &str, segs: &[Seg]) -> Option<Position> {
-    match Nav(segs).deserialize(serde_yaml::Deserializer::from_str(text)) {
-        Err(e) if e.to_string().contains(HERE) => e.location().map(Position::of),
-        _ => None,
-    }
-}
-
-/// A serde_yaml error as a [`TaskError::Yaml`], its position moved to the front.
-fn yaml_error(path: &Path, e: &serde_yaml::Error) -> TaskError {
-    let at = e.location().map(Position::of);
-    let mut message = e.to_string();
-    if let Some(l) = e.location() {
-        message = message.replacen(
-            &format!(" at line {} column {}", l.line(), l.column()),
-            "",
-            1,
-        );
-    }
-    TaskError::Yaml {
-        path: path.to_path_buf(),
-        at,
-        message,
-    }
-}
-
-// ---------------------------------------------------------------------------------------------
-// Validation.
-
-/// The checks, with what they need to name the file and locate the field.
-struct Checker<'a> {
-    text: &'a str,
-    path: &'a Path,
-}
-
-impl Checker<'_> {
-    fn at(&self, segs: &[Seg]) -> Option<Position> {
-        locate(self.text, segs)
-    }
-
-    fn finite(&self, segs: &[Seg], value: f64) -> Result<f64, TaskError> {
-        if value.is_finite() {
-            Ok(value)
-        } else {
-            Err(TaskError::NonFinite {
-                path: self.path.to_path_buf(),
-                at: self.at(segs),
-                field: field_name(segs),
-                value,
-            })
-        }
-    }
-
-    fn out_of_range(&self, segs: &[Seg], value: String, expected: &str) -> TaskError {
-        TaskError::OutOfRange {
-            path: self.path.to_path_buf(),
-            at: self.at(segs),
-            field: field_name(segs),
-            value,
-            expected: expected.to_string(),
-        }
-    }
-
-    /// A finite number satisfying `ok`, or the default when absent.
-    fn number(
-        &self,
-        segs: &[Seg],
-        value: Option<f64>,
-        default: f64,
-        ok: impl Fn(f64) -> bool,
-        unit: &str,
-        expected: &str,
-    ) -> Result<f64, TaskError> {
-        let Some(v) = value else {
-            return Ok(default);
-        };
-        let v = self.finite(segs, v)?;
-        if ok(v) {
-            Ok(v)
-        } else {
-            Err(self.out_of_range(segs, format!("{v}{unit}"), expected))
-        }
-    }
-
-    fn positive(
-        &self,
-        segs: &[Seg],
-        value: Option<f64>,
-        default: f64,
-        unit: &str,
-    ) -> Result<f64, TaskError> {
-        let expected = format!("a number > 0{unit}");
-        self.number(segs, value, default, |v| v > 0.0, unit, &expected)
-    }
-
-    fn deflection_deg(&self, segs: &[Seg], value: f64) -> Result<f64, TaskError> {
-        self.number(
-            segs,
-            Some(value),
-            0.0,
-            |v| v.abs() < MAX_DEFLECTION_DEG,
-            "°",
-            "|deflection| < 90°",
-        )
-    }
-
-    fn non_empty(&self, segs: &[Seg], value: String) -> Result<String, TaskError> {
-        if value.trim().is_empty() {
-            Err(TaskError::Empty {
-                path: self.path.to_path_buf(),
-                at: self.at(segs),
-                field: field_name(segs),
-            })
-        } else {
-            Ok(value)
-        }
-    }
-
-    fn name(&self, segs: &[Seg], name: String) -> Result<String, TaskError> {
-        let bad = |reason: String| TaskError::BadName {
-            path: self.path.to_path_buf(),
-            at: self.at(segs),
-            field: field_name(segs),
-            name: name.clone(),
-            reason,
-        };
-        if name.is_empty() {
-            return Err(bad("it is empty".into()));
-        }
-        if let Some(c) = name
-            .chars()
-            .find(|c| !(c.is_ascii_alphanumeric() || matches!(c, '_' | '.' | '+' | '-')))
-        {
-            return Err(bad(format!(
-                "it contains {c:?}; only letters A-Z a-z, digits and _ . + - are allowed, since \
-                 the name is used as a file name"
-            )));
-        }
-        if name.starts_with('.') {
-            return Err(bad("it starts with '.' (a hidden file, or . or ..)".into()));
-        }
-        if name.len() > MAX_NAME_LEN {
-            return Err(bad(format!(
-                "it is {} characters long; at most {MAX_NAME_LEN} are allowed",
-                name.len()
-            )));
-        }
-        Ok(name)
-    }
-
-    /// A path (`key`) resolved against the task directory, naming an existing file.
-    fn existing_file(
-        &self,
-        dir: &Path,
-        key: &'static str,
-        written: String,
-    ) -> Result<PathBuf, TaskError> {
-        let written = self.non_empty(&[Seg::Key(key)], written)?;
-        let resolved = dir.join(&written);
-        let problem = match std::fs::metadata(&resolved) {
-            Ok(m) if m.is_file() => return Ok(resolved),
-            Ok(_) => "is not a file".to_string(),
-            Err(e) if e.kind() == std::io::ErrorKind::NotFound => "does not exist".to_string(),
-            Err(e) => format!("cannot be accessed: {e}"),
-        };
-        Err(TaskError::MissingFile {
-            path: self.path.to_path_buf(),
-            at: self.at(&[Seg::Key(key)]),
-            field: key,
-            resolved,
-            relative: Path::new(&written).is_relative(),
-            problem,
-        })
-    }
-
-    fn bad_sweep(&self, key: &'static str, reason: String) -> TaskError {
-        let segs = [Seg::Key("sweep"), Seg::Key(key)];
-        TaskError::BadSweep {
-            path: self.path.to_path_buf(),
-            at: self.at(&segs),
-            field: field_name(&segs),
-            reason,
-        }
-    }
-}
-
-/// The default case name for a deflection (deg): `defl_` and the value to at most 9 decimals,
-/// trailing zeros dropped (`defl_-8`, `defl_0.49`).
-pub fn default_case_name(deflection_deg: f64) -> String {
-    let s = format!("{deflection_deg:.9}");
-    let s = s.trim_end_matches('0').trim_end_matches('.');
-    let s = if s == "-0" { "0" } else { s };
-    format!("defl_{s}")
-}
-
-/// The deflections (deg) of a sweep: `from + i·step` for i = 0, 1, ..., `count` − 1, computed by
-/// index, not by accumulation. A value within 1e-9 of a step of `to`, or past it (only the last
-/// one can be, by rounding), is `to` exactly. The caller has checked the values.
-fn sweep_values(from: f64, to: f64, step: f64, count: usize) -> Vec<f64> {
-    (0..count)
-        .map(|i| {
-            let v = from + i as f64 * step;
-            if (v - to) * step.signum() > 0.0 || (v - to).abs() <= 1e-9 * step.abs() {
-                to
-            } else {
-                v
-            }
-        })
-        .collect()
-}
-
-/// How many cases the sweep makes: ⌊(to − from)/step + 1e-9⌋ + 1, as a float (it may be huge).
-fn sweep_count(from: f64, to: f64, step: f64) -> f64 {
-    ((to - from) / step + 1e-9).floor() + 1.0
+    pub acceleration_limit_rad_s2: f64,
 }
 
 /// Reads and validates a task file.
@@ -719,216 +144,8 @@ pub fn load_task(path: &Path) -> Result<Task, TaskError> {
 /// Validates the text of a task file. `path` names the file in messages, and relative paths in
 /// the task are resolved against its directory; the robot file must exist there.
 pub fn parse_task(text: &str, path: &Path) -> Result<Task, TaskError> {
-    let raw: raw::Task = serde_yaml::from_str(text).map_err(|e| {
-        if matches!(serde_yaml::from_str(text), Ok(serde_yaml::Value::Null)) {
-            TaskError::Yaml {
-                path: path.to_path_buf(),
-                at: None,
-                message: "the file holds no YAML document (it is empty or only comments); a \
-                          task needs `robot` and `cases` or `sweep`"
-                    .into(),
-            }
-        } else {
-            yaml_error(path, &e)
-        }
-    })?;
-    let ck = Checker { text, path };
-    let dir = path.parent().unwrap_or(Path::new(""));
-    let k = |key| [Seg::Key(key)];
-
-    let tool_length = ck.number(
-        &k("tool_length"),
-        raw.tool_length,
-        DEFAULT_TOOL_LENGTH_M,
-        |v| v >= 0.0,
-        " m",
-        "a number ≥ 0 m",
-    )?;
-    let pivot = ck.positive(&k("pivot"), raw.pivot, DEFAULT_PIVOT_M, " m")?;
-    let traversal_rate = ck.positive(
-        &k("traversal_rate"),
-        raw.traversal_rate,
-        DEFAULT_TRAVERSAL_RATE,
-        " rad/s",
-    )?;
-    let rate_limit = ck.positive(&k("rate_limit"), raw.rate_limit, DEFAULT_RATE_LIMIT, "")?;
-    let acceleration_limit = ck.positive(
-        &k("acceleration_limit"),
-        raw.acceleration_limit,
-        DEFAULT_ACCELERATION_LIMIT,
-        " rad/s²",
-    )?;
-    let order = raw.order.unwrap_or(DEFAULT_ORDER);
-    if !(MIN_ORDER..=MAX_ORDER).contains(&order) {
-        return Err(ck.out_of_range(
-            &k("order"),
-            order.to_string(),
-            &format!("an integer from {MIN_ORDER} to {MAX_ORDER}"),
-        ));
-    }
-    let window_deg = ck.number(
-        &k("window"),
-        raw.window,
-        DEFAULT_WINDOW_DEG,
-        |v| v > 0.0 && v <= MAX_WINDOW_DEG,
-        "°",
-        "a number > 0° and ≤ 90°",
-    )?;
-    let sample_period = ck.positive(
-        &k("sample_period"),
-        raw.sample_period,
-        DEFAULT_SAMPLE_PERIOD_S,
-        " s",
-    )?;
-    let tip = raw.tip.map(|t| ck.non_empty(&k("tip"), t)).transpose()?;
-    let output = ck.non_empty(
-        &k("output"),
-        raw.output.unwrap_or_else(|| DEFAULT_OUTPUT.into()),
-    )?;
-    let output = dir.join(output);
-
-    let robot = ck.existing_file(dir, "robot", raw.robot)?;
-    let reference = raw
-        .reference
-        .map(|r| ck.existing_file(dir, "reference", r))
-        .transpose()?;
-
-    let mut cases = Vec::new();
-    // Per case: whether its name was derived, and the field to blame for a duplicate.
-    let mut blame: Vec<(bool, Vec<Seg>)> = Vec::new();
-    match (raw.cases, raw.sweep) {
-        (Some(_), Some(_)) => {
-            return Err(TaskError::CasesAndSweep {
-                path: path.to_path_buf(),
-                at: ck.at(&k("sweep")),
-            })
-        }
-        (None, None) => {
-            return Err(TaskError::NoCases {
-                path: path.to_path_buf(),
-            })
-        }
-        (Some(list), None) => {
-            if list.is_empty() {
-                return Err(TaskError::EmptyCases {
-                    path: path.to_path_buf(),
-                    at: ck.at(&k("cases")),
-                });
-            }
-            for (i, c) in list.into_iter().enumerate() {
-                let f = |key| [Seg::Key("cases"), Seg::Index(i), Seg::Key(key)];
-                let deg = ck.deflection_deg(&f("deflection"), c.deflection)?;
-                let case_rate = ck.positive(&f("rate_limit"), c.rate_limit, rate_limit, "")?;
-                let case_accel = ck.positive(
-                    &f("acceleration_limit"),
-                    c.acceleration_limit,
-                    acceleration_limit,
-                    " rad/s²",
-                )?;
-                let derived = c.name.is_none();
-                let name = match c.name {
-                    Some(n) => ck.name(&f("name"), n)?,
-                    None => default_case_name(deg),
-                };
-                blame.push((
-                    derived,
-                    if derived {
-                        vec![Seg::Key("cases"), Seg::Index(i)]
-                    } else {
-                        f("name").to_vec()
-                    },
-                ));
-                cases.push(Case {
-                    name,
-                    deflection: deg.to_radians(),
-                    rate_limit: case_rate,
-                    acceleration_limit: case_accel,
-                });
-            }
-        }
-        (None, Some(s)) => {
-            let sk = |key| [Seg::Key("sweep"), Seg::Key(key)];
-            let from = ck.deflection_deg(&sk("from"), s.from)?;
-            let to = ck.deflection_deg(&sk("to"), s.to)?;
-            let step = ck.finite(&sk("step"), s.step)?;
-            if step == 0.0 {
-                return Err(ck.bad_sweep("step", "the step is 0; it must not be zero".into()));
-            }
-            if (to > from && step < 0.0) || (to < from && step > 0.0) {
-                return Err(ck.bad_sweep(
-                    "step",
-                    format!(
-                        "step {step}° runs away from `to`: a sweep from {from}° to {to}° needs a \
-                         step {} 0",
-                        if to > from { ">" } else { "<" }
-                    ),
-                ));
-            }
-            if step.abs() < MIN_SWEEP_STEP_DEG {
-                return Err(ck.bad_sweep(
-                    "step",
-                    format!(
-                        "|step| = {}° is below {MIN_SWEEP_STEP_DEG}° (case names carry the \
-                         deflection to 9 decimals)",
-                        step.abs()
-                    ),
-                ));
-            }
-            let count = sweep_count(from, to, step);
-            if count > MAX_SWEEP_CASES as f64 {
-                return Err(ck.bad_sweep(
-                    "step",
-                    format!(
-                        "a sweep from {from}° to {to}° by {step}° makes {count} cases; at most \
-                         {MAX_SWEEP_CASES} are allowed"
-                    ),
-                ));
-            }
-            for deg in sweep_values(from, to, step, count as usize) {
-                blame.push((true, vec![Seg::Key("sweep")]));
-                cases.push(Case {
-                    name: default_case_name(deg),
-                    deflection: deg.to_radians(),
-                    rate_limit,
-                    acceleration_limit,
-                });
-            }
-        }
-    }
-
-    let mut seen: HashMap<String, usize> = HashMap::with_capacity(cases.len());
-    for (i, case) in cases.iter().enumerate() {
-        if let Some(&first) = seen.get(&case.name.to_ascii_lowercase()) {
-            let (derived, segs) = &blame[i];
-            return Err(TaskError::DuplicateName {
-                path: path.to_path_buf(),
-                at: ck.at(segs),
-                field: field_name(segs),
-                name: case.name.clone(),
-                derived: *derived,
-                first,
-            });
-        }
-        seen.insert(case.name.to_ascii_lowercase(), i);
-    }
-
-    Ok(Task {
-        file: path.to_path_buf(),
-        robot,
-        tip,
-        tool_length,
-        tilt: raw.tilt_about.unwrap_or_default(),
-        pivot,
-        traversal_rate,
-        rate_limit,
-        acceleration_limit,
-        order,
-        window: window_deg.to_radians(),
-        output,
-        sample_period,
-        reference,
-        cases,
-    })
+    let raw = locate::parse_yaml(text, path)?;
+    validate::task(raw, text, path)
 }
 
 #[cfg(test)]
@@ -972,24 +189,24 @@ mod tests {
         assert_eq!(t.file, task_path());
         assert_eq!(t.robot, repo().join("tasks").join("../urdf/ma1400.urdf"));
         assert_eq!(t.tip, None);
-        assert_eq!(t.tool_length, 0.0);
+        assert_eq!(t.tool_length_m, 0.0);
         assert_eq!(t.tilt, TiltCentre::Tcp);
-        assert_eq!(t.pivot, 0.3);
-        assert_eq!(t.traversal_rate, 1.0);
+        assert_eq!(t.pivot_m, 0.3);
+        assert_eq!(t.traversal_rate_rad_s, 1.0);
         assert_eq!(t.rate_limit, 48.0);
-        assert_eq!(t.acceleration_limit, 5000.0);
+        assert_eq!(t.acceleration_limit_rad_s2, 5000.0);
         assert_eq!(t.order, 10);
-        assert_eq!(t.window, 30f64.to_radians());
+        assert_eq!(t.window_rad, 30f64.to_radians());
         assert_eq!(t.output, repo().join("tasks").join("out"));
-        assert_eq!(t.sample_period, 0.001);
+        assert_eq!(t.sample_period_s, 0.001);
         assert_eq!(t.reference, None);
         assert_eq!(
             t.cases,
             vec![Case {
                 name: "defl_-8".into(),
-                deflection: (-8f64).to_radians(),
+                deflection_rad: (-8f64).to_radians(),
                 rate_limit: 48.0,
-                acceleration_limit: 5000.0,
+                acceleration_limit_rad_s2: 5000.0,
             }]
         );
     }
@@ -1006,24 +223,24 @@ mod tests {
         );
         let t = parse(&text).unwrap();
         assert_eq!(t.tip.as_deref(), Some("tcp"));
-        assert_eq!(t.tool_length, 0.1);
+        assert_eq!(t.tool_length_m, 0.1);
         assert_eq!(t.tilt, TiltCentre::Pivot);
-        assert_eq!(t.pivot, 0.25);
-        assert_eq!(t.traversal_rate, 2.0);
+        assert_eq!(t.pivot_m, 0.25);
+        assert_eq!(t.traversal_rate_rad_s, 2.0);
         assert_eq!(t.order, 24);
-        assert_eq!(t.window, 90f64.to_radians());
+        assert_eq!(t.window_rad, 90f64.to_radians());
         assert_eq!(t.output, repo().join("tasks").join("out/t2"));
-        assert_eq!(t.sample_period, 0.004);
+        assert_eq!(t.sample_period_s, 0.004);
         assert_eq!(
             t.reference,
             Some(repo().join("tasks/../tests/data/table2_ma1400.csv"))
         );
         let c = &t.cases;
         assert_eq!((c[0].name.as_str(), c[0].rate_limit), ("row_1", 6.0));
-        assert_eq!(c[0].acceleration_limit, 1000.0);
+        assert_eq!(c[0].acceleration_limit_rad_s2, 1000.0);
         assert_eq!((c[1].name.as_str(), c[1].rate_limit), ("defl_0.49", 24.0));
-        assert_eq!(c[1].acceleration_limit, 50.0);
-        assert_eq!(c[1].deflection, 0.49f64.to_radians());
+        assert_eq!(c[1].acceleration_limit_rad_s2, 50.0);
+        assert_eq!(c[1].deflection_rad, 0.49f64.to_radians());
     }
 
     #[test]
@@ -1441,51 +658,54 @@ mod tests {
     }
 
     fn degrees(t: &Task) -> Vec<f64> {
-        t.cases.iter().map(|c| c.deflection.to_degrees()).collect()
+        t.cases
+            .iter()
+            .map(|c| c.deflection_rad.to_degrees())
+            .collect()
     }
 
     #[test]
     fn sweep_generation() {
         let t = sweep_task("-16", "16", "0.5");
         assert_eq!(t.cases.len(), 65);
-        assert_eq!(t.cases[0].deflection, (-16f64).to_radians());
-        assert_eq!(t.cases[64].deflection, 16f64.to_radians());
+        assert_eq!(t.cases[0].deflection_rad, (-16f64).to_radians());
+        assert_eq!(t.cases[64].deflection_rad, 16f64.to_radians());
         assert_eq!(t.cases[0].name, "defl_-16");
         assert_eq!(t.cases[1].name, "defl_-15.5");
         assert_eq!(t.cases[32].name, "defl_0");
         assert!(t
             .cases
             .iter()
-            .all(|c| c.rate_limit == 12.0 && c.acceleration_limit == 5000.0));
+            .all(|c| c.rate_limit == 12.0 && c.acceleration_limit_rad_s2 == 5000.0));
 
         // Negative step, downwards.
         let t = sweep_task("16", "-16", "-0.5");
         assert_eq!(t.cases.len(), 65);
-        assert_eq!(t.cases[0].deflection, 16f64.to_radians());
-        assert_eq!(t.cases[64].deflection, (-16f64).to_radians());
+        assert_eq!(t.cases[0].deflection_rad, 16f64.to_radians());
+        assert_eq!(t.cases[64].deflection_rad, (-16f64).to_radians());
 
         // By index, not by accumulation: 0.1 + 0.1 + 0.1 != 3 * 0.1 ... and the end is exact
         // although 10 * 0.1 rounds.
         let t = sweep_task("0", "1", "0.1");
         assert_eq!(t.cases.len(), 11);
         for (i, c) in t.cases.iter().enumerate().take(10) {
-            assert_eq!(c.deflection, (i as f64 * 0.1).to_radians(), "case {i}");
+            assert_eq!(c.deflection_rad, (i as f64 * 0.1).to_radians(), "case {i}");
         }
-        assert_eq!(t.cases[10].deflection, 1f64.to_radians());
+        assert_eq!(t.cases[10].deflection_rad, 1f64.to_radians());
         assert_eq!(t.cases[3].name, "defl_0.3");
         let mut acc = 0.0;
         for _ in 0..8 {
             acc += 0.1;
         }
         assert_ne!(acc, 8.0 * 0.1, "the example must tell the two apart");
-        assert_eq!(t.cases[8].deflection, (8.0 * 0.1f64).to_radians());
+        assert_eq!(t.cases[8].deflection_rad, (8.0 * 0.1f64).to_radians());
         assert_eq!(t.cases[8].name, "defl_0.8");
 
         // An end off the grid is not reached; one within 1e-9 of a step is, exactly.
         assert_eq!(degrees(&sweep_task("0", "1", "0.3")).len(), 4);
         let t = sweep_task("0", "0.9999999999", "0.1");
         assert_eq!(t.cases.len(), 11);
-        assert_eq!(t.cases[10].deflection, 0.9999999999f64.to_radians());
+        assert_eq!(t.cases[10].deflection_rad, 0.9999999999f64.to_radians());
         assert_eq!(sweep_task("0", "0.999", "0.1").cases.len(), 10);
 
         // One case when from = to, whatever the sign of the step.
@@ -1540,9 +760,9 @@ mod tests {
                 Some(repo().join("tasks/../tests/data").join(csv_name))
             );
             for (i, (c, deg)) in t.cases.iter().zip(&want).enumerate() {
-                assert_eq!(c.deflection, deg.to_radians(), "{task} row {}", i + 1);
+                assert_eq!(c.deflection_rad, deg.to_radians(), "{task} row {}", i + 1);
                 assert_eq!(c.name, format!("{prefix}_r{:02}", i + 1));
-                assert_eq!((c.rate_limit, c.acceleration_limit), (48.0, 5000.0));
+                assert_eq!((c.rate_limit, c.acceleration_limit_rad_s2), (48.0, 5000.0));
             }
         }
         let t = load_task(&repo().join("tasks/sweep_m710ic50e.yaml")).unwrap();

@@ -1,0 +1,210 @@
+//! Why a task file was refused: [`TaskError`], every message starting with `file:line:column:`
+//! (or `file:`) and naming the field at fault.
+
+use std::path::{Path, PathBuf};
+
+/// A position in the task file (both 1-based; u32 keeps [`TaskError`] small).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Position {
+    /// Line, from 1.
+    pub line: u32,
+    /// Column, from 1.
+    pub column: u32,
+}
+
+/// Why a task file was refused. Every message starts with `file:line:column:` (or `file:` where
+/// no position applies) and names the field at fault.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum TaskError {
+    /// The file could not be read.
+    #[error("{path}: cannot read the task file: {source}")]
+    Io {
+        /// The task file.
+        path: PathBuf,
+        /// The operating system's reason.
+        source: std::io::Error,
+    },
+    /// YAML syntax error, wrong type, unknown or missing key (the YAML parser's message, which
+    /// names the field and, for an unknown key, the key and the keys allowed).
+    #[error("{}: {message}", place(path, at))]
+    Yaml {
+        /// The task file.
+        path: PathBuf,
+        /// Where, when the parser knows.
+        at: Option<Position>,
+        /// The parser's message, without its own position suffix.
+        message: String,
+    },
+    /// A number is NaN or infinite.
+    #[error("{}: {field}: {value} is not a finite number", place(path, at))]
+    NonFinite {
+        /// The task file.
+        path: PathBuf,
+        /// Where the value is.
+        at: Option<Position>,
+        /// The field, e.g. `cases[3].deflection`.
+        field: String,
+        /// The value read.
+        value: f64,
+    },
+    /// A number is outside its range.
+    #[error(
+        "{}: {field}: {value} is out of range: expected {expected}",
+        place(path, at)
+    )]
+    OutOfRange {
+        /// The task file.
+        path: PathBuf,
+        /// Where the value is.
+        at: Option<Position>,
+        /// The field, e.g. `pivot`.
+        field: String,
+        /// The value read, with its unit.
+        value: String,
+        /// The accepted range, with its unit.
+        expected: String,
+    },
+    /// A string field is empty.
+    #[error("{}: {field}: must not be empty", place(path, at))]
+    Empty {
+        /// The task file.
+        path: PathBuf,
+        /// Where the value is.
+        at: Option<Position>,
+        /// The field.
+        field: String,
+    },
+    /// A file the task names (`robot`, `reference`) is missing, or not a file.
+    #[error(
+        "{}: {field}: {resolved} {problem} ({})",
+        place(path, at),
+        file_note(*relative, path)
+    )]
+    MissingFile {
+        /// The task file.
+        path: PathBuf,
+        /// Where the value is.
+        at: Option<Position>,
+        /// The field: `robot` or `reference`.
+        field: &'static str,
+        /// The path, resolved against the task file's directory.
+        resolved: PathBuf,
+        /// Whether the path was written relative (to the task file's directory).
+        relative: bool,
+        /// What is wrong with it, e.g. `does not exist`.
+        problem: String,
+    },
+    /// Both `cases` and `sweep` are given.
+    #[error(
+        "{}: cases, sweep: the task has both `cases` and `sweep`; give exactly one of the two",
+        place(path, at)
+    )]
+    CasesAndSweep {
+        /// The task file.
+        path: PathBuf,
+        /// Where the sweep is.
+        at: Option<Position>,
+    },
+    /// Neither `cases` nor `sweep` is given.
+    #[error(
+        "{path}: cases, sweep: the task has neither `cases` (a list of deflections) nor `sweep` \
+         (from, to, step); give exactly one of the two"
+    )]
+    NoCases {
+        /// The task file.
+        path: PathBuf,
+    },
+    /// `cases` is an empty list.
+    #[error(
+        "{}: cases: the list is empty; give at least one case",
+        place(path, at)
+    )]
+    EmptyCases {
+        /// The task file.
+        path: PathBuf,
+        /// Where the list is.
+        at: Option<Position>,
+    },
+    /// The sweep cannot generate cases (zero step, step of the wrong sign, too many cases).
+    #[error("{}: {field}: {reason}", place(path, at))]
+    BadSweep {
+        /// The task file.
+        path: PathBuf,
+        /// Where the value is.
+        at: Option<Position>,
+        /// The field, e.g. `sweep.step`.
+        field: String,
+        /// What is wrong.
+        reason: String,
+    },
+    /// A case name cannot be used as a file name.
+    #[error(
+        "{}: {field}: '{name}' cannot be used as a case name: {reason}",
+        place(path, at)
+    )]
+    BadName {
+        /// The task file.
+        path: PathBuf,
+        /// Where the name is.
+        at: Option<Position>,
+        /// The field, e.g. `cases[2].name`.
+        field: String,
+        /// The name.
+        name: String,
+        /// What is wrong.
+        reason: String,
+    },
+    /// Two cases have the same name (ignoring case).
+    #[error(
+        "{}: {field}: case name '{name}'{} is already used by cases[{first}]; case names must be \
+         unique, ignoring case, since each names an output file",
+        place(path, at),
+        if *derived { " (derived from the deflection; set `name` to choose another)" } else { "" }
+    )]
+    DuplicateName {
+        /// The task file.
+        path: PathBuf,
+        /// Where the second case is.
+        at: Option<Position>,
+        /// The second case's field, e.g. `cases[3].name`.
+        field: String,
+        /// The name.
+        name: String,
+        /// Whether the name is the default one, derived from the deflection.
+        derived: bool,
+        /// The index of the case that has it first (in [`Task::cases`], which is the file's
+        /// `cases` list).
+        first: usize,
+    },
+}
+
+/// `file:line:column`, or `file` without a position.
+pub(super) fn place(path: &Path, at: &Option<Position>) -> String {
+    match at {
+        Some(p) => format!("{}:{}:{}", path.display(), p.line, p.column),
+        None => path.display().to_string(),
+    }
+}
+
+/// How a path in the task was resolved, for [`TaskError::MissingFile`].
+fn file_note(relative: bool, task: &Path) -> String {
+    if relative {
+        let dir = task.parent().unwrap_or(Path::new(""));
+        format!(
+            "the path is relative to the task file's directory '{}'",
+            shown_dir(dir).display()
+        )
+    } else {
+        "an absolute path".to_string()
+    }
+}
+
+/// The directory as a user reads it: `.` for the working directory.
+fn shown_dir(dir: &Path) -> &Path {
+    if dir.as_os_str().is_empty() {
+        Path::new(".")
+    } else {
+        dir
+    }
+}

@@ -1,0 +1,151 @@
+//! Everything of the task file that depends on serde_yaml: parsing the document, and locating
+//! a field's line and column for messages. The locator walks the YAML events down a field path
+//! and raises a marker error at the node, whose position serde_yaml attaches; it recognises its
+//! own error by the marker text, and [`yaml_error`] strips serde_yaml's own position suffix from
+//! its messages. Leaving serde_yaml touches this file only.
+
+use super::error::{Position, TaskError};
+use super::schema;
+use serde::de::{self, DeserializeSeed, IgnoredAny, MapAccess, SeqAccess, Visitor};
+use std::fmt;
+use std::path::Path;
+
+/// A serde_yaml position as a [`Position`].
+fn position_of(l: serde_yaml::Location) -> Position {
+    let n = |v: usize| u32::try_from(v).unwrap_or(u32::MAX);
+    Position {
+        line: n(l.line()),
+        column: n(l.column()),
+    }
+}
+
+/// The document as written, or the refusal of its syntax, types and keys.
+pub(super) fn parse_yaml(text: &str, path: &Path) -> Result<schema::Task, TaskError> {
+    serde_yaml::from_str(text).map_err(|e| {
+        if matches!(serde_yaml::from_str(text), Ok(serde_yaml::Value::Null)) {
+            TaskError::Yaml {
+                path: path.to_path_buf(),
+                at: None,
+                message: "the file holds no YAML document (it is empty or only comments); a \
+                          task needs `robot` and `cases` or `sweep`"
+                    .into(),
+            }
+        } else {
+            yaml_error(path, &e)
+        }
+    })
+}
+
+/// One step of a field path.
+#[derive(Clone, Copy, Debug)]
+pub(super) enum Seg {
+    Key(&'static str),
+    Index(usize),
+}
+
+/// `cases[3].deflection`.
+pub(super) fn field_name(segs: &[Seg]) -> String {
+    let mut s = String::new();
+    for seg in segs {
+        match seg {
+            Seg::Key(k) => {
+                if !s.is_empty() {
+                    s.push('.');
+                }
+                s.push_str(k);
+            }
+            Seg::Index(i) => s.push_str(&format!("[{i}]")),
+        }
+    }
+    s
+}
+
+/// The marker the locating pass raises at the node sought; serde_yaml attaches the node's mark.
+const HERE: &str = "wristcross task locator: node found";
+
+/// Walks the YAML events down `segs` and fails, with the node's position, on reaching it.
+struct Nav<'a>(&'a [Seg]);
+
+impl<'de> DeserializeSeed<'de> for Nav<'_> {
+    type Value = ();
+    fn deserialize<D: de::Deserializer<'de>>(self, d: D) -> Result<(), D::Error> {
+        match self.0.first() {
+            None => d.deserialize_any(Here),
+            Some(Seg::Key(_)) => d.deserialize_map(self),
+            Some(Seg::Index(_)) => d.deserialize_seq(self),
+        }
+    }
+}
+
+impl<'de> Visitor<'de> for Nav<'_> {
+    type Value = ();
+    fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+        f.write_str("a mapping or sequence")
+    }
+    fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<(), A::Error> {
+        let (Some(Seg::Key(key)), rest) = (self.0.first(), &self.0[1..]) else {
+            return Ok(());
+        };
+        while let Some(k) = map.next_key::<String>()? {
+            if k == *key {
+                map.next_value_seed(Nav(rest))?;
+            } else {
+                map.next_value::<IgnoredAny>()?;
+            }
+        }
+        Ok(())
+    }
+    fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<(), A::Error> {
+        let (Some(Seg::Index(index)), rest) = (self.0.first(), &self.0[1..]) else {
+            return Ok(());
+        };
+        let mut i = 0;
+        loop {
+            let more = if i == *index {
+                seq.next_element_seed(Nav(rest))?.is_some()
+            } else {
+                seq.next_element::<IgnoredAny>()?.is_some()
+            };
+            if !more {
+                return Ok(());
+            }
+            i += 1;
+        }
+    }
+}
+
+/// Refuses whatever node it is given, so that the error carries the node's position.
+struct Here;
+
+impl Visitor<'_> for Here {
+    type Value = ();
+    fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+        f.write_str(HERE)
+    }
+}
+
+/// The position of the node at `segs` in `text`, if it is there.
+pub(super) fn locate(text: &str, segs: &[Seg]) -> Option<Position> {
+    match Nav(segs).deserialize(serde_yaml::Deserializer::from_str(text)) {
+        Err(e) if e.to_string().contains(HERE) => e.location().map(position_of),
+        _ => None,
+    }
+}
+
+/// A serde_yaml error as a [`TaskError::Yaml`], its position moved to the front.
+fn yaml_error(path: &Path, e: &serde_yaml::Error) -> TaskError {
+    let at = e.location().map(position_of);
+    let mut message = e.to_string();
+    if let Some(l) = e.location() {
+        message = message.replacen(
+            &format!(" at line {} column {}", l.line(), l.column()),
+            "",
+            1,
+        );
+    }
+    TaskError::Yaml {
+        path: path.to_path_buf(),
+        at,
+        message,
+    }
+}
