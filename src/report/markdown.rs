@@ -311,7 +311,7 @@ Classes as the paper's under `tcp`: 1 of 1 rows.
 
 Deviation, by least squares over the rows (ours through the origin, over |δ| ≥ 1°):
 
-- robot.urdf: paper -; `tcp` 0.9995 δ; `pivot` 0.9995 δ.
+- robot.urdf: paper -; `tcp` 0.9996 δ; `pivot` 0.9996 δ.
 
 Reasons for the differences (the construction and the search behind them: DESIGN 5):
 
