@@ -9,6 +9,7 @@ use wristcross::commands::analyze::{analyze, Overrides};
 use wristcross::commands::compare::compare;
 use wristcross::commands::inspect::{inspect, InspectOptions};
 use wristcross::commands::trace::{trace, PathKind, TraceOptions};
+use wristcross::commands::CommandError;
 use wristcross::exit_codes;
 use wristcross::output::write_atomic;
 use wristcross::series::DEFAULT_ORDER;
@@ -130,27 +131,31 @@ enum Command {
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
-    match cli.command {
+    match run(cli.command) {
+        Ok(()) => ExitCode::from(exit_codes::OK as u8),
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::from(e.exit_code() as u8)
+        }
+    }
+}
+
+/// Runs one subcommand: its report on standard output, its files written, its failures as the
+/// error returned.
+fn run(command: Command) -> Result<(), CommandError> {
+    match command {
         Command::Inspect { robot, json } => {
-            let opts = InspectOptions {
+            let report = inspect(&InspectOptions {
                 urdf: robot.urdf,
                 tip: robot.tip,
                 tool_length_m: robot.tool_length,
-            };
-            match inspect(&opts) {
-                Ok(report) => {
-                    if json {
-                        match report.json() {
-                            Ok(s) => stdout(&s),
-                            Err(e) => return fail(e.exit_code(), &e.to_string()),
-                        }
-                    } else {
-                        stdout(&report.text());
-                    }
-                    ExitCode::from(exit_codes::OK as u8)
-                }
-                Err(e) => fail(e.exit_code(), &e.to_string()),
+            })?;
+            if json {
+                stdout(&report.json()?);
+            } else {
+                stdout(&report.text());
             }
+            Ok(())
         }
         Command::Analyze {
             task,
@@ -163,7 +168,14 @@ fn main() -> ExitCode {
                 tilt: tilt_about.map(tilt_centre),
             },
         ),
-        Command::Compare { tasks } => run_compare(&tasks),
+        Command::Compare { tasks } => {
+            let report = compare(&tasks)?;
+            stdout(&report.markdown());
+            match report.failures() {
+                0 => Ok(()),
+                failed => Err(CommandError::AnalysesFailed { failed }),
+            }
+        }
         Command::Trace {
             robot,
             deflection,
@@ -175,11 +187,11 @@ fn main() -> ExitCode {
             ratio,
             out,
         } => {
-            let range = match parse_range(&theta9) {
-                Ok(r) => r,
-                Err(m) => return fail(exit_codes::BAD_INPUT, &format!("--theta9: {m}")),
-            };
-            let opts = TraceOptions {
+            let range = parse_range(&theta9).map_err(|reason| CommandError::Option {
+                option: "--theta9",
+                reason,
+            })?;
+            let report = trace(&TraceOptions {
                 urdf: robot.urdf,
                 tip: robot.tip,
                 tool_length_m: robot.tool_length,
@@ -192,25 +204,14 @@ fn main() -> ExitCode {
                     PathArg::Actual => PathKind::Actual,
                     PathArg::Adjusted => PathKind::Adjusted { ratio_paper: ratio },
                 },
-            };
-            let report = match trace(&opts) {
-                Ok(r) => r,
-                Err(e) => return fail(e.exit_code(), &e.to_string()),
-            };
-            let csv = match report.csv() {
-                Ok(c) => c,
-                Err(e) => return fail(e.exit_code(), &e.to_string()),
-            };
+            })?;
+            let csv = report.csv()?;
             eprint!("{}", report.summary());
             match out {
-                Some(path) => {
-                    if let Err(e) = write_atomic(&path, csv.as_bytes()) {
-                        return fail(exit_codes::OUTPUT_FAILED, &e.to_string());
-                    }
-                }
+                Some(path) => write_atomic(&path, csv.as_bytes())?,
                 None => stdout(&csv),
             }
-            ExitCode::from(exit_codes::OK as u8)
+            Ok(())
         }
     }
 }
@@ -222,21 +223,7 @@ fn tilt_centre(t: Tilt) -> TiltCentre {
     }
 }
 
-fn run_compare(tasks: &[PathBuf]) -> ExitCode {
-    let report = match compare(tasks) {
-        Ok(r) => r,
-        Err(e) => return fail(e.exit_code(), &e.to_string()),
-    };
-    stdout(&report.markdown());
-    let failed = report.failures();
-    if failed > 0 {
-        eprintln!("error: {failed} case analyses failed (marked in the table)");
-        return ExitCode::from(exit_codes::CASES_FAILED as u8);
-    }
-    ExitCode::from(exit_codes::OK as u8)
-}
-
-fn run_analyze(task: &std::path::Path, overrides: &Overrides) -> ExitCode {
+fn run_analyze(task: &std::path::Path, overrides: &Overrides) -> Result<(), CommandError> {
     use std::io::IsTerminal;
     let bar = std::io::stderr().is_terminal().then(|| {
         let b = indicatif::ProgressBar::new(0);
@@ -246,46 +233,37 @@ fn run_analyze(task: &std::path::Path, overrides: &Overrides) -> ExitCode {
         );
         b
     });
-    let report = match analyze(task, overrides, |done, total| {
+    let report = analyze(task, overrides, |done, total| {
         if let Some(b) = &bar {
             b.set_length(total as u64);
             b.set_position(done as u64);
         }
-    }) {
-        Ok(r) => r,
-        Err(e) => return fail(e.exit_code(), &e.to_string()),
-    };
+    })?;
     if let Some(b) = bar {
         b.finish_and_clear();
     }
     stdout(&report.text());
     let dir = &report.task.output;
-    if let Err(e) = std::fs::create_dir_all(dir) {
-        return fail(
-            exit_codes::OUTPUT_FAILED,
-            &format!("{}: cannot create the output directory: {e}", dir.display()),
-        );
-    }
+    std::fs::create_dir_all(dir).map_err(|source| CommandError::OutputDir {
+        dir: dir.clone(),
+        source,
+    })?;
     let path = dir.join("analysis.csv");
-    let csv = match report.csv() {
-        Ok(c) => c,
-        Err(e) => return fail(e.exit_code(), &e.to_string()),
-    };
-    if let Err(e) = write_atomic(&path, csv.as_bytes()) {
-        return fail(exit_codes::OUTPUT_FAILED, &e.to_string());
-    }
+    write_atomic(&path, report.csv()?.as_bytes())?;
     eprintln!("wrote {}", path.display());
     let failed = report.failures();
     if failed > 0 {
-        for c in report.cases.iter().filter(|c| c.outcome.is_err()) {
+        for c in &report.cases {
             if let Err(e) = &c.outcome {
                 eprintln!("error: case {}: {e}", c.case.name);
             }
         }
-        eprintln!("error: {failed} of {} cases failed", report.cases.len());
-        return ExitCode::from(exit_codes::CASES_FAILED as u8);
+        return Err(CommandError::CasesFailed {
+            failed,
+            total: report.cases.len(),
+        });
     }
-    ExitCode::from(exit_codes::OK as u8)
+    Ok(())
 }
 
 /// Parses `FROM:TO` (degrees).
@@ -319,9 +297,4 @@ fn stdout(text: &str) {
         eprintln!("error: cannot write to standard output: {e}");
         std::process::exit(exit_codes::OUTPUT_FAILED);
     }
-}
-
-fn fail(code: i32, message: &str) -> ExitCode {
-    eprintln!("error: {message}");
-    ExitCode::from(code as u8)
 }
