@@ -26,8 +26,9 @@
 //! | all stages for one case | [`method::case`] |
 //!
 //! Around the method: [`task`] (task files), [`reference`] (the paper's tables), [`report`] (rows
-//! and exporters of every output), [`output`] (files), [`commands`] (one per subcommand: options
-//! in, report out), [`error`] and [`exit_codes`].
+//! and exporters of every output), [`output`] (files) and [`sink`] (the one writer of files and
+//! the standard streams), [`commands`] (one per subcommand: options in, report out), [`error`]
+//! and [`exit_codes`].
 //!
 //! Radians and metres inside; degrees only at the edges (CLI, CSV), where every column name
 //! carries its unit. θ9 inside has the loop sign; [`joints`] converts to the paper's.
@@ -46,5 +47,6 @@ pub mod robot;
 pub mod roots;
 pub mod screw;
 pub mod series;
+pub mod sink;
 pub mod task;
 pub mod wrist;
