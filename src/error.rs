@@ -17,6 +17,36 @@ pub enum RobotError {
         /// The operating system's reason.
         source: std::io::Error,
     },
+    /// The file is larger than [`crate::bounded::MAX_URDF_BYTES`].
+    #[error(
+        "{path}: the robot description is larger than the limit of {}{}",
+        crate::bounded::bytes_text(*limit),
+        size_note(*bytes)
+    )]
+    TooLarge {
+        /// The URDF file.
+        path: PathBuf,
+        /// Its size, where known.
+        bytes: Option<u64>,
+        /// The limit (bytes).
+        limit: u64,
+    },
+    /// XML elements nest deeper than [`crate::bounded::MAX_XML_DEPTH`] (checked before
+    /// parsing, whose recursion would otherwise exhaust the stack).
+    #[error(
+        "{path}:{line}: XML elements nested {depth} levels deep; the limit is {limit} (a URDF \
+         nests about 5)"
+    )]
+    TooDeep {
+        /// The URDF file.
+        path: PathBuf,
+        /// The line where the nesting first exceeds the limit.
+        line: usize,
+        /// The deepest nesting in the file.
+        depth: usize,
+        /// The limit.
+        limit: usize,
+    },
     /// The XML is malformed or does not follow the URDF schema.
     #[error("{path}: malformed URDF: {message}")]
     Malformed {
@@ -289,6 +319,13 @@ impl std::fmt::Display for Move {
             Move::AdjustedPath => f.write_str("the adjusted path"),
         }
     }
+}
+
+/// `: it is N bytes (x MiB)`, or nothing where the size is unknown (a device, a pipe).
+pub(crate) fn size_note(bytes: Option<u64>) -> String {
+    bytes.map_or(String::new(), |b| {
+        format!(": it is {}", crate::bounded::bytes_text(b))
+    })
 }
 
 /// Why a series expansion or a path-following step failed (Appendix A; Section 3.5).

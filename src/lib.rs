@@ -27,12 +27,13 @@
 //!
 //! Around the method: [`task`] (task files), [`reference`] (the paper's tables), [`report`] (rows
 //! and exporters of every output), [`output`] (files) and [`sink`] (the one writer of files and
-//! the standard streams), [`commands`] (one per subcommand: options in, report out), [`error`]
-//! and [`exit_codes`].
+//! the standard streams), [`bounded`] (size and nesting limits of the input files),
+//! [`commands`] (one per subcommand: options in, report out), [`error`] and [`exit_codes`].
 //!
 //! Radians and metres inside; degrees only at the edges (CLI, CSV), where every column name
 //! carries its unit. θ9 inside has the loop sign; [`joints`] converts to the paper's.
 
+pub mod bounded;
 pub mod closed_loop;
 pub mod commands;
 pub mod error;

@@ -7,6 +7,7 @@
 //! `tool_length` along the joint-6 axis out of the flange (see [`tool_direction`]).
 
 use super::{ChainJoint, JointLimits, RevoluteJoint, Robot, DOF};
+use crate::bounded::{read_limited, xml_depth, ReadError, MAX_URDF_BYTES, MAX_XML_DEPTH};
 use crate::error::RobotError;
 use crate::screw::{closest_points, Screw};
 use nalgebra::{Isometry3, Point3, Translation3, Unit, UnitQuaternion, Vector3};
@@ -20,15 +21,27 @@ pub const TOOL_AXIS_TOLERANCE_M: f64 = 1e-6;
 /// Reads a URDF file and extracts the chain to `tip` (or the default tip).
 ///
 /// `tool_length` (m, ≥ 0) moves the TCP beyond the tip link origin along the joint-6 axis.
+/// Files larger than [`MAX_URDF_BYTES`] are refused without being read further.
 pub fn load_robot(path: &Path, tip: Option<&str>, tool_length: f64) -> Result<Robot, RobotError> {
-    let text = std::fs::read_to_string(path).map_err(|source| RobotError::Io {
-        path: path.to_path_buf(),
-        source,
+    let text = read_limited(path, MAX_URDF_BYTES).map_err(|e| match e {
+        ReadError::Io(source) => RobotError::Io {
+            path: path.to_path_buf(),
+            source,
+        },
+        ReadError::TooLarge { bytes } => RobotError::TooLarge {
+            path: path.to_path_buf(),
+            bytes,
+            limit: MAX_URDF_BYTES,
+        },
     })?;
     load_robot_str(&text, path, tip, tool_length)
 }
 
 /// As [`load_robot`], from the text of a URDF; `path` names it in errors.
+///
+/// Before the XML parser sees the text, its size is checked against [`MAX_URDF_BYTES`] and its
+/// element nesting against [`MAX_XML_DEPTH`] ([`xml_depth`], linear time), since the parser
+/// recurses once per level and would exhaust the stack on a deeply nested file.
 pub fn load_robot_str(
     text: &str,
     path: &Path,
@@ -40,6 +53,21 @@ pub fn load_robot_str(
         return Err(RobotError::BadToolLength {
             path: p(),
             value: tool_length,
+        });
+    }
+    if text.len() as u64 > MAX_URDF_BYTES {
+        return Err(RobotError::TooLarge {
+            path: p(),
+            bytes: Some(text.len() as u64),
+            limit: MAX_URDF_BYTES,
+        });
+    }
+    if let Err(deep) = xml_depth(text, MAX_XML_DEPTH) {
+        return Err(RobotError::TooDeep {
+            path: p(),
+            line: deep.line,
+            depth: deep.depth,
+            limit: MAX_XML_DEPTH,
         });
     }
     let urdf = urdf_rs::read_from_string(text).map_err(|e| RobotError::Malformed {

@@ -12,6 +12,17 @@ pub struct Position {
     pub column: u32,
 }
 
+impl Position {
+    /// Line and column from 1 (saturated at `u32::MAX`).
+    pub(super) fn new(line: usize, column: usize) -> Position {
+        let n = |v: usize| u32::try_from(v).unwrap_or(u32::MAX);
+        Position {
+            line: n(line),
+            column: n(column),
+        }
+    }
+}
+
 /// Why a task file was refused. Every message starts with `file:line:column:` (or `file:` where
 /// no position applies) and names the field at fault.
 #[derive(Debug, thiserror::Error)]
@@ -24,6 +35,36 @@ pub enum TaskError {
         path: PathBuf,
         /// The operating system's reason.
         source: std::io::Error,
+    },
+    /// The file is larger than [`crate::bounded::MAX_TASK_BYTES`].
+    #[error(
+        "{path}: the task file is larger than the limit of {}{}",
+        crate::bounded::bytes_text(*limit),
+        crate::error::size_note(*bytes)
+    )]
+    TooLarge {
+        /// The task file.
+        path: PathBuf,
+        /// Its size, where known.
+        bytes: Option<u64>,
+        /// The limit (bytes).
+        limit: u64,
+    },
+    /// The YAML nests deeper than [`crate::bounded::MAX_YAML_DEPTH`] (checked before parsing,
+    /// which takes time quadratic in the depth).
+    #[error(
+        "{}: the YAML is nested {depth} levels deep; the limit is {limit} (a task nests about 3)",
+        place(path, at)
+    )]
+    TooDeep {
+        /// The task file.
+        path: PathBuf,
+        /// Where the nesting first exceeds the limit.
+        at: Option<Position>,
+        /// The deepest nesting in the file.
+        depth: usize,
+        /// The limit.
+        limit: usize,
     },
     /// YAML syntax error, wrong type, unknown or missing key (the YAML parser's message, which
     /// names the field and, for an unknown key, the key and the keys allowed).

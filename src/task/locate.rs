@@ -12,11 +12,7 @@ use std::path::Path;
 
 /// A serde_yaml position as a [`Position`].
 fn position_of(l: serde_yaml::Location) -> Position {
-    let n = |v: usize| u32::try_from(v).unwrap_or(u32::MAX);
-    Position {
-        line: n(l.line()),
-        column: n(l.column()),
-    }
+    Position::new(l.line(), l.column())
 }
 
 /// The document as written, or the refusal of its syntax, types and keys.

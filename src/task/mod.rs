@@ -31,13 +31,15 @@
 //! Every refusal is a [`TaskError`] naming the file, the field (`cases[3].deflection`,
 //! `sweep.step`, ...) and what is wrong. YAML syntax, type and unknown-key errors carry the
 //! line and column (`file:line:column: ...`); so do value errors, located by a second pass over
-//! the YAML events.
+//! the YAML events. Files over 4 MiB or nested more than 64 levels are refused before parsing
+//! ([`crate::bounded`]).
 
 //!
 //! By concern: `schema.rs` is the file as written (serde types), `validate.rs` the checks and
 //! the defaults, `locate.rs` everything that depends on serde_yaml (parsing, and the position
 //! locator that reads serde_yaml's error text), `error.rs` the refusals.
 
+use crate::bounded::{read_limited, yaml_depth, ReadError, MAX_TASK_BYTES, MAX_YAML_DEPTH};
 use crate::closed_loop::TiltCentre;
 use std::path::{Path, PathBuf};
 
@@ -132,18 +134,45 @@ pub struct Case {
     pub acceleration_limit_rad_s2: f64,
 }
 
-/// Reads and validates a task file.
+/// Reads and validates a task file. A file larger than [`MAX_TASK_BYTES`] is refused without
+/// being read further.
 pub fn load_task(path: &Path) -> Result<Task, TaskError> {
-    let text = std::fs::read_to_string(path).map_err(|source| TaskError::Io {
-        path: path.to_path_buf(),
-        source,
+    let text = read_limited(path, MAX_TASK_BYTES).map_err(|e| match e {
+        ReadError::Io(source) => TaskError::Io {
+            path: path.to_path_buf(),
+            source,
+        },
+        ReadError::TooLarge { bytes } => TaskError::TooLarge {
+            path: path.to_path_buf(),
+            bytes,
+            limit: MAX_TASK_BYTES,
+        },
     })?;
     parse_task(&text, path)
 }
 
 /// Validates the text of a task file. `path` names the file in messages, and relative paths in
 /// the task are resolved against its directory; the robot file must exist there.
+///
+/// Before the YAML parser sees the text, its size is checked against [`MAX_TASK_BYTES`] and its
+/// nesting against [`MAX_YAML_DEPTH`] ([`yaml_depth`], linear time), since the parser takes time
+/// quadratic in the depth of nested flow collections.
 pub fn parse_task(text: &str, path: &Path) -> Result<Task, TaskError> {
+    if text.len() as u64 > MAX_TASK_BYTES {
+        return Err(TaskError::TooLarge {
+            path: path.to_path_buf(),
+            bytes: Some(text.len() as u64),
+            limit: MAX_TASK_BYTES,
+        });
+    }
+    if let Err(deep) = yaml_depth(text, MAX_YAML_DEPTH) {
+        return Err(TaskError::TooDeep {
+            path: path.to_path_buf(),
+            at: Some(Position::new(deep.line, deep.column)),
+            depth: deep.depth,
+            limit: MAX_YAML_DEPTH,
+        });
+    }
     let raw = locate::parse_yaml(text, path)?;
     validate::task(raw, text, path)
 }
@@ -181,6 +210,19 @@ mod tests {
 
     fn one_case(extra: &str) -> String {
         format!("{ROBOT}{extra}cases:\n  - deflection: -8\n")
+    }
+
+    #[test]
+    fn deep_or_huge_files_are_refused_before_parsing() {
+        let deep = format!("{ROBOT}cases: {}{}\n", "[".repeat(100), "]".repeat(100));
+        let e = refusal(
+            &deep,
+            &["test.yaml:2:71:", "101 levels deep", "the limit is 64"],
+        );
+        assert!(matches!(e, TaskError::TooDeep { depth: 101, .. }), "{e:?}");
+        let huge = format!("{}{}", one_case(""), "#".repeat(MAX_TASK_BYTES as usize));
+        let e = refusal(&huge, &["larger than the limit of 4194304 bytes (4.0 MiB)"]);
+        assert!(matches!(e, TaskError::TooLarge { .. }), "{e:?}");
     }
 
     #[test]

@@ -1,0 +1,617 @@
+//! Bounds on the input files, checked before a parser sees them.
+//!
+//! The XML parser behind urdf-rs recurses once per nested element and overflows the stack at a
+//! few ten thousand levels (the process aborts); the YAML parser takes time quadratic in the
+//! depth of nested flow collections (minutes at 100,000 levels). So the text is first measured
+//! by the linear scanners here, which count nesting without building anything:
+//!
+//! - [`xml_depth`]: elements open (`<name ...>`) minus closed (`</name>`); self-closing tags
+//!   (`<name/>`), comments, CDATA sections, processing instructions, `<!DOCTYPE ...>` and
+//!   quoted attribute values (which may hold `>`) do not nest;
+//! - [`yaml_depth`]: block collections (one level per indentation step, and per compact
+//!   indicator `- ` / `? ` / `: ` on one line, as in `- - - x`) plus flow collections (`[`,
+//!   `{`); quoted scalars, comments, block scalars (`|`, `>`) and continuation lines of plain
+//!   scalars do not nest.
+//!
+//! Both count conservatively: where unsure they count a level more, never one less, so
+//! nothing that nests deeper reaches the parser, while real files stay far below the limits (a
+//! URDF nests about 5 levels, a task file about 3).
+//!
+//! [`read_limited`] reads a file but stops past a size limit, so that a huge file (or a device
+//! such as `/dev/zero`) is refused instead of filling memory.
+
+use std::io::{self, Read};
+use std::path::Path;
+
+/// Deepest XML element nesting accepted in a URDF (real ones nest about 5 levels).
+pub const MAX_XML_DEPTH: usize = 64;
+/// Deepest YAML nesting accepted in a task file (real ones nest about 3 levels).
+pub const MAX_YAML_DEPTH: usize = 64;
+/// Largest task file accepted (bytes): 4 MiB (real ones are a few kB).
+pub const MAX_TASK_BYTES: u64 = 4 << 20;
+/// Largest URDF accepted (bytes): 64 MiB (vendor files are a few MB, meshes referenced).
+pub const MAX_URDF_BYTES: u64 = 64 << 20;
+
+/// Where nesting first went past a limit, and the deepest it went.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct TooDeep {
+    /// The line (from 1) where the limit was first exceeded.
+    pub line: usize,
+    /// The column (from 1, in bytes) there.
+    pub column: usize,
+    /// The deepest nesting in the whole text.
+    pub depth: usize,
+}
+
+/// Why [`read_limited`] returned no text.
+#[derive(Debug)]
+pub enum ReadError {
+    /// The operating system's reason, or text that is not UTF-8.
+    Io(io::Error),
+    /// More bytes than the limit; `bytes` is the file's size where it is known (a regular file).
+    TooLarge {
+        /// The size of the file, if known.
+        bytes: Option<u64>,
+    },
+}
+
+/// Reads `path` as UTF-8 text of at most `limit` bytes, reading no more than `limit + 1`.
+pub fn read_limited(path: &Path, limit: u64) -> Result<String, ReadError> {
+    let file = std::fs::File::open(path).map_err(ReadError::Io)?;
+    let mut bytes = Vec::new();
+    file.take(limit.saturating_add(1))
+        .read_to_end(&mut bytes)
+        .map_err(ReadError::Io)?;
+    if bytes.len() as u64 > limit {
+        let size = std::fs::metadata(path)
+            .ok()
+            .filter(|m| m.is_file())
+            .map(|m| m.len());
+        return Err(ReadError::TooLarge { bytes: size });
+    }
+    String::from_utf8(bytes).map_err(|_| {
+        ReadError::Io(io::Error::new(
+            io::ErrorKind::InvalidData,
+            "stream did not contain valid UTF-8",
+        ))
+    })
+}
+
+/// A size in bytes as a user reads it, e.g. `4194304 bytes (4.0 MiB)`.
+pub fn bytes_text(bytes: u64) -> String {
+    format!(
+        "{bytes} bytes ({:.1} MiB)",
+        bytes as f64 / (1u64 << 20) as f64
+    )
+}
+
+/// Keeps the deepest level seen and where the limit was first exceeded.
+struct Depth {
+    limit: usize,
+    max: usize,
+    first: Option<(usize, usize)>,
+}
+
+impl Depth {
+    fn new(limit: usize) -> Depth {
+        Depth {
+            limit,
+            max: 0,
+            first: None,
+        }
+    }
+
+    fn at(&mut self, depth: usize, line: usize, column: usize) {
+        self.max = self.max.max(depth);
+        if depth > self.limit && self.first.is_none() {
+            self.first = Some((line, column));
+        }
+    }
+
+    fn result(self) -> Result<usize, TooDeep> {
+        match self.first {
+            None => Ok(self.max),
+            Some((line, column)) => Err(TooDeep {
+                line,
+                column,
+                depth: self.max,
+            }),
+        }
+    }
+}
+
+/// The deepest element nesting of an XML text, or where it first exceeds `limit`. Linear in
+/// the length of the text; see the [module documentation](self) for what is counted.
+pub fn xml_depth(text: &str, limit: usize) -> Result<usize, TooDeep> {
+    let b = text.as_bytes();
+    let mut depth = Depth::new(limit);
+    let mut open = 0usize;
+    let mut line = 1usize;
+    let mut line_start = 0usize;
+    let mut i = 0usize;
+    // Moves past the first `end` at or after `from` (or to the end of the text), counting lines.
+    let skip_past = |from: usize, end: &[u8], line: &mut usize, line_start: &mut usize| {
+        let stop = b[from.min(b.len())..]
+            .windows(end.len())
+            .position(|w| w == end)
+            .map_or(b.len(), |p| from + p + end.len());
+        let from = from.min(stop);
+        for (k, &c) in b[from..stop].iter().enumerate() {
+            if c == b'\n' {
+                *line += 1;
+                *line_start = from + k + 1;
+            }
+        }
+        stop
+    };
+    while i < b.len() {
+        match b[i] {
+            b'\n' => {
+                line += 1;
+                i += 1;
+                line_start = i;
+            }
+            b'<' => {
+                let rest = &b[i..];
+                if rest.starts_with(b"<!--") {
+                    i = skip_past(i + 4, b"-->", &mut line, &mut line_start);
+                } else if rest.starts_with(b"<![CDATA[") {
+                    i = skip_past(i + 9, b"]]>", &mut line, &mut line_start);
+                } else if rest.starts_with(b"<?") {
+                    i = skip_past(i + 2, b"?>", &mut line, &mut line_start);
+                } else if rest.starts_with(b"<!") {
+                    // DOCTYPE and declarations: to the first `>`, which may end an internal
+                    // subset early; what follows is then scanned as content (counts more).
+                    i = skip_past(i + 2, b">", &mut line, &mut line_start);
+                } else if rest.starts_with(b"</") {
+                    open = open.saturating_sub(1);
+                    i = skip_past(i + 2, b">", &mut line, &mut line_start);
+                } else {
+                    let (tag_line, tag_column) = (line, i - line_start + 1);
+                    let mut j = i + 1;
+                    let mut quote: Option<u8> = None;
+                    let mut self_closing = false;
+                    while j < b.len() {
+                        let c = b[j];
+                        if c == b'\n' {
+                            line += 1;
+                            line_start = j + 1;
+                        }
+                        match quote {
+                            Some(q) if c == q => quote = None,
+                            Some(_) => {}
+                            None if c == b'"' || c == b'\'' => quote = Some(c),
+                            None if c == b'>' => {
+                                self_closing = b[j - 1] == b'/';
+                                j += 1;
+                                break;
+                            }
+                            None => {}
+                        }
+                        j += 1;
+                    }
+                    i = j;
+                    if !self_closing {
+                        open += 1;
+                        depth.at(open, tag_line, tag_column);
+                    }
+                }
+            }
+            _ => i += 1,
+        }
+    }
+    depth.result()
+}
+
+/// The deepest nesting of a YAML text, or where it first exceeds `limit`. Linear in the length
+/// of the text; see the [module documentation](self) for what is counted.
+pub fn yaml_depth(text: &str, limit: usize) -> Result<usize, TooDeep> {
+    let mut scan = YamlScan {
+        depth: Depth::new(limit),
+        blocks: Vec::new(),
+        flow: 0,
+        flow_base: 0,
+        flow_node: true,
+        quote: None,
+        block_scalar: None,
+        plain_parent: None,
+    };
+    for (n, line) in text.split('\n').enumerate() {
+        scan.line(n + 1, line.strip_suffix('\r').unwrap_or(line).as_bytes());
+    }
+    scan.depth.result()
+}
+
+/// A block scalar (`|`, `>`) being skipped: its lines are those indented at least `indent`
+/// (found from the first non-blank line when not given), which must exceed `parent`, the
+/// column of the collection holding it (-1 at the top level).
+struct BlockScalar {
+    parent: isize,
+    indent: Option<usize>,
+}
+
+/// The state of [`yaml_depth`] between lines.
+struct YamlScan {
+    depth: Depth,
+    /// Open block nodes: (column where the node starts, its depth), columns increasing.
+    blocks: Vec<(usize, usize)>,
+    /// Open flow collections.
+    flow: usize,
+    /// The block depth the outermost open flow collection started at.
+    flow_base: usize,
+    /// Inside flow collections: whether a node may start here (after `[`, `{`, `,`, `:`).
+    flow_node: bool,
+    /// The quote character of a quoted scalar running on to the next line.
+    quote: Option<u8>,
+    /// A block scalar running on to the next lines.
+    block_scalar: Option<BlockScalar>,
+    /// After a line ending in a plain scalar (block context): the column of the collection
+    /// holding it; lines indented more continue the scalar.
+    plain_parent: Option<isize>,
+}
+
+impl YamlScan {
+    /// The depth of the innermost open block node.
+    fn block_depth(&self) -> usize {
+        self.blocks.last().map_or(0, |&(_, d)| d)
+    }
+
+    /// The column of the innermost open block collection starting before `column` (-1 if none).
+    fn parent_column(&self, column: usize) -> isize {
+        self.blocks
+            .iter()
+            .rev()
+            .find(|&&(c, _)| c < column)
+            .map_or(-1, |&(c, _)| c as isize)
+    }
+
+    fn line(&mut self, no: usize, b: &[u8]) {
+        let indent = b.iter().take_while(|&&c| c == b' ').count();
+        let blank = b[indent..].iter().all(|&c| c == b' ' || c == b'\t');
+        let marker = b.len() >= 3
+            && (b.starts_with(b"---") || b.starts_with(b"..."))
+            && b.get(3).is_none_or(|&c| c == b' ' || c == b'\t');
+        if marker {
+            // A new document (or the end of one): nothing stays open.
+            self.blocks.clear();
+            self.flow = 0;
+            self.quote = None;
+            self.block_scalar = None;
+            self.plain_parent = None;
+            if b.starts_with(b"---") {
+                self.scan(no, b, 3, true);
+            }
+            return;
+        }
+        if let Some(bs) = &mut self.block_scalar {
+            if blank {
+                return;
+            }
+            match bs.indent {
+                Some(m) if indent >= m => return,
+                None if indent as isize > bs.parent => {
+                    bs.indent = Some(indent);
+                    return;
+                }
+                _ => {}
+            }
+            self.block_scalar = None;
+        }
+        if self.quote.is_some() || self.flow > 0 {
+            self.scan(no, b, 0, self.flow_node);
+            return;
+        }
+        if blank {
+            return;
+        }
+        if b[indent] == b'#' {
+            // a comment line ends a plain scalar running over lines
+            self.plain_parent = None;
+            return;
+        }
+        if let Some(parent) = self.plain_parent {
+            if indent as isize > parent {
+                // The plain scalar of the line before goes on; `'`, `[` here are its text.
+                return;
+            }
+        }
+        while self.blocks.last().is_some_and(|&(c, _)| c >= indent) {
+            self.blocks.pop();
+        }
+        let d = self.block_depth() + 1;
+        self.blocks.push((indent, d));
+        self.depth.at(d, no, indent + 1);
+        self.scan(no, b, indent, true);
+    }
+
+    /// Scans `b` from `i`, where `node` says whether a node may start.
+    fn scan(&mut self, no: usize, b: &[u8], mut i: usize, mut node: bool) {
+        let space = |k: usize| b.get(k).is_none_or(|&c| c == b' ' || c == b'\t');
+        let mut after_space = true;
+        // Whether the last thing on the line is a plain scalar, and the column it began at.
+        let mut plain: Option<usize> = None;
+        let mut ended_by_comment = false;
+        while i < b.len() {
+            let c = b[i];
+            if let Some(q) = self.quote {
+                if q == b'"' && c == b'\\' {
+                    i += 2;
+                    continue;
+                }
+                if c == q {
+                    if q == b'\'' && b.get(i + 1) == Some(&b'\'') {
+                        i += 2;
+                        continue;
+                    }
+                    self.quote = None;
+                    node = false;
+                    after_space = false;
+                }
+                i += 1;
+                continue;
+            }
+            let flow = self.flow > 0;
+            match c {
+                b' ' | b'\t' => {
+                    after_space = true;
+                    i += 1;
+                    continue;
+                }
+                b'#' if after_space => {
+                    ended_by_comment = true;
+                    break;
+                }
+                b'"' | b'\'' if node => {
+                    self.quote = Some(c);
+                    plain = None;
+                }
+                b'[' | b'{' if node || flow => {
+                    if !flow {
+                        self.flow_base = self.block_depth();
+                    }
+                    self.flow += 1;
+                    self.depth.at(self.flow_base + self.flow, no, i + 1);
+                    node = true;
+                    plain = None;
+                }
+                b']' | b'}' if flow => {
+                    self.flow -= 1;
+                    node = false;
+                    plain = None;
+                }
+                b',' if flow => {
+                    node = true;
+                    plain = None;
+                }
+                b':' if flow => {
+                    node = true;
+                    plain = None;
+                }
+                b'-' | b'?' | b':' if !flow && space(i + 1) && (node || c == b':') => {
+                    // `- `, `? ` and an explicit `: ` open a node on this line; the value
+                    // indicator after an implicit key lets a node start.
+                    let content = i + 1 + b[i + 1..].iter().take_while(|&&x| x == b' ').count();
+                    if node && content < b.len() && b[content] != b'#' {
+                        let d = self.block_depth() + 1;
+                        self.blocks.push((content, d));
+                        self.depth.at(d, no, content + 1);
+                    }
+                    node = true;
+                    plain = None;
+                }
+                b'|' | b'>' if node && !flow => {
+                    let parent = self.parent_column(i);
+                    let explicit = b[i + 1..]
+                        .iter()
+                        .take(2)
+                        .find(|x| (b'1'..=b'9').contains(x))
+                        .map(|&x| usize::from(x - b'0'));
+                    self.block_scalar = Some(BlockScalar {
+                        parent,
+                        indent: explicit.map(|m| (parent.max(0) as usize) + m),
+                    });
+                    self.plain_parent = None;
+                    return;
+                }
+                b'&' | b'!' if node => {
+                    // an anchor or a tag: the node starts after it
+                    while i < b.len() && !matches!(b[i], b' ' | b'\t') {
+                        i += 1;
+                    }
+                    continue;
+                }
+                _ => {
+                    if node {
+                        plain = Some(i);
+                    }
+                    node = false;
+                }
+            }
+            after_space = false;
+            i += 1;
+        }
+        if self.flow > 0 {
+            self.flow_node = node;
+        }
+        self.plain_parent = match plain {
+            Some(column) if self.flow == 0 && self.quote.is_none() && !ended_by_comment => {
+                Some(self.parent_column(column))
+            }
+            _ => None,
+        };
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn xml(text: &str) -> usize {
+        xml_depth(text, usize::MAX).unwrap()
+    }
+
+    fn yaml(text: &str) -> usize {
+        yaml_depth(text, usize::MAX).unwrap()
+    }
+
+    #[test]
+    fn xml_counts_open_elements() {
+        assert_eq!(xml("<a><b><c/></b><b></b></a>"), 2);
+        assert_eq!(xml("<?xml version=\"1.0\"?>\n<robot><link/></robot>"), 1);
+        assert_eq!(xml("<a><b><c><d>x</d></c></b></a>"), 4);
+    }
+
+    #[test]
+    fn xml_skips_comments_cdata_instructions_doctype_and_quotes() {
+        assert_eq!(xml("<a><!-- <b><b><b> --></a>"), 1);
+        assert_eq!(xml("<a><![CDATA[<b><b><b>]]></a>"), 1);
+        assert_eq!(xml("<?pi <b><b> ?><a/>"), 0);
+        assert_eq!(xml("<!DOCTYPE robot><a></a>"), 1);
+        // a quoted `>` does not end the tag, a quoted `/>` does not close it
+        assert_eq!(xml(r#"<a x=">"><b y='/>'>text</b></a>"#), 2);
+        assert_eq!(xml(r#"<a x="1" /><b/>"#), 0);
+    }
+
+    #[test]
+    fn xml_names_the_line_where_the_limit_is_passed() {
+        let text = format!(
+            "<robot>\n{}\n{}</robot>",
+            "<a>".repeat(70),
+            "</a>".repeat(70)
+        );
+        let e = xml_depth(&text, MAX_XML_DEPTH).unwrap_err();
+        assert_eq!(
+            e,
+            TooDeep {
+                line: 2,
+                column: 3 * 63 + 1,
+                depth: 71
+            }
+        );
+    }
+
+    #[test]
+    fn shipped_urdfs_are_shallow() {
+        for f in [
+            "urdf/ma1400.urdf",
+            "urdf/m710ic50e.urdf",
+            "tests/data/fanuc_m710ic50.urdf",
+        ] {
+            let p = Path::new(env!("CARGO_MANIFEST_DIR")).join(f);
+            let d = xml_depth(&std::fs::read_to_string(&p).unwrap(), MAX_XML_DEPTH).unwrap();
+            assert!((2..=6).contains(&d), "{f}: depth {d}");
+        }
+    }
+
+    #[test]
+    fn yaml_block_nesting_by_indentation_and_compact_indicators() {
+        assert_eq!(yaml("a: 1\nb: 2\n"), 1);
+        assert_eq!(yaml("cases:\n  - deflection: 1\n    name: x\n"), 3);
+        assert_eq!(yaml("- - - x\n"), 4);
+        assert_eq!(yaml("a:\n  b:\n    c:\n      d: 1\n"), 4);
+        // back out and in again
+        assert_eq!(yaml("a:\n  b: 1\nc:\n  d: 2\n"), 2);
+        // an explicit key and value holding sequences
+        assert_eq!(yaml("? - a\n: - b\n"), 3);
+    }
+
+    #[test]
+    fn yaml_flow_nesting_adds_to_the_block_depth() {
+        assert_eq!(yaml("a: [1, [2, {b: [3]}]]\n"), 5);
+        assert_eq!(yaml("[[[\n  [x]\n]]]\n"), 5);
+        assert_eq!(yaml("sweep: {from: -16, to: 16, step: 0.5}\n"), 2);
+    }
+
+    #[test]
+    fn yaml_quotes_comments_and_scalars_do_not_nest() {
+        assert_eq!(yaml("a: '[[[['\nb: \"{{{{\"\n"), 1);
+        assert_eq!(yaml("a: 'it''s [[[['\nb: \"\\\" [[[[\"\n"), 1);
+        assert_eq!(yaml("a: 1 # [[[[ {{{{\n# - - - - [[[[\n"), 1);
+        assert_eq!(yaml("a: x[1]\nb: y{2}\n"), 1);
+        assert_eq!(yaml("a: |\n  [[[[\n    - - - -\nb: 1\n"), 1);
+        assert_eq!(yaml("- >-\n  [[[[\n- x\n"), 2);
+        // a quoted scalar over two lines
+        assert_eq!(yaml("a: \"[[\n  [[\"\nb: [1]\n"), 2);
+        // a plain scalar over two lines, its second line starting with a quote
+        assert_eq!(yaml("a: plain\n  'still plain\nb: [[1]]\n"), 3);
+        // a URL is a plain scalar
+        assert_eq!(yaml("a: http://x/[y\nb: 1\n"), 1);
+    }
+
+    #[test]
+    fn yaml_cannot_hide_depth_behind_a_block_scalar() {
+        // the scalar ends at the less indented line, which then nests
+        let text = format!("- - |\n    text\n  - {}x\n", "- ".repeat(100));
+        assert!(yaml(&text) > 100);
+    }
+
+    #[test]
+    fn yaml_names_the_line_and_column_where_the_limit_is_passed() {
+        let text = format!(
+            "robot: r.urdf\ncases: {}{}\n",
+            "[".repeat(70),
+            "]".repeat(70)
+        );
+        let e = yaml_depth(&text, MAX_YAML_DEPTH).unwrap_err();
+        assert_eq!(
+            e,
+            TooDeep {
+                line: 2,
+                column: 8 + 63,
+                depth: 71
+            }
+        );
+        let e = yaml_depth(&"- ".repeat(100), MAX_YAML_DEPTH).unwrap_err();
+        assert_eq!((e.line, e.depth), (1, 100));
+        let stairs: String = (0..100).map(|k| format!("{}k:\n", " ".repeat(k))).collect();
+        assert_eq!(yaml_depth(&stairs, MAX_YAML_DEPTH).unwrap_err().line, 65);
+    }
+
+    #[test]
+    fn shipped_tasks_are_shallow() {
+        for dir in ["tasks", "tests/data/tasks"] {
+            let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join(dir);
+            for entry in std::fs::read_dir(dir).unwrap() {
+                let p = entry.unwrap().path();
+                if p.extension().is_some_and(|e| e == "yaml") {
+                    let text = std::fs::read_to_string(&p).unwrap();
+                    let d = yaml_depth(&text, MAX_YAML_DEPTH).unwrap();
+                    // (bad_syntax.yaml leaves a flow mapping open, so counts 5)
+                    assert!((1..=5).contains(&d), "{}: depth {d}", p.display());
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn deep_inputs_are_measured_in_linear_time() {
+        let n = 200_000;
+        let t = std::time::Instant::now();
+        let x = format!("<r>{}{}</r>", "<a>".repeat(n), "</a>".repeat(n));
+        assert_eq!(xml_depth(&x, MAX_XML_DEPTH).unwrap_err().depth, n + 1);
+        let y = format!("a: {}{}", "[".repeat(n), "]".repeat(n));
+        assert_eq!(yaml_depth(&y, MAX_YAML_DEPTH).unwrap_err().depth, n + 1);
+        let y = "- ".repeat(n);
+        assert_eq!(yaml_depth(&y, MAX_YAML_DEPTH).unwrap_err().depth, n);
+        assert!(t.elapsed().as_secs_f64() < 2.0, "{:?}", t.elapsed());
+    }
+
+    #[test]
+    fn read_limited_stops_past_the_limit() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("t.yaml");
+        std::fs::write(&p, "x".repeat(11)).unwrap();
+        assert_eq!(read_limited(&p, 11).unwrap().len(), 11);
+        assert!(matches!(
+            read_limited(&p, 10),
+            Err(ReadError::TooLarge { bytes: Some(11) })
+        ));
+        #[cfg(unix)]
+        assert!(matches!(
+            read_limited(Path::new("/dev/zero"), 10),
+            Err(ReadError::TooLarge { bytes: None })
+        ));
+        std::fs::write(&p, [0xff, 0xfe]).unwrap();
+        assert!(matches!(read_limited(&p, 10), Err(ReadError::Io(_))));
+    }
+}
