@@ -1,5 +1,16 @@
 //! The `wristcross` command line: parses arguments, calls the library, maps errors to the exit
 //! codes of [`wristcross::exit_codes`].
+//!
+//! Files first, then the terminal: every file a command writes is complete before anything is
+//! printed on standard output, so a reader that stops early (`| head`) or a failing terminal
+//! cannot cost a file. Printing never panics:
+//!
+//! - standard output whose reader has gone (EPIPE): the reader asked for no more; the command
+//!   keeps its own exit code (0 on success);
+//! - any other failure to write standard output (a full device, a standard output closed at
+//!   start with `>&-`): exit code 3 ([`exit_codes::OUTPUT_FAILED`], over 1), with a message on
+//!   standard error; the files written stay as they are;
+//! - standard error that cannot be written: ignored (messages are lost, exit codes are not).
 
 use clap::{Parser, Subcommand, ValueEnum};
 use std::path::PathBuf;
@@ -11,8 +22,9 @@ use wristcross::commands::inspect::{inspect, InspectOptions};
 use wristcross::commands::trace::{trace, PathKind, TraceOptions};
 use wristcross::commands::CommandError;
 use wristcross::exit_codes;
-use wristcross::output::write_atomic;
+use wristcross::output::{write_atomic, OutputError};
 use wristcross::series::DEFAULT_ORDER;
+use wristcross::sink::{stdout_open, write_stderr, write_stdout};
 
 /// Plans an industrial robot's tool path through the wrist singularity of an offset wrist.
 #[derive(Parser, Debug)]
@@ -123,25 +135,26 @@ enum Command {
             allow_hyphen_values = true
         )]
         ratio: f64,
-        /// Write the CSV here (atomically) instead of to standard output.
+        /// Write the CSV here instead of to standard output (a regular file is replaced
+        /// atomically; a device or FIFO is written in place; `-` is standard output).
         #[arg(long, value_name = "FILE.csv")]
         out: Option<PathBuf>,
     },
 }
 
 fn main() -> ExitCode {
-    let cli = Cli::parse();
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => return clap_exit(&e),
+    };
     match run(cli.command) {
-        Ok(()) => ExitCode::from(exit_codes::OK as u8),
-        Err(e) => {
-            eprintln!("error: {e}");
-            ExitCode::from(e.exit_code() as u8)
-        }
+        Ok(()) => exit_code(exit_codes::OK),
+        Err(e) => fail(&e, e.exit_code()),
     }
 }
 
-/// Runs one subcommand: its report on standard output, its files written, its failures as the
-/// error returned.
+/// Runs one subcommand: its files written, then its report on standard output, its failures
+/// as the error returned.
 fn run(command: Command) -> Result<(), CommandError> {
     match command {
         Command::Inspect { robot, json } => {
@@ -151,11 +164,10 @@ fn run(command: Command) -> Result<(), CommandError> {
                 tool_length_m: robot.tool_length,
             })?;
             if json {
-                stdout(&report.json()?);
+                print(&report.json()?)
             } else {
-                stdout(&report.text());
+                print(&report.text())
             }
-            Ok(())
         }
         Command::Analyze {
             task,
@@ -170,7 +182,7 @@ fn run(command: Command) -> Result<(), CommandError> {
         ),
         Command::Compare { tasks } => {
             let report = compare(&tasks)?;
-            stdout(&report.markdown());
+            print(&report.markdown())?;
             match report.failures() {
                 0 => Ok(()),
                 failed => Err(CommandError::AnalysesFailed { failed }),
@@ -206,12 +218,16 @@ fn run(command: Command) -> Result<(), CommandError> {
                 },
             })?;
             let csv = report.csv()?;
-            eprint!("{}", report.summary());
-            match out {
-                Some(path) => write_atomic(&path, csv.as_bytes())?,
-                None => stdout(&csv),
-            }
-            Ok(())
+            let written = match out {
+                // `--out -` and links to standard output: a reader gone is no failure
+                Some(path) => match write_atomic(&path, csv.as_bytes()) {
+                    Err(e) if !e.is_broken_pipe() => Err(e.into()),
+                    _ => Ok(()),
+                },
+                None => print(&csv),
+            };
+            write_stderr(&report.summary());
+            written
         }
     }
 }
@@ -242,7 +258,6 @@ fn run_analyze(task: &std::path::Path, overrides: &Overrides) -> Result<(), Comm
     if let Some(b) = bar {
         b.finish_and_clear();
     }
-    stdout(&report.text());
     let dir = &report.task.output;
     std::fs::create_dir_all(dir).map_err(|source| CommandError::OutputDir {
         dir: dir.clone(),
@@ -250,14 +265,17 @@ fn run_analyze(task: &std::path::Path, overrides: &Overrides) -> Result<(), Comm
     })?;
     let path = dir.join("analysis.csv");
     write_atomic(&path, report.csv()?.as_bytes())?;
-    eprintln!("wrote {}", path.display());
+    // The file is complete; only now the terminal.
+    let printed = print(&report.text());
+    note(&format!("wrote {}", path.display()));
+    for c in &report.cases {
+        if let Err(e) = &c.outcome {
+            note(&format!("error: case {}: {e}", c.case.name));
+        }
+    }
+    printed?;
     let failed = report.failures();
     if failed > 0 {
-        for c in &report.cases {
-            if let Err(e) = &c.outcome {
-                eprintln!("error: case {}: {e}", c.case.name);
-            }
-        }
         return Err(CommandError::CasesFailed {
             failed,
             total: report.cases.len(),
@@ -285,16 +303,53 @@ fn parse_range(s: &str) -> Result<(f64, f64), String> {
     Ok((a, b))
 }
 
-/// Writes to standard output; a closed pipe (`wristcross ... | head`) ends the process quietly
-/// with success, as the reader asked for no more, instead of a panic.
-fn stdout(text: &str) {
-    use std::io::Write;
-    let mut out = std::io::stdout().lock();
-    if let Err(e) = out.write_all(text.as_bytes()).and_then(|_| out.flush()) {
-        if e.kind() == std::io::ErrorKind::BrokenPipe {
-            std::process::exit(exit_codes::OK);
-        }
-        eprintln!("error: cannot write to standard output: {e}");
-        std::process::exit(exit_codes::OUTPUT_FAILED);
+/// Prints `text` on standard output. A reader that has gone (EPIPE) asked for no more: not a
+/// failure. Any other failure is an [`OutputError::Stdout`] (exit code 3).
+fn print(text: &str) -> Result<(), CommandError> {
+    stdout_result(write_stdout(text.as_bytes())).map_err(CommandError::from)
+}
+
+/// `written` with EPIPE counted as success and other failures as [`OutputError::Stdout`].
+fn stdout_result(written: std::io::Result<()>) -> Result<(), OutputError> {
+    match written {
+        Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => Err(OutputError::Stdout {
+            path: None,
+            source: e,
+        }),
+        _ => Ok(()),
     }
+}
+
+/// The exit of a command line clap did not accept, or of `--help` / `--version`: clap's own
+/// exit code, after its message; [`exit_codes::OUTPUT_FAILED`] if help or version text (which
+/// goes to standard output) could not be written, as for any other output.
+fn clap_exit(e: &clap::Error) -> ExitCode {
+    let code = e.exit_code();
+    if e.use_stderr() {
+        // a usage error: its message goes to standard error, best effort
+        let _ = e.print();
+        return exit_code(code);
+    }
+    let printed = stdout_open()
+        .and_then(|()| e.print())
+        .and_then(|()| std::io::Write::flush(&mut std::io::stdout()));
+    match stdout_result(printed) {
+        Ok(()) => exit_code(code),
+        Err(err) => fail(&err, exit_codes::OUTPUT_FAILED),
+    }
+}
+
+/// A line on standard error; never panics (a failure to write it is ignored).
+fn note(line: &str) {
+    write_stderr(&format!("{line}\n"));
+}
+
+/// `error: <what>` on standard error, and the exit code.
+fn fail(what: &dyn std::fmt::Display, code: i32) -> ExitCode {
+    note(&format!("error: {what}"));
+    exit_code(code)
+}
+
+fn exit_code(code: i32) -> ExitCode {
+    ExitCode::from(u8::try_from(code).unwrap_or(u8::MAX))
 }

@@ -87,14 +87,21 @@ pub enum OutputError {
         /// What it was.
         was: &'static str,
     },
-    /// The path leads to standard output, and writing there failed.
-    #[error("{path}: cannot write to standard output: {source}")]
+    /// Writing standard output failed (the output was printed there, or its path leads
+    /// there).
+    #[error("{}cannot write to standard output: {source}", path_prefix(path))]
     Stdout {
-        /// The path as given (`-`, `/dev/stdout`, ...).
-        path: PathBuf,
+        /// The path as given (`-`, `/dev/stdout`, ...), if the output had one.
+        path: Option<PathBuf>,
         /// The reason.
         source: io::Error,
     },
+}
+
+/// `PATH: `, or nothing.
+fn path_prefix(path: &Option<PathBuf>) -> String {
+    path.as_ref()
+        .map_or(String::new(), |p| format!("{}: ", p.display()))
 }
 
 impl OutputError {
@@ -115,7 +122,7 @@ pub fn write_file(path: &Path, bytes: &[u8]) -> Result<(), OutputError> {
     };
     match target(path)? {
         Target::Stdout => write_stdout(bytes).map_err(|source| OutputError::Stdout {
-            path: path.to_path_buf(),
+            path: Some(path.to_path_buf()),
             source,
         }),
         Target::Stderr => {
