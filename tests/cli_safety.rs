@@ -39,6 +39,46 @@ fn trace_csv() -> String {
     String::from_utf8(out.get_output().stdout.clone()).unwrap()
 }
 
+/// Runs `wristcross trace … --out OUT` ([`trace_args`]), expecting exit `code` and no panic;
+/// returns standard output and standard error.
+fn trace_to(out: &Path, code: i32) -> (String, String) {
+    let a = wristcross()
+        .args(trace_args())
+        .arg("--out")
+        .arg(out)
+        .timeout(Duration::from_secs(120))
+        .assert()
+        .code(code);
+    let stderr = stderr_of(&a);
+    (
+        String::from_utf8(a.get_output().stdout.clone()).unwrap(),
+        stderr,
+    )
+}
+
+/// `wristcross analyze TASK --out OUT`, to be run with the standard streams a test chooses
+/// (null unless set otherwise), spawned, killed.
+fn analyze(task: &Path, out: &Path) -> Process {
+    let mut c = Process::new(binary());
+    c.arg("analyze")
+        .arg(task)
+        .arg("--out")
+        .arg(out)
+        .stdin(Stdio::null())
+        .stdout(Stdio::null())
+        .stderr(Stdio::null());
+    c
+}
+
+/// Standard error of a finished `std::process` run, checked to hold no panic and the run to
+/// have exited with `code`.
+fn exited(done: &std::process::Output, code: i32) -> String {
+    let stderr = String::from_utf8_lossy(&done.stderr).into_owned();
+    assert!(!stderr.contains("panicked"), "a panic: {stderr}");
+    assert_eq!(done.status.code(), Some(code), "{stderr}");
+    stderr
+}
+
 /// Standard error of a finished run, checked to hold no panic.
 fn stderr_of(assert: &assert_cmd::assert::Assert) -> String {
     let stderr = String::from_utf8_lossy(&assert.get_output().stderr).into_owned();
@@ -116,13 +156,7 @@ fn out_on_a_null_device_writes_it_in_place() {
     if !mknod(&null, 1, 3) {
         return;
     }
-    let a = wristcross()
-        .args(trace_args())
-        .arg("--out")
-        .arg(&null)
-        .assert()
-        .code(exit_codes::OK);
-    stderr_of(&a);
+    trace_to(&null, exit_codes::OK);
     assert!(is_char_device(&null), "the device node was replaced");
 }
 
@@ -133,17 +167,12 @@ fn out_on_a_full_device_fails_with_exit_3_and_keeps_it() {
     if !mknod(&full, 1, 7) {
         return;
     }
-    let a = wristcross()
-        .args(trace_args())
-        .arg("--out")
-        .arg(&full)
-        .assert()
-        .code(exit_codes::OUTPUT_FAILED)
-        .stderr(predicate::str::contains(format!(
-            "error: {}: cannot write: No space left on device",
-            full.display()
-        )));
-    stderr_of(&a);
+    let (_, stderr) = trace_to(&full, exit_codes::OUTPUT_FAILED);
+    let message = format!(
+        "error: {}: cannot write: No space left on device",
+        full.display()
+    );
+    assert!(stderr.contains(&message), "{stderr}");
     assert!(is_char_device(&full), "the device node was replaced");
 }
 
@@ -167,14 +196,7 @@ fn out_on_a_fifo_feeds_its_reader() {
             text
         })
     };
-    let a = wristcross()
-        .args(trace_args())
-        .arg("--out")
-        .arg(&fifo)
-        .timeout(Duration::from_secs(120))
-        .assert()
-        .code(exit_codes::OK);
-    stderr_of(&a);
+    trace_to(&fifo, exit_codes::OK);
     // Had the binary not opened the FIFO, the reader would still wait for a writer: be one.
     let deadline = Instant::now() + Duration::from_secs(10);
     while !reader.is_finished() && Instant::now() < deadline {
@@ -195,13 +217,7 @@ fn out_through_a_symlink_writes_its_target_and_keeps_the_link() {
     let link = tmp.path().join("link.csv");
     fs::write(&target, "old\n").unwrap();
     std::os::unix::fs::symlink("target.csv", &link).unwrap();
-    let a = wristcross()
-        .args(trace_args())
-        .arg("--out")
-        .arg(&link)
-        .assert()
-        .code(exit_codes::OK);
-    stderr_of(&a);
+    trace_to(&link, exit_codes::OK);
     assert_eq!(fs::read_link(&link).unwrap(), Path::new("target.csv"));
     assert_eq!(fs::read_to_string(&target).unwrap(), trace_csv());
 }
@@ -212,17 +228,8 @@ fn out_through_a_link_to_stdout_writes_stdout_and_keeps_the_link() {
     let tmp = TempDir::new().unwrap();
     let link = tmp.path().join("stdout");
     std::os::unix::fs::symlink("/proc/self/fd/1", &link).unwrap();
-    let a = wristcross()
-        .args(trace_args())
-        .arg("--out")
-        .arg(&link)
-        .assert()
-        .code(exit_codes::OK);
-    stderr_of(&a);
-    assert_eq!(
-        String::from_utf8(a.get_output().stdout.clone()).unwrap(),
-        trace_csv()
-    );
+    let (stdout, _) = trace_to(&link, exit_codes::OK);
+    assert_eq!(stdout, trace_csv());
     assert_eq!(fs::read_link(&link).unwrap(), Path::new("/proc/self/fd/1"));
 }
 
@@ -231,17 +238,9 @@ fn out_on_a_directory_is_refused_with_exit_3() {
     let tmp = TempDir::new().unwrap();
     let dir = tmp.path().join("d");
     fs::create_dir(&dir).unwrap();
-    let a = wristcross()
-        .args(trace_args())
-        .arg("--out")
-        .arg(&dir)
-        .assert()
-        .code(exit_codes::OUTPUT_FAILED)
-        .stderr(predicate::str::contains(format!(
-            "error: {}: is a directory",
-            dir.display()
-        )));
-    stderr_of(&a);
+    let (_, stderr) = trace_to(&dir, exit_codes::OUTPUT_FAILED);
+    let message = format!("error: {}: is a directory", dir.display());
+    assert!(stderr.contains(&message), "{stderr}");
     assert!(dir.is_dir());
     assert_eq!(fs::read_dir(&dir).unwrap().count(), 0, "nothing inside");
 }
@@ -303,15 +302,7 @@ fn a_killed_writer_leaves_no_partial_file() {
     let csv = out.join("analysis.csv");
     // Mid-run in a larger sweep: nothing, or a complete file.
     let big = sweep_task(tmp.path(), "big.yaml", -12.0, 12.0, 0.25);
-    let mut child = Process::new(binary())
-        .arg("analyze")
-        .arg(&big)
-        .arg("--out")
-        .arg(&out)
-        .stdout(Stdio::null())
-        .stderr(Stdio::null())
-        .spawn()
-        .unwrap();
+    let mut child = analyze(&big, &out).spawn().unwrap();
     std::thread::sleep(Duration::from_millis(500));
     child.kill().unwrap();
     child.wait().unwrap();
@@ -324,17 +315,7 @@ fn a_killed_writer_leaves_no_partial_file() {
         sweep_task(tmp.path(), "two.yaml", -2.0, 2.0, 4.0),
         sweep_task(tmp.path(), "three.yaml", -2.0, 4.0, 3.0),
     ];
-    let run = |task: &Path| {
-        Process::new(binary())
-            .arg("analyze")
-            .arg(task)
-            .arg("--out")
-            .arg(&out)
-            .stdout(Stdio::null())
-            .stderr(Stdio::null())
-            .spawn()
-            .unwrap()
-    };
+    let run = |task: &Path| analyze(task, &out).spawn().unwrap();
     let start = Instant::now();
     assert!(run(&tasks[0]).wait().unwrap().success());
     let whole = start.elapsed();
@@ -366,15 +347,7 @@ fn a_closed_pipe_keeps_the_file_complete() {
     let cases = 25;
     // The reader takes one line and goes, as `| head -1` does.
     let out = tmp.path().join("one_line");
-    let mut child = Process::new(binary())
-        .arg("analyze")
-        .arg(&task)
-        .arg("--out")
-        .arg(&out)
-        .stdout(Stdio::piped())
-        .stderr(Stdio::null())
-        .spawn()
-        .unwrap();
+    let mut child = analyze(&task, &out).stdout(Stdio::piped()).spawn().unwrap();
     let mut first = String::new();
     BufReader::new(child.stdout.take().unwrap())
         .read_line(&mut first)
@@ -387,20 +360,13 @@ fn a_closed_pipe_keeps_the_file_complete() {
 
     // The reader is gone before anything is written: EPIPE on the first write.
     let out = tmp.path().join("no_reader");
-    let mut child = Process::new(binary())
-        .arg("analyze")
-        .arg(&task)
-        .arg("--out")
-        .arg(&out)
+    let mut child = analyze(&task, &out)
         .stdout(Stdio::piped())
         .stderr(Stdio::piped())
         .spawn()
         .unwrap();
     drop(child.stdout.take());
-    let done = child.wait_with_output().unwrap();
-    let stderr = String::from_utf8_lossy(&done.stderr);
-    assert_eq!(done.status.code(), Some(exit_codes::OK), "{stderr}");
-    assert!(!stderr.contains("panicked"), "{stderr}");
+    exited(&child.wait_with_output().unwrap(), exit_codes::OK);
     assert_eq!(complete_rows(&out.join("analysis.csv")), cases);
 }
 
@@ -409,20 +375,12 @@ fn a_full_stdout_keeps_the_file_and_exits_3() {
     let tmp = TempDir::new().unwrap();
     let task = sweep_task(tmp.path(), "sweep.yaml", -2.0, 2.0, 1.0);
     let out = tmp.path().join("out");
-    let done = Process::new(binary())
-        .arg("analyze")
-        .arg(&task)
-        .arg("--out")
-        .arg(&out)
+    let done = analyze(&task, &out)
         .stdout(dev_full())
+        .stderr(Stdio::piped())
         .output()
         .unwrap();
-    let stderr = String::from_utf8_lossy(&done.stderr);
-    assert_eq!(
-        done.status.code(),
-        Some(exit_codes::OUTPUT_FAILED),
-        "{stderr}"
-    );
+    let stderr = exited(&done, exit_codes::OUTPUT_FAILED);
     assert!(
         stderr.contains("error: cannot write to standard output: No space left on device"),
         "{stderr}"
@@ -441,19 +399,16 @@ fn a_full_stderr_never_panics() {
         .stderr(dev_full())
         .output()
         .unwrap();
-    assert_eq!(refused.status.code(), Some(exit_codes::BAD_INPUT));
+    exited(&refused, exit_codes::BAD_INPUT);
 
     let task = sweep_task(tmp.path(), "sweep.yaml", -1.0, 1.0, 1.0);
     let out = tmp.path().join("out");
-    let done = Process::new(binary())
-        .arg("analyze")
-        .arg(&task)
-        .arg("--out")
-        .arg(&out)
+    let done = analyze(&task, &out)
+        .stdout(Stdio::piped())
         .stderr(dev_full())
         .output()
         .unwrap();
-    assert_eq!(done.status.code(), Some(exit_codes::OK));
+    exited(&done, exit_codes::OK);
     assert!(String::from_utf8_lossy(&done.stdout).contains("defl_1"));
     assert_eq!(complete_rows(&out.join("analysis.csv")), 3);
 
@@ -465,7 +420,7 @@ fn a_full_stderr_never_panics() {
         .stderr(dev_full())
         .output()
         .unwrap();
-    assert_eq!(traced.status.code(), Some(exit_codes::OK));
+    exited(&traced, exit_codes::OK);
     assert_eq!(fs::read_to_string(&csv).unwrap(), trace_csv());
 }
 
@@ -477,13 +432,11 @@ fn help_to_a_full_stdout_exits_3() {
             .stdout(dev_full())
             .output()
             .unwrap();
-        let stderr = String::from_utf8_lossy(&done.stderr);
-        assert_eq!(
-            done.status.code(),
-            Some(exit_codes::OUTPUT_FAILED),
+        let stderr = exited(&done, exit_codes::OUTPUT_FAILED);
+        assert!(
+            stderr.contains("No space left on device"),
             "{args:?}: {stderr}"
         );
-        assert!(stderr.contains("No space left on device"), "{stderr}");
     }
     wristcross()
         .arg("--help")
@@ -509,22 +462,15 @@ fn a_closed_stdout_exits_3() {
         "inspect".into(),
         repo_file("urdf/ma1400.urdf").display().to_string(),
     ]);
-    let stderr = String::from_utf8_lossy(&done.stderr);
-    assert_eq!(
-        done.status.code(),
-        Some(exit_codes::OUTPUT_FAILED),
-        "{stderr}"
-    );
+    let stderr = exited(&done, exit_codes::OUTPUT_FAILED);
     assert!(stderr.contains("standard output is closed"), "{stderr}");
-    assert!(!stderr.contains("panicked"), "{stderr}");
 
     // Nothing for standard output: a closed one does not matter.
     let tmp = TempDir::new().unwrap();
     let csv = tmp.path().join("trace.csv");
     let mut args = trace_args();
     args.extend(["--out".into(), csv.display().to_string()]);
-    let done = with_stdout_closed(&args);
-    assert_eq!(done.status.code(), Some(exit_codes::OK));
+    exited(&with_stdout_closed(&args), exit_codes::OK);
     assert_eq!(fs::read_to_string(&csv).unwrap(), trace_csv());
 }
 
