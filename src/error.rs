@@ -246,6 +246,9 @@ pub enum Stage {
     /// Intercepts and θ9sing (Sections 3.3, 3.4, 4.1): [`crate::method::intercept`],
     /// [`crate::method::singular`].
     Intercepts,
+    /// Executing the avoidance maneuver and the actual path on either side (Section 3.5):
+    /// [`crate::method::maneuver::execute`].
+    Execute,
 }
 
 impl Stage {
@@ -256,6 +259,7 @@ impl Stage {
             Stage::LeastMax => "Section 3.2",
             Stage::ActualPath => "Section 3.4",
             Stage::Intercepts => "Sections 3.3, 3.4, 4.1",
+            Stage::Execute => "Section 3.5",
         }
     }
 }
@@ -267,6 +271,7 @@ impl std::fmt::Display for Stage {
             Stage::LeastMax => "least-maximum deviation",
             Stage::ActualPath => "actual path over the window",
             Stage::Intercepts => "intercepts and θ9sing",
+            Stage::Execute => "executing the maneuver",
         };
         write!(f, "{what} ({})", self.section())
     }
@@ -298,6 +303,8 @@ pub enum Move {
     ActualPathSpinning,
     /// Tracing an adjusted path.
     AdjustedPath,
+    /// Executing the avoidance maneuver (Section 3.5).
+    Maneuver,
 }
 
 impl std::fmt::Display for Move {
@@ -317,6 +324,7 @@ impl std::fmt::Display for Move {
             Move::ActualPath => f.write_str("the actual path"),
             Move::ActualPathSpinning => f.write_str("the actual path (joint 4 spinning)"),
             Move::AdjustedPath => f.write_str("the adjusted path"),
+            Move::Maneuver => f.write_str("the avoidance maneuver"),
         }
     }
 }

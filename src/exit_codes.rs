@@ -10,3 +10,6 @@ pub const BAD_INPUT: i32 = 2;
 pub const OUTPUT_FAILED: i32 = 3;
 /// An internal failure of the method (e.g. the series did not converge).
 pub const INTERNAL: i32 = 4;
+/// Every case was planned, but some trajectory exceeds a URDF joint position or velocity limit
+/// (each named in the table and `summary.csv`); the trajectories were written (`plan`).
+pub const LIMITS_EXCEEDED: i32 = 5;

@@ -19,6 +19,7 @@ use wristcross::closed_loop::{TiltCentre, DEFAULT_PIVOT_M};
 use wristcross::commands::analyze::{analyze, Overrides};
 use wristcross::commands::compare::compare;
 use wristcross::commands::inspect::{inspect, InspectOptions};
+use wristcross::commands::plan::{plan, PlanOverrides};
 use wristcross::commands::trace::{trace, PathKind, TraceOptions};
 use wristcross::commands::CommandError;
 use wristcross::exit_codes;
@@ -83,6 +84,20 @@ enum Command {
     /// and the class of the actual path, as a table in the shape of the paper's Tables 2/3 and
     /// as CSV (`analysis.csv` in the task's output directory).
     Analyze {
+        /// The task file (YAML).
+        task: PathBuf,
+        /// Output directory (default: the task's `output`).
+        #[arg(long, value_name = "DIR")]
+        out: Option<PathBuf>,
+        /// Deflection construction, overriding the task's `tilt_about`.
+        #[arg(long, value_enum)]
+        tilt_about: Option<Tilt>,
+    },
+    /// Plan and execute the crossing of every case of a task: the avoidance maneuver between
+    /// the actual path before and after the singularity, as a table in the shape of the paper's
+    /// Tables 2/3, `summary.csv` and one trajectory CSV per case (`<case>.csv`) in the task's
+    /// output directory.
+    Plan {
         /// The task file (YAML).
         task: PathBuf,
         /// Output directory (default: the task's `output`).
@@ -180,6 +195,17 @@ fn run(command: Command) -> Result<(), CommandError> {
                 tilt: tilt_about.map(tilt_centre),
             },
         ),
+        Command::Plan {
+            task,
+            out,
+            tilt_about,
+        } => run_plan(
+            &task,
+            &PlanOverrides {
+                out,
+                tilt: tilt_about.map(tilt_centre),
+            },
+        ),
         Command::Compare { tasks } => {
             let report = compare(&tasks)?;
             print(&report.markdown())?;
@@ -239,7 +265,11 @@ fn tilt_centre(t: Tilt) -> TiltCentre {
     }
 }
 
-fn run_analyze(task: &std::path::Path, overrides: &Overrides) -> Result<(), CommandError> {
+/// A progress bar on standard error when it is a terminal, and its update function.
+fn progress_bar() -> (
+    Option<indicatif::ProgressBar>,
+    impl Fn(&Option<indicatif::ProgressBar>, usize, usize),
+) {
     use std::io::IsTerminal;
     let bar = std::io::stderr().is_terminal().then(|| {
         let b = indicatif::ProgressBar::new(0);
@@ -249,12 +279,66 @@ fn run_analyze(task: &std::path::Path, overrides: &Overrides) -> Result<(), Comm
         );
         b
     });
-    let report = analyze(task, overrides, |done, total| {
-        if let Some(b) = &bar {
+    let update = |bar: &Option<indicatif::ProgressBar>, done: usize, total: usize| {
+        if let Some(b) = bar {
             b.set_length(total as u64);
             b.set_position(done as u64);
         }
+    };
+    (bar, update)
+}
+
+fn run_plan(task: &std::path::Path, overrides: &PlanOverrides) -> Result<(), CommandError> {
+    let (bar, update) = progress_bar();
+    let report = plan(task, overrides, |done, total| update(&bar, done, total))?;
+    if let Some(b) = bar {
+        b.finish_and_clear();
+    }
+    // files first, then the terminal
+    let dir = &report.task.output;
+    std::fs::create_dir_all(dir).map_err(|source| CommandError::OutputDir {
+        dir: dir.clone(),
+        source,
     })?;
+    for c in &report.cases {
+        if let Ok(p) = &c.outcome {
+            let path = dir.join(format!("{}.csv", c.case.name));
+            write_atomic(&path, report.trajectory_csv(p)?.as_bytes())?;
+        }
+    }
+    let path = dir.join("summary.csv");
+    write_atomic(&path, report.summary_csv()?.as_bytes())?;
+    stdout(&report.text());
+    eprintln!(
+        "wrote {} and {} trajectories in {}",
+        path.display(),
+        report.cases.len() - report.failures(),
+        dir.display()
+    );
+    let failed = report.failures();
+    if failed > 0 {
+        for c in &report.cases {
+            if let Err(e) = &c.outcome {
+                eprintln!("error: case {}: {e}", c.case.name);
+            }
+        }
+        return Err(CommandError::CasesFailed {
+            failed,
+            total: report.cases.len(),
+        });
+    }
+    match report.beyond_limits() {
+        0 => Ok(()),
+        beyond => Err(CommandError::LimitsExceeded {
+            beyond,
+            total: report.cases.len(),
+        }),
+    }
+}
+
+fn run_analyze(task: &std::path::Path, overrides: &Overrides) -> Result<(), CommandError> {
+    let (bar, update) = progress_bar();
+    let report = analyze(task, overrides, |done, total| update(&bar, done, total))?;
     if let Some(b) = bar {
         b.finish_and_clear();
     }

@@ -5,6 +5,7 @@
 pub mod analyze;
 pub mod compare;
 pub mod inspect;
+pub mod plan;
 pub mod trace;
 
 /// Why a subcommand failed, each kind with its exit code ([`crate::exit_codes`]).
@@ -50,6 +51,15 @@ pub enum CommandError {
         /// All cases.
         total: usize,
     },
+    /// Every case of `plan` was planned, but some trajectories exceed a URDF joint limit (their
+    /// status is `limits`); all were written.
+    #[error("{beyond} of {total} trajectories exceed a URDF joint limit (status `limits`)")]
+    LimitsExceeded {
+        /// Trajectories beyond a limit.
+        beyond: usize,
+        /// All cases.
+        total: usize,
+    },
     /// Some case analyses of `compare` failed (marked in its table).
     #[error("{failed} case analyses failed (marked in the table)")]
     AnalysesFailed {
@@ -61,7 +71,7 @@ pub enum CommandError {
 impl CommandError {
     /// The process exit code for this error.
     pub fn exit_code(&self) -> i32 {
-        use crate::exit_codes::{BAD_INPUT, CASES_FAILED, OUTPUT_FAILED};
+        use crate::exit_codes::{BAD_INPUT, CASES_FAILED, LIMITS_EXCEEDED, OUTPUT_FAILED};
         match self {
             CommandError::Analyze(e) => e.exit_code(),
             CommandError::Trace(e) => e.exit_code(),
@@ -70,6 +80,7 @@ impl CommandError {
             CommandError::Output(_) | CommandError::OutputDir { .. } => OUTPUT_FAILED,
             CommandError::Option { .. } => BAD_INPUT,
             CommandError::CasesFailed { .. } | CommandError::AnalysesFailed { .. } => CASES_FAILED,
+            CommandError::LimitsExceeded { .. } => LIMITS_EXCEEDED,
         }
     }
 }

@@ -3,8 +3,11 @@
 //! are the columns; the header comes from the same type. A row of another length than the
 //! header is an error ([`super::ReportError::Csv`]), never a corrupt file.
 
-use super::view::{CaseView, TraceView};
+use super::view::{CaseView, PlanCaseView, TraceView};
 use super::{num, num_opt, ReportError};
+use crate::joints::J7;
+use crate::method::maneuver::sample::TrajectorySample;
+use crate::robot::Robot;
 use serde::Serialize;
 
 /// The field names of a row type, in order, as the CSV writer derives them from a row.
@@ -215,6 +218,200 @@ impl TraceRow {
             }
         }
         rows
+    }
+}
+
+/// One row of `plan`'s `summary.csv`: the columns of Table 2 (with the paper's beside them
+/// where the task has a reference), then the details. Angles in degrees, θ9 and C4/C9 in the
+/// paper's sign, closure errors in 10⁻⁶ m and 10⁻⁶ °, times in ms.
+#[derive(Clone, Debug, Default, Serialize)]
+pub struct SummaryRow {
+    /// Case name.
+    pub case: String,
+    /// Tool deflection (deg).
+    pub deflection_deg: String,
+    /// `ok`, `limits` or `failed`.
+    pub status: String,
+    /// Least-maximum deviation (deg).
+    pub deviation_deg: String,
+    /// Class of the actual path.
+    pub actual_path: String,
+    /// The maneuver's peak C4/C9 (Table 2's Limit).
+    pub limit_c4_per_c9: String,
+    /// Avoidance start θA9 (deg).
+    pub start_theta9_deg: String,
+    /// Avoidance end θA9 (deg).
+    pub end_theta9_deg: String,
+    /// Largest closure error of the maneuver, position (10⁻⁶ m).
+    #[serde(rename = "closure_position_1e-6_m")]
+    pub closure_position_um: String,
+    /// Largest closure error of the maneuver, angle (10⁻⁶ °).
+    #[serde(rename = "closure_angle_1e-6_deg")]
+    pub closure_angle_udeg: String,
+    /// The |C4/C9| limit after the halving rule.
+    pub rate_limit_used_c4_per_c9: String,
+    /// `true` where the peak is the rate limit.
+    pub limit_active: String,
+    /// Largest |C4/C9| of the maneuver's samples.
+    pub peak_c4_per_c9_reached: String,
+    /// Largest |joint-4 acceleration| of the maneuver's samples (rad/s²).
+    pub peak_joint4_acceleration_rad_s2: String,
+    /// θ9ref (deg).
+    pub theta9_ref_deg: String,
+    /// θ4ref (deg).
+    pub theta4_ref_deg: String,
+    /// θ9sing before (deg).
+    pub theta9_sing_before_deg: String,
+    /// θ9sing after (deg).
+    pub theta9_sing_after_deg: String,
+    /// Steps of the maneuver.
+    pub maneuver_steps: String,
+    /// Samples of the trajectory.
+    pub samples: String,
+    /// Duration of the trajectory (s).
+    pub duration_s: String,
+    /// The paper's deviation (deg).
+    pub paper_deviation_deg: String,
+    /// The paper's class.
+    pub paper_actual_path: String,
+    /// The paper's Limit.
+    pub paper_limit_c4_per_c9: String,
+    /// The paper's Start (deg).
+    pub paper_start_theta9_deg: String,
+    /// The paper's End (deg).
+    pub paper_end_theta9_deg: String,
+    /// The paper's closure error, position (10⁻⁶ m).
+    #[serde(rename = "paper_closure_position_1e-6_m")]
+    pub paper_closure_position_um: String,
+    /// The paper's closure error, angle (10⁻⁶ °).
+    #[serde(rename = "paper_closure_angle_1e-6_deg")]
+    pub paper_closure_angle_udeg: String,
+    /// Time to locate the singularity and the least maximum (ms).
+    pub time_locate_ms: String,
+    /// Time to plan the maneuver (ms).
+    pub time_plan_ms: String,
+    /// Time to execute the crossing (ms).
+    pub time_execute_ms: String,
+    /// Time to classify the actual path (ms).
+    pub time_classify_ms: String,
+    /// Why the case failed, or the URDF limits it exceeds.
+    pub reason: String,
+}
+
+impl SummaryRow {
+    /// The header: the fields' names.
+    pub fn header() -> Vec<String> {
+        field_names(&SummaryRow::default())
+    }
+
+    /// The row of one case.
+    pub fn new(c: &PlanCaseView) -> Self {
+        let mut r = SummaryRow {
+            case: c.name.clone(),
+            deflection_deg: num(c.deflection_deg),
+            status: c.status.to_string(),
+            ..SummaryRow::default()
+        };
+        if let Some(p) = &c.paper {
+            r.paper_deviation_deg = num(p.deviation_deg);
+            r.paper_actual_path = p.actual_path.clone();
+            r.paper_limit_c4_per_c9 = num(p.limit_c4_c9);
+            r.paper_start_theta9_deg = num(p.avoid_start_deg);
+            r.paper_end_theta9_deg = num(p.avoid_end_deg);
+            r.paper_closure_position_um = num(p.closure_position_um);
+            r.paper_closure_angle_udeg = num(p.closure_angle_udeg);
+        }
+        match &c.values {
+            Ok(v) => {
+                r.deviation_deg = num(v.deviation_deg);
+                r.actual_path = v.class.to_string();
+                r.limit_c4_per_c9 = num(v.limit_c4_per_c9);
+                r.start_theta9_deg = num(v.start_theta9_deg);
+                r.end_theta9_deg = num(v.end_theta9_deg);
+                r.closure_position_um = num(v.closure_position_um);
+                r.closure_angle_udeg = num(v.closure_angle_udeg);
+                r.rate_limit_used_c4_per_c9 = num(v.rate_limit_used);
+                r.limit_active = v.limit_active.to_string();
+                r.peak_c4_per_c9_reached = num(v.peak_c4_per_c9_reached);
+                r.peak_joint4_acceleration_rad_s2 = num(v.peak_joint4_acceleration_rad_s2);
+                r.theta9_ref_deg = num(v.theta9_ref_deg);
+                r.theta4_ref_deg = num(v.theta4_ref_deg);
+                r.theta9_sing_before_deg = num(v.theta9_sing_deg[0]);
+                r.theta9_sing_after_deg = num(v.theta9_sing_deg[1]);
+                r.maneuver_steps = v.maneuver_steps.to_string();
+                r.samples = v.samples.to_string();
+                r.duration_s = num(v.duration_s);
+                let [a, b, c2, d] = v.times_ms.map(num);
+                (
+                    r.time_locate_ms,
+                    r.time_plan_ms,
+                    r.time_execute_ms,
+                    r.time_classify_ms,
+                ) = (a, b, c2, d);
+                r.reason = v.violations.join("; ");
+            }
+            Err(e) => r.reason = e.clone(),
+        }
+        r
+    }
+}
+
+/// One sample of a `plan` trajectory CSV: time, segment, θ9 (paper sign), the six physical
+/// joint angles under their URDF names, θ7, C4/C9 (paper sign), joint 4's acceleration, the six
+/// joint rates and the TCP in the robot's base frame by forward kinematics
+/// ([`TrajectoryRow::header`]).
+#[derive(Clone, Debug, Serialize)]
+pub struct TrajectoryRow {
+    /// Time from the window's start (s).
+    pub time_s: String,
+    /// `before`, `avoid` or `after`.
+    pub segment: &'static str,
+    /// θ9 (deg, paper sign).
+    pub theta9_deg: String,
+    /// θ1..θ6 (deg; θ6 physical, θ6W = θ6 + θ8).
+    pub joints_deg: [String; 6],
+    /// θ7, the tool deviation (deg).
+    pub theta7_deg: String,
+    /// dθ4/dθ9 (paper sign).
+    pub c4_per_c9: String,
+    /// Joint 4's acceleration (rad/s²).
+    pub joint4_acceleration_rad_s2: String,
+    /// The six joint rates (rad/s).
+    pub rates_rad_s: [String; 6],
+    /// TCP position in the base frame (m).
+    pub tcp_m: [String; 3],
+}
+
+impl TrajectoryRow {
+    /// The header, the joint columns named `<URDF joint>_deg` and `<URDF joint>_rate_rad_s`.
+    pub fn header(joint_names: &[&str; 6]) -> Vec<String> {
+        let mut h = vec!["time_s".into(), "segment".into(), "theta9_deg".into()];
+        h.extend(joint_names.iter().map(|n| format!("{n}_deg")));
+        h.extend(["theta7_deg", "c4_per_c9", "joint4_acceleration_rad_s2"].map(String::from));
+        h.extend(joint_names.iter().map(|n| format!("{n}_rate_rad_s")));
+        h.extend(["tcp_x_m", "tcp_y_m", "tcp_z_m"].map(String::from));
+        h
+    }
+
+    /// The rows of a trajectory of `robot`.
+    pub fn rows(robot: &Robot, samples: &[TrajectorySample]) -> Vec<TrajectoryRow> {
+        samples
+            .iter()
+            .map(|s| {
+                let tcp = robot.tcp_point(&s.joints_rad);
+                TrajectoryRow {
+                    time_s: num(s.time_s),
+                    segment: s.segment.name(),
+                    theta9_deg: num(s.theta9_paper_rad().to_degrees()),
+                    joints_deg: s.joints_rad.map(|x| num(x.to_degrees())),
+                    theta7_deg: num(s.q[J7].to_degrees()),
+                    c4_per_c9: num(s.c4_per_c9),
+                    joint4_acceleration_rad_s2: num(s.joint4_acceleration_rad_s2),
+                    rates_rad_s: s.rates_rad_s.map(num),
+                    tcp_m: [tcp.x, tcp.y, tcp.z].map(num),
+                }
+            })
+            .collect()
     }
 }
 

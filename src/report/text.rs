@@ -2,7 +2,7 @@
 //! shape of the paper's Tables 2/3 with the paper's values beside ours, `trace`'s one-line
 //! summary per segment, and `inspect`'s listing of the chain and wrist.
 
-use super::view::{CaseView, TraceView};
+use super::view::{CaseView, PlanCaseView, TraceView};
 use crate::commands::inspect::InspectReport;
 use crate::method::trace::Exit;
 use crate::wrist::WristClass;
@@ -57,6 +57,59 @@ pub fn analyze_table(cases: &[CaseView]) -> String {
             }
             Err(e) => {
                 let _ = writeln!(s, "{:<10} {:>9.3} FAILED: {e}", c.name, c.deflection_deg);
+            }
+        }
+    }
+    s
+}
+
+/// `plan`'s table in the shape of Table 2: deviation, class, Limit, Start, End and the closure
+/// errors (10⁻⁶ m, 10⁻⁶ °), the paper's row beside ours where the task has a reference, and
+/// under a case the URDF limits its trajectory exceeds.
+pub fn plan_table(cases: &[PlanCaseView]) -> String {
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "{:<12} {:>8} {:>9} {:<11} {:>8} {:>8} {:>8} {:>10} {:>10}  {:<7} | {:>8} {:<11} {:>6} {:>6} {:>6} {:>7} {:>8}",
+        "case", "defl°", "deviat°", "actual", "limit", "start°", "end°", "pos 1e-6m",
+        "ang 1e-6°", "status", "p.dev°", "p.actual", "p.lim", "p.st°", "p.end°", "p.pos", "p.ang"
+    );
+    for c in cases {
+        let paper = c.paper.as_ref().map_or(String::new(), |p| {
+            format!(
+                "{:>8.3} {:<11} {:>6} {:>6.1} {:>6.1} {:>7.3} {:>8.3}",
+                p.deviation_deg,
+                p.actual_path,
+                p.limit_c4_c9,
+                p.avoid_start_deg,
+                p.avoid_end_deg,
+                p.closure_position_um,
+                p.closure_angle_udeg
+            )
+        });
+        match &c.values {
+            Ok(v) => {
+                let _ = writeln!(
+                    s,
+                    "{:<12} {:>8.3} {:>9.4} {:<11} {:>8.3} {:>8.3} {:>8.3} {:>10.2e} {:>10.2e}  {:<7} | {}",
+                    c.name,
+                    c.deflection_deg,
+                    v.deviation_deg,
+                    v.class.to_string(),
+                    v.limit_c4_per_c9,
+                    v.start_theta9_deg,
+                    v.end_theta9_deg,
+                    v.closure_position_um,
+                    v.closure_angle_udeg,
+                    c.status,
+                    paper
+                );
+                for x in &v.violations {
+                    let _ = writeln!(s, "{:<12}   beyond a URDF limit: {x}", "");
+                }
+            }
+            Err(e) => {
+                let _ = writeln!(s, "{:<12} {:>8.3} FAILED: {e}", c.name, c.deflection_deg);
             }
         }
     }

@@ -4,6 +4,7 @@
 
 use crate::closed_loop::physical_joints;
 use crate::commands::analyze::CaseResult;
+use crate::commands::plan::{CasePlan, PlanCaseResult};
 use crate::joints::{ratio_paper, theta9_paper, J7, J9};
 use crate::method::case::CaseAnalysis;
 use crate::method::classes::PathClass;
@@ -304,5 +305,112 @@ pub(crate) mod tests {
                 paper: None,
             },
         ]
+    }
+}
+
+/// The paper-sign, degree view of one case of `plan`.
+#[derive(Clone, Debug)]
+pub struct PlanCaseView {
+    /// Case name.
+    pub name: String,
+    /// Tool deflection (deg).
+    pub deflection_deg: f64,
+    /// `ok`, `limits` (planned, but beyond a URDF joint limit) or `failed`.
+    pub status: &'static str,
+    /// The values, or why the case failed.
+    pub values: Result<PlanValues, String>,
+    /// The paper's row, if the task has a reference.
+    pub paper: Option<PaperRow>,
+}
+
+/// The values of a planned case (angles in degrees, θ9 and C4/C9 in the paper's sign).
+#[derive(Clone, Debug)]
+pub struct PlanValues {
+    /// Least-maximum deviation θ7* (deg).
+    pub deviation_deg: f64,
+    /// Class of the actual path.
+    pub class: PathClass,
+    /// The maneuver's peak C4/C9, the Limit of Tables 2-3.
+    pub limit_c4_per_c9: f64,
+    /// Avoidance start θA9 (deg).
+    pub start_theta9_deg: f64,
+    /// Avoidance end θA9 (deg).
+    pub end_theta9_deg: f64,
+    /// Largest closure error of the maneuver, position (µm).
+    pub closure_position_um: f64,
+    /// Largest closure error of the maneuver, angle (µdeg).
+    pub closure_angle_udeg: f64,
+    /// The |C4/C9| limit after the halving rule.
+    pub rate_limit_used: f64,
+    /// Whether the peak is the rate limit (else the halves' matched natural peak).
+    pub limit_active: bool,
+    /// Largest |C4/C9| of the maneuver's samples.
+    pub peak_c4_per_c9_reached: f64,
+    /// Largest |joint-4 acceleration| of the maneuver's samples (rad/s²).
+    pub peak_joint4_acceleration_rad_s2: f64,
+    /// θ9ref (deg).
+    pub theta9_ref_deg: f64,
+    /// θ4ref (deg).
+    pub theta4_ref_deg: f64,
+    /// θ9sing before and after (deg).
+    pub theta9_sing_deg: [f64; 2],
+    /// Steps of the maneuver.
+    pub maneuver_steps: usize,
+    /// Samples of the trajectory.
+    pub samples: usize,
+    /// Duration of the trajectory (s).
+    pub duration_s: f64,
+    /// Stage times: locate, plan, execute, classify (ms).
+    pub times_ms: [f64; 4],
+    /// The URDF limits exceeded, one sentence each.
+    pub violations: Vec<String>,
+}
+
+impl PlanValues {
+    /// The view of a planned case.
+    pub fn new(p: &CasePlan) -> Self {
+        let m = &p.plan;
+        let cl = p.crossing.maneuver_closure;
+        let t = p.times;
+        PlanValues {
+            deviation_deg: p.deviation().to_degrees(),
+            class: p.class,
+            limit_c4_per_c9: ratio_paper(m.peak_ratio()),
+            start_theta9_deg: theta9_paper(m.start_theta9_rad()).to_degrees(),
+            end_theta9_deg: theta9_paper(m.end_theta9_rad()).to_degrees(),
+            closure_position_um: cl.position_m * 1e6,
+            closure_angle_udeg: cl.angle_rad.to_degrees() * 1e6,
+            rate_limit_used: m.rate_limit,
+            limit_active: m.limit_active,
+            peak_c4_per_c9_reached: p.peak_ratio_reached,
+            peak_joint4_acceleration_rad_s2: p.peak_acceleration_reached,
+            theta9_ref_deg: theta9_paper(p.least_max.q[J9]).to_degrees(),
+            theta4_ref_deg: p.theta4_ref().to_degrees(),
+            theta9_sing_deg: m
+                .halves
+                .map(|h| theta9_paper(h.start.theta9_sing_rad).to_degrees()),
+            maneuver_steps: p.crossing.maneuver_steps,
+            samples: p.samples.len(),
+            duration_s: p.samples.last().map_or(0.0, |s| s.time_s),
+            times_ms: [t.locate_s, t.plan_s, t.execute_s, t.classify_s].map(|x| x * 1e3),
+            violations: p.violations.iter().map(|v| v.to_string()).collect(),
+        }
+    }
+}
+
+impl PlanCaseView {
+    /// The view of one case's result.
+    pub fn new(c: &PlanCaseResult) -> Self {
+        PlanCaseView {
+            name: c.case.name.clone(),
+            deflection_deg: c.case.deflection_rad.to_degrees(),
+            status: c.status(),
+            values: c
+                .outcome
+                .as_ref()
+                .map(PlanValues::new)
+                .map_err(|e| e.to_string()),
+            paper: c.paper.clone(),
+        }
     }
 }

@@ -1,5 +1,11 @@
-//! The avoidance maneuver, Sections 3.4.1-3.5: filled by `plan` (the next stage of the method;
-//! nothing here yet).
+//! The avoidance maneuver, Sections 3.4.1-3.5: where it leaves and rejoins the actual path, how
+//! the rate and acceleration limits of joint 4 shape it, and its execution as a joint
+//! trajectory.
+//!
+//! - [`profile`]: the joint-4 profile of one half, Eqs. (1)-(3);
+//! - [`plan`]: the start point (3.4.1), the limits (3.4.2), before/after matching (3.4.3);
+//! - [`execute`]: the maneuver's steps and the whole crossing (3.5);
+//! - [`sample`]: the crossing as a time-stamped trajectory.
 //!
 //! - **3.4.1 Start point**: from the intercept on the "before" segment, advance along the actual
 //!   path (θ9 the path variable, steps ±0.3 (min(θ9ref, θ9sing) − θ9)) to
@@ -14,3 +20,8 @@
 //!
 //! The stages it builds on: [`super::least_max`] (θ9ref, θ4ref), [`super::intercept`] and
 //! [`super::singular`] (intercepts, θ9sing), [`super::limits`] (the rate-limit rules).
+
+pub mod execute;
+pub mod plan;
+pub mod profile;
+pub mod sample;

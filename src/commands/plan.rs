@@ -1,0 +1,368 @@
+//! `wristcross plan`: every case of a task crossed (Sections 3.1-3.5): the least-maximum point,
+//! the planned maneuver and its execution as a sampled joint trajectory, checked against the
+//! URDF's joint limits. Printed as a table in the shape of Tables 2/3; written as
+//! `summary.csv` and one trajectory CSV per case.
+//!
+//! One failing case does not stop the others: it is reported with its reason, and the command
+//! exits with [`crate::exit_codes::CASES_FAILED`]; a trajectory beyond a URDF joint limit marks
+//! its case (status `limits`, the joint, time and value named) and the command exits with
+//! [`crate::exit_codes::LIMITS_EXCEEDED`] when nothing failed outright.
+//!
+//! **Signs.** θ9 and C4/C9 are reported with the paper's sign of θ9 ([`crate::joints`]);
+//! `limit_c4_per_c9` is the maneuver's own peak C4/C9 in that sign, as every C4/C9 of the
+//! trajectory CSV.
+
+use crate::closed_loop::{LoopSetup, RobotModel};
+use crate::commands::analyze::AnalyzeError;
+use crate::error::{SeriesError, Stage};
+use crate::follow::{FollowSettings, Follower};
+use crate::joints::{J4, J7};
+use crate::method::classes::{actual_path_class, PathClass};
+use crate::method::least_max::{least_max, LeastMax, STATIONARITY_TOL};
+use crate::method::locate::locate;
+use crate::method::maneuver::execute::{execute_crossing, Crossing, Segment};
+use crate::method::maneuver::plan::{plan_maneuver, ManeuverLimits, ManeuverPlan, PlanError};
+use crate::method::maneuver::sample::{sample_crossing, TrajectorySample};
+use crate::method::singular::located;
+use crate::reference::{read_reference, row_at, PaperRow};
+use crate::report::csv::{to_csv, SummaryRow, TrajectoryRow};
+use crate::report::view::PlanCaseView;
+use crate::report::{text, ReportError};
+use crate::robot::{Robot, DOF};
+use crate::task::{load_task, Case, Task};
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+/// Why one case could not be planned.
+#[derive(Debug, Clone, thiserror::Error)]
+pub enum CaseError {
+    /// The loop could not be built or followed (locating, least maximum, classification).
+    #[error(transparent)]
+    Series(#[from] SeriesError),
+    /// The maneuver could not be planned (Sections 3.3-3.4.3).
+    #[error(transparent)]
+    Plan(#[from] PlanError),
+}
+
+/// A joint limit of the URDF exceeded by a trajectory sample.
+#[derive(Clone, Debug, PartialEq)]
+pub struct LimitViolation {
+    /// The URDF joint name.
+    pub joint: String,
+    /// `position` or `velocity`.
+    pub kind: &'static str,
+    /// Time of the first sample beyond the limit (s).
+    pub time_s: f64,
+    /// The value there (rad or rad/s).
+    pub value: f64,
+    /// The limit exceeded (rad or rad/s).
+    pub limit: f64,
+    /// How many samples are beyond it.
+    pub samples: usize,
+}
+
+impl std::fmt::Display for LimitViolation {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let (v, l, unit) = if self.kind == "position" {
+            (self.value.to_degrees(), self.limit.to_degrees(), "°")
+        } else {
+            (self.value, self.limit, " rad/s")
+        };
+        write!(
+            f,
+            "{} {} {:.4}{unit} beyond its limit {:.4}{unit} at t = {:.4} s ({} samples)",
+            self.joint, self.kind, v, l, self.time_s, self.samples
+        )
+    }
+}
+
+/// Wall-clock time of each stage of one case (s), as the paper times them (Section 4).
+#[derive(Clone, Copy, Debug, Default)]
+pub struct PlanTimes {
+    /// Locate the singularity and the least-maximum point (Sections 3.1, 3.2).
+    pub locate_s: f64,
+    /// Plan the maneuver (Sections 3.3-3.4.3).
+    pub plan_s: f64,
+    /// Execute the maneuver and the actual path on either side (Section 3.5).
+    pub execute_s: f64,
+    /// Classify the actual path over the window (for the table's class column; not part of
+    /// the paper's timing).
+    pub classify_s: f64,
+}
+
+/// A planned case.
+#[derive(Clone, Debug)]
+pub struct CasePlan {
+    /// The least-maximum point.
+    pub least_max: LeastMax,
+    /// The class of the actual path (Section 4).
+    pub class: PathClass,
+    /// The planned maneuver.
+    pub plan: ManeuverPlan,
+    /// The executed crossing.
+    pub crossing: Crossing,
+    /// The sampled trajectory, joints 4 and 6 shifted by whole turns into their URDF ranges.
+    pub samples: Vec<TrajectorySample>,
+    /// URDF joint limits the trajectory exceeds.
+    pub violations: Vec<LimitViolation>,
+    /// Largest |C4/C9| of the maneuver's samples.
+    pub peak_ratio_reached: f64,
+    /// Largest |joint-4 acceleration| of the maneuver's samples (rad/s², at the traversal rate).
+    pub peak_acceleration_reached: f64,
+    /// Stage times.
+    pub times: PlanTimes,
+}
+
+impl CasePlan {
+    /// The least-maximum deviation θ7* (rad).
+    pub fn deviation(&self) -> f64 {
+        self.least_max.q[J7]
+    }
+    /// θ4ref (rad).
+    pub fn theta4_ref(&self) -> f64 {
+        self.least_max.q[J4]
+    }
+}
+
+/// The result of one case.
+#[derive(Debug)]
+pub struct PlanCaseResult {
+    /// The case.
+    pub case: Case,
+    /// The plan or why it failed.
+    pub outcome: Result<CasePlan, CaseError>,
+    /// The paper's row at the same deflection, if the task has a reference.
+    pub paper: Option<PaperRow>,
+}
+
+/// The result of `plan`.
+#[derive(Debug)]
+pub struct PlanReport {
+    /// The task.
+    pub task: Task,
+    /// The robot.
+    pub robot: Robot,
+    /// One result per case, in task order.
+    pub cases: Vec<PlanCaseResult>,
+}
+
+impl PlanReport {
+    /// Number of failed cases.
+    pub fn failures(&self) -> usize {
+        self.cases.iter().filter(|c| c.outcome.is_err()).count()
+    }
+    /// Number of planned cases whose trajectory exceeds a URDF joint limit.
+    pub fn beyond_limits(&self) -> usize {
+        self.cases
+            .iter()
+            .filter(|c| c.outcome.as_ref().is_ok_and(|p| !p.violations.is_empty()))
+            .count()
+    }
+}
+
+/// Command-line settings that override the task file's.
+#[derive(Clone, Debug, Default)]
+pub struct PlanOverrides {
+    /// Output directory.
+    pub out: Option<PathBuf>,
+    /// Deflection construction.
+    pub tilt: Option<crate::closed_loop::TiltCentre>,
+}
+
+/// Plans one case: locate (3.1), least maximum (3.2), the maneuver (3.3-3.4.3), its execution
+/// (3.5), the class of the actual path (Section 4), samples and limit checks.
+pub fn plan_case(model: &RobotModel, task: &Task, case: &Case) -> Result<CasePlan, CaseError> {
+    let setup = LoopSetup {
+        deflection_rad: case.deflection_rad,
+        pivot_m: task.pivot_m,
+        tilt: task.tilt,
+    };
+    let lp = model.closed_loop(setup);
+    let f = Follower {
+        lp: &lp,
+        settings: FollowSettings {
+            order: task.order,
+            ..FollowSettings::default()
+        },
+    };
+    let mut times = PlanTimes::default();
+    let t = Instant::now();
+    let q0 = locate(&f).map_err(|e| e.in_stage(Stage::Locate))?;
+    let lm = least_max(&f, &q0, STATIONARITY_TOL).map_err(|e| e.in_stage(Stage::LeastMax))?;
+    times.locate_s = t.elapsed().as_secs_f64();
+    let near = located(&f, &lm);
+    let limits = ManeuverLimits {
+        rate_ratio: case.rate_limit,
+        acceleration_rad_s2: case.acceleration_limit_rad_s2,
+    };
+    let t = Instant::now();
+    let plan = plan_maneuver(&near, &lm, &limits, task.window_rad)?;
+    times.plan_s = t.elapsed().as_secs_f64();
+    let t = Instant::now();
+    let crossing =
+        execute_crossing(&near, &plan, task.window_rad).map_err(|e| e.in_stage(Stage::Execute))?;
+    times.execute_s = t.elapsed().as_secs_f64();
+    let t = Instant::now();
+    let class = actual_path_class(&near, &lm, task.window_rad)
+        .map_err(|e| e.in_stage(Stage::ActualPath))?
+        .class;
+    times.classify_s = t.elapsed().as_secs_f64();
+
+    let mut samples = sample_crossing(&crossing, task.traversal_rate_rad_s, task.sample_period_s);
+    shift_wrist_rolls(&model.robot, &mut samples);
+    let violations = check_limits(&model.robot, &samples);
+    let avoid = samples.iter().filter(|s| s.segment == Segment::Avoid);
+    let peak_ratio_reached = avoid.clone().map(|s| s.c4_per_c9.abs()).fold(0.0, f64::max);
+    let peak_acceleration_reached = avoid
+        .map(|s| s.joint4_acceleration_rad_s2.abs())
+        .fold(0.0, f64::max);
+    Ok(CasePlan {
+        least_max: lm,
+        class,
+        plan,
+        crossing,
+        samples,
+        violations,
+        peak_ratio_reached,
+        peak_acceleration_reached,
+        times,
+    })
+}
+
+/// Joints 4 and 6 (the wrist rolls) turn freely through a whole turn in the loop; a revolute
+/// joint with limits cannot. Each is shifted by the whole number of turns that puts the
+/// trajectory's range best into the URDF's `[lower, upper]` (its middle nearest the middle of
+/// the range), one shift for the whole trajectory so that it stays continuous.
+pub fn shift_wrist_rolls(robot: &Robot, samples: &mut [TrajectorySample]) {
+    let tau = std::f64::consts::TAU;
+    for j in [3, 5] {
+        let l = &robot.joints[j].limits;
+        let (Some(lo), Some(hi)) = (l.lower, l.upper) else {
+            continue;
+        };
+        let (min, max) = samples
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |a, s| {
+                (a.0.min(s.joints_rad[j]), a.1.max(s.joints_rad[j]))
+            });
+        if !min.is_finite() {
+            continue;
+        }
+        let k = ((0.5 * (lo + hi) - 0.5 * (min + max)) / tau).round();
+        for s in samples.iter_mut() {
+            s.joints_rad[j] += k * tau;
+        }
+    }
+}
+
+/// The URDF position and velocity limits exceeded by the samples: the first sample beyond each
+/// limit, per joint and kind.
+pub fn check_limits(robot: &Robot, samples: &[TrajectorySample]) -> Vec<LimitViolation> {
+    let mut out: Vec<LimitViolation> = Vec::new();
+    let mut note = |joint: &str, kind: &'static str, t: f64, value: f64, limit: f64| {
+        if let Some(v) = out.iter_mut().find(|v| v.joint == joint && v.kind == kind) {
+            v.samples += 1;
+        } else {
+            out.push(LimitViolation {
+                joint: joint.to_string(),
+                kind,
+                time_s: t,
+                value,
+                limit,
+                samples: 1,
+            });
+        }
+    };
+    for s in samples {
+        for j in 0..DOF {
+            let jt = &robot.joints[j];
+            let x = s.joints_rad[j];
+            if let Some(lo) = jt.limits.lower.filter(|&lo| x < lo) {
+                note(&jt.name, "position", s.time_s, x, lo);
+            }
+            if let Some(hi) = jt.limits.upper.filter(|&hi| x > hi) {
+                note(&jt.name, "position", s.time_s, x, hi);
+            }
+            let r = s.rates_rad_s[j];
+            if let Some(v) = jt.limits.velocity.filter(|&v| r.abs() > v) {
+                note(&jt.name, "velocity", s.time_s, r, v.copysign(r));
+            }
+        }
+    }
+    out
+}
+
+/// Runs `plan` on a task file; `progress` is called after each case with (done, total).
+pub fn plan(
+    task_path: &Path,
+    overrides: &PlanOverrides,
+    mut progress: impl FnMut(usize, usize),
+) -> Result<PlanReport, AnalyzeError> {
+    let mut task = load_task(task_path)?;
+    if let Some(o) = &overrides.out {
+        task.output = o.clone();
+    }
+    if let Some(t) = overrides.tilt {
+        task.tilt = t;
+    }
+    let model = RobotModel::load(&task.robot, task.tip.as_deref(), task.tool_length_m)?;
+    let reference = match &task.reference {
+        Some(p) => read_reference(p)?,
+        None => Vec::new(),
+    };
+    let total = task.cases.len();
+    let mut cases = Vec::with_capacity(total);
+    for (i, case) in task.cases.iter().enumerate() {
+        let outcome = plan_case(&model, &task, case);
+        let paper = row_at(&reference, case.deflection_rad.to_degrees()).cloned();
+        cases.push(PlanCaseResult {
+            case: case.clone(),
+            outcome,
+            paper,
+        });
+        progress(i + 1, total);
+    }
+    Ok(PlanReport {
+        task,
+        robot: model.robot,
+        cases,
+    })
+}
+
+impl PlanReport {
+    /// The paper-sign, degree view of every case.
+    pub fn views(&self) -> Vec<PlanCaseView> {
+        self.cases.iter().map(PlanCaseView::new).collect()
+    }
+
+    /// `summary.csv`.
+    pub fn summary_csv(&self) -> Result<String, ReportError> {
+        let rows: Vec<SummaryRow> = self.views().iter().map(SummaryRow::new).collect();
+        to_csv(&SummaryRow::header(), &rows)
+    }
+
+    /// The trajectory CSV of one planned case.
+    pub fn trajectory_csv(&self, p: &CasePlan) -> Result<String, ReportError> {
+        let names = self.robot.joint_names();
+        to_csv(
+            &TrajectoryRow::header(&names),
+            &TrajectoryRow::rows(&self.robot, &p.samples),
+        )
+    }
+
+    /// The table printed on the terminal.
+    pub fn text(&self) -> String {
+        text::plan_table(&self.views())
+    }
+}
+
+impl PlanCaseResult {
+    /// The status: `ok`, `limits` (planned, but beyond a URDF joint limit) or `failed`.
+    pub fn status(&self) -> &'static str {
+        match &self.outcome {
+            Ok(p) if p.violations.is_empty() => "ok",
+            Ok(_) => "limits",
+            Err(_) => "failed",
+        }
+    }
+}

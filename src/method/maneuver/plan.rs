@@ -1,0 +1,647 @@
+//! Planning the avoidance maneuver: the start point (Section 3.4.1), the adjustment of the start
+//! and end points to the rate and acceleration limits (Section 3.4.2, Eqs. (1)-(2), Appendix B)
+//! and the matching of the before and after halves (Section 3.4.3).
+//!
+//! **Sides.** "Before" is the half the traversal meets first. θ9 runs in the loop sign inside;
+//! the paper's θ9 is its opposite ([`crate::closed_loop::paper_theta9`]), so "before" (smaller
+//! paper θ9) lies at larger loop θ9: its outward direction is `+1` in the loop sign.
+//!
+//! **Start point (3.4.1).** On each side, the intercept of Section 3.3 (an adjusted path from the
+//! least-maximum point at a limited C4/C9 down to θ7 = 0) puts the plan on the segment of the
+//! actual path that the traversal arrives on (before) or leaves by (after); from there the actual
+//! path is followed towards the singularity to its first turning point or steep inflection,
+//! θ9sing (Section 3.4). The half's actual-path point starts at whichever of θ9ref and θ9sing is
+//! met first, less 0.5° (the paper's "min(θ9ref, θ9sing) − 0.5°", mirrored after). For a
+//! least-maximum deviation below 0.001° the intercepts are skipped: θ9sing = θ9ref, and the point
+//! is reached as in Section 3.1 (joint 9 turned with joint 4 locked, then joint 7 brought to
+//! zero).
+//!
+//! **Limits (3.4.2).** At an actual-path point the profile of [`super::profile`] gives the
+//! acceleration that meets the peak ratio without moving θ9 (Eq. (2)). If it exceeds the
+//! acceleration limit, or the peak cannot carry joint 4 to θ4ref, the point moves along the
+//! actual path, only away from the singularity, to the first place where both hold: within a
+//! step, the first root of `F(τ) = (V − ρ)² − 2 A (V Δ − D4)` (the acceleration limit `A` met
+//! exactly) is found on the step's series by the lower-bound iteration of Appendix B
+//! ([`crate::roots::first_root_in`]).
+//!
+//! **Matching (3.4.3).** Both halves meet at θ9ref with one ratio, the peak `V`. It starts at the
+//! rate limit (after the halving rule, signed like the joint-4 travel the maneuver makes) and is
+//! lowered to a half's natural peak whenever that half cannot reach it even accelerating all the
+//! way; both halves are then planned again at the lowered peak, which makes the other half's
+//! acceleration the adjusted one ("neither rate limit is active"). The paper's "if after reduces
+//! the rate limit further, before is repeated" is this loop. The peak used is the case's *Limit*.
+
+use super::profile::{HalfProfile, ProfileShortfall};
+use crate::closed_loop::LoopPosture;
+use crate::error::SeriesError;
+use crate::follow::{FollowSettings, Follower, SingularPoint};
+use crate::joints::{angle_diff, ADJUSTED, J4, J7, J9, ROBOT};
+use crate::method::least_max::LeastMax;
+use crate::method::limits::halving_limit;
+use crate::method::singular::{side_singularity, Side, SideSingularity};
+use crate::method::trace::{actual_path_by_j9, EventKind};
+use crate::series::{expand, Roles, MAX_ORDER};
+
+/// Below this least-maximum deviation (rad; 0.001°) the start points are found without
+/// intercepts (Section 3.4.1).
+pub const SMALL_DEVIATION_RAD: f64 = 0.001 * std::f64::consts::PI / 180.0;
+/// The separation of the initial start point from min(θ9ref, θ9sing) (rad; 0.5°, Section 3.4.1).
+pub const START_SEPARATION_RAD: f64 = 0.5 * std::f64::consts::PI / 180.0;
+/// Relative slack on the acceleration limit for a point placed exactly on it (its Newton
+/// correction onto the actual path moves it by rounding).
+pub const LIMIT_SLACK: f64 = 1e-9;
+/// Most rounds of the before/after matching (Section 3.4.3); each lowers the peak.
+pub const MAX_MATCHING_PASSES: usize = 16;
+
+/// The limits of the maneuver, in the paper's normalised form (Section 4): at a traversal rate
+/// C9 = 1 rad/s.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ManeuverLimits {
+    /// Limit of |C4/C9| (dimensionless), before the halving rule.
+    pub rate_ratio: f64,
+    /// Limit of the joint-4 acceleration at C9 = 1 rad/s (rad/s²); at a traversal rate C9 the
+    /// joint's acceleration is C9² times the normalised value.
+    pub acceleration_rad_s2: f64,
+}
+
+/// Why a maneuver could not be planned.
+#[derive(Debug, Clone, thiserror::Error)]
+#[non_exhaustive]
+pub enum PlanError {
+    /// Path following failed.
+    #[error(transparent)]
+    Series(#[from] SeriesError),
+    /// No adjusted path from the least-maximum point reached a usable actual-path segment.
+    #[error(
+        "no intercept of the actual path {side} the singularity within ±{window_deg:.3}° of \
+         θ9ref (C4/C9 tried from ±6 down to ±0.1, Section 4.1)"
+    )]
+    NoIntercept {
+        /// `before` or `after`.
+        side: &'static str,
+        /// The window searched (deg).
+        window_deg: f64,
+    },
+    /// No actual-path point within the window meets the limits.
+    #[error(
+        "no start {side} the singularity meets |C4/C9| ≤ {peak:.4} and joint-4 acceleration ≤ \
+         {acceleration:.4e} rad/s² within {travel_deg:.3}° of θ9 (Section 3.4.2)"
+    )]
+    NoFeasibleStart {
+        /// `before` or `after`.
+        side: &'static str,
+        /// The peak ratio asked for.
+        peak: f64,
+        /// The acceleration limit (rad/s² at C9 = 1 rad/s).
+        acceleration: f64,
+        /// How far the point was moved (deg of θ9).
+        travel_deg: f64,
+    },
+    /// The halves share no peak ratio (Section 3.4.3).
+    #[error(
+        "the before and after halves share no peak C4/C9 within ±{limit:.4} after {passes} \
+         passes: before reaches from {before_mean:.4} to {before_natural:.4}, after from \
+         {after_mean:.4} to {after_natural:.4} (loop sign of θ9)"
+    )]
+    NotMatched {
+        /// Passes made.
+        passes: usize,
+        /// The rate limit.
+        limit: f64,
+        /// The before half's mean slope D4/Δ (excluded end).
+        before_mean: f64,
+        /// Its natural peak.
+        before_natural: f64,
+        /// The after half's mean slope.
+        after_mean: f64,
+        /// Its natural peak.
+        after_natural: f64,
+    },
+}
+
+fn side_name(side: Side) -> &'static str {
+    match side {
+        Side::Before => "before",
+        Side::After => "after",
+    }
+}
+
+/// One side as located (Section 3.4.1), before the limits are applied.
+#[derive(Clone, Copy, Debug)]
+pub struct SideStart {
+    /// Which side.
+    pub side: Side,
+    /// The intercept and the singular feature found from it (`None` at a small deviation).
+    pub intercept: Option<SideSingularity>,
+    /// θ9sing (rad, loop sign): the first turning point or steep inflection from the intercept
+    /// towards the singularity; θ9ref at a small deviation or when none was found.
+    pub theta9_sing_rad: f64,
+    /// |C4/C9| at θ9sing on the actual path (infinite at a turning point or a small deviation).
+    pub actual_peak: f64,
+    /// The actual-path point at min(θ9ref, θ9sing) − 0.5° (mirrored after).
+    pub initial: LoopPosture,
+}
+
+/// One half of the planned maneuver.
+#[derive(Clone, Copy, Debug)]
+pub struct HalfPlan {
+    /// Where it was located.
+    pub start: SideStart,
+    /// The actual-path point where the half leaves (before) or rejoins (after) the actual path.
+    pub actual: LoopPosture,
+    /// The joint-4 profile between that point and the least-maximum point.
+    pub profile: HalfProfile,
+    /// How far the point was moved away from the singularity to meet the limits (rad of θ9).
+    pub moved_rad: f64,
+}
+
+/// The planned maneuver of one case.
+#[derive(Clone, Copy, Debug)]
+pub struct ManeuverPlan {
+    /// The least-maximum point (rad, loop sign).
+    pub least_max: LoopPosture,
+    /// The before half (Start → θ9ref) and the after half (θ9ref → End).
+    pub halves: [HalfPlan; 2],
+    /// The |C4/C9| limit after the halving rule.
+    pub rate_limit: f64,
+    /// The peak |C4/C9| of the actual path the rule was applied to (infinite where a side has a
+    /// turning point or the deviation is small).
+    pub actual_peak: f64,
+    /// Whether the peak is the rate limit (false: the halves' matched natural peak).
+    pub limit_active: bool,
+    /// Matching passes made.
+    pub passes: usize,
+}
+
+impl ManeuverPlan {
+    /// The peak ratio V at θ9ref (signed C4/C9, loop sign of θ9).
+    pub fn peak_ratio(&self) -> f64 {
+        self.halves[0].profile.peak_ratio
+    }
+    /// The difference of the halves' peak ratios at θ9ref (zero but where
+    /// [`NEGLIGIBLE_PEAK_GAP`] applies).
+    pub fn peak_mismatch(&self) -> f64 {
+        self.halves[1].profile.peak_ratio - self.halves[0].profile.peak_ratio
+    }
+    /// θ9 of the Start (rad, loop sign).
+    pub fn start_theta9_rad(&self) -> f64 {
+        self.halves[0].actual[J9]
+    }
+    /// θ9 of the End (rad, loop sign).
+    pub fn end_theta9_rad(&self) -> f64 {
+        self.halves[1].actual[J9]
+    }
+}
+
+/// The actual path's C4/C9 at `q` (loop sign), from the first series coefficients.
+pub fn actual_ratio(f: &Follower, q: &LoopPosture) -> Result<f64, SeriesError> {
+    let e = expand(
+        &f.step_start(q, 0.0),
+        &actual_path_by_j9(1.0),
+        f.settings.order,
+    )?;
+    Ok(e.c[J4][0] / e.c[J9][0])
+}
+
+/// Section 3.4.1 for one side.
+pub fn locate_side(
+    f: &Follower,
+    lm: &LeastMax,
+    side: Side,
+    window: f64,
+) -> Result<SideStart, PlanError> {
+    let out = side.outward_loop();
+    let theta9_ref = lm.q[J9];
+    if lm.q[J7].abs() < SMALL_DEVIATION_RAD {
+        // Section 3.4.1's alternative: from θ9ref, as in Section 3.1
+        let target = theta9_ref + out * START_SEPARATION_RAD;
+        let adjusted = Roles::with_passive(&ADJUSTED);
+        let q1 = last(&lm.q, f.move_joint_to(&lm.q, &adjusted, J9, target)?);
+        let q2 = last(
+            &q1,
+            f.move_joint_to(&q1, &Roles::with_passive(&ROBOT), J7, 0.0)?,
+        );
+        let initial = f.correct(&q2, &ROBOT)?;
+        return Ok(SideStart {
+            side,
+            intercept: None,
+            theta9_sing_rad: theta9_ref,
+            actual_peak: f64::INFINITY,
+            initial,
+        });
+    }
+    let s = side_singularity(f, &lm.q, side, window)?.ok_or(PlanError::NoIntercept {
+        side: side_name(side),
+        window_deg: window.to_degrees(),
+    })?;
+    let (sing, peak) = match s.event {
+        Some(e) if e.kind == EventKind::Turning => (e.q[J9], f64::INFINITY),
+        Some(e) => (e.q[J9], e.ratio.abs()),
+        None => (theta9_ref, f64::INFINITY),
+    };
+    // whichever of θ9ref and θ9sing the traversal meets first, then 0.5° further out
+    let edge = if out * (sing - theta9_ref) > 0.0 {
+        sing
+    } else {
+        theta9_ref
+    };
+    let target = edge + out * START_SEPARATION_RAD;
+    let near = with_singular_point(f, edge, lm.q[J4]);
+    let steps = near.move_joint_to(&s.intercept, &Roles::with_passive(&ROBOT), J9, target)?;
+    let initial = near.correct(&last(&s.intercept, steps), &ROBOT)?;
+    Ok(SideStart {
+        side,
+        intercept: Some(s),
+        theta9_sing_rad: sing,
+        actual_peak: peak,
+        initial,
+    })
+}
+
+/// A follower whose actual-path steps are limited to 0.3 of the distance to θ9 = `edge`
+/// (Section 3.4.1: "±0.3 (min(θ9ref, θ9sing) − θ9)").
+fn with_singular_point<'a>(f: &Follower<'a>, edge: f64, theta4_ref: f64) -> Follower<'a> {
+    Follower {
+        lp: f.lp,
+        settings: FollowSettings {
+            singular_point: Some(SingularPoint {
+                theta9_loop_rad: edge,
+                theta4_rad: theta4_ref,
+            }),
+            ..f.settings
+        },
+    }
+}
+
+fn last(q: &LoopPosture, steps: Vec<crate::follow::Step>) -> LoopPosture {
+    steps.last().map_or(*q, |s| s.end)
+}
+
+/// The peaks one half can meet at θ9ref from an actual-path point (Sections 3.4.2-3.4.3).
+///
+/// With `m = D4/Δ` the mean slope and `n = 2 D4/Δ − ρa` the natural peak, the profile at peak
+/// `V` exists for `V` between `m` (excluded) and `n` (accelerating all the way), and its
+/// acceleration `k(V) = (V − ρa)² / (2 Δ (V − m))` falls monotonically from infinity at `m` to
+/// its least, `(n − ρa)/Δ`, at `n`. So the usable peaks, within the rate limit `L` and the
+/// acceleration limit `A`, form one interval `[lo, hi]` ordered from `m` towards `n`: `hi` is `n`
+/// clipped to `±L`, `lo` the root of `|k(V)| = A` between `m` and `hi`; none where `|k(hi)| > A`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PeakRange {
+    /// The mean slope `D4/Δ`.
+    pub mean: f64,
+    /// The natural peak `2 D4/Δ − ρa`.
+    pub natural: f64,
+    /// The usable peaks `(lo, hi)`, `lo` nearer the mean slope; `None` if there are none.
+    pub usable: Option<(f64, f64)>,
+}
+
+impl PeakRange {
+    /// The usable peaks as an interval `(min, max)`.
+    fn interval(&self) -> Option<(f64, f64)> {
+        self.usable.map(|(lo, hi)| (lo.min(hi), lo.max(hi)))
+    }
+}
+
+/// [`PeakRange`] at the actual-path point `q` (θ9 loop sign, rad) where the actual path's
+/// ratio is `rho`.
+pub fn peak_range_at(q: &LoopPosture, rho: f64, lm: &LeastMax, limit: f64, amax: f64) -> PeakRange {
+    let delta = lm.q[J9] - q[J9];
+    let d4 = angle_diff(lm.q[J4], q[J4]);
+    let mean = d4 / delta;
+    let natural = super::profile::natural_peak(delta, d4, rho);
+    let dir = (natural - mean).signum();
+    let hi = if dir > 0.0 {
+        natural.min(limit)
+    } else {
+        natural.max(-limit)
+    };
+    let k = |v: f64| (v - rho).powi(2) / (2.0 * delta * (v - mean));
+    let usable = ((hi - mean) * dir > 0.0 && k(hi).abs() <= amax).then(|| {
+        // |k(V)| = A: V² − 2 (ρ + A s Δ) V + ρ² + 2 A s Δ m = 0, s = sign(Δ (V − m))
+        let s = (delta * (hi - mean)).signum();
+        let b = rho + amax * s * delta;
+        let disc = (b * b - rho * rho - 2.0 * amax * s * delta * mean).max(0.0);
+        let roots = [b - disc.sqrt(), b + disc.sqrt()];
+        let lo = roots
+            .into_iter()
+            .filter(|r| (r - mean) * dir > 0.0)
+            .fold(hi, |best, r| {
+                if (r - mean).abs() < (best - mean).abs() {
+                    r
+                } else {
+                    best
+                }
+            });
+        (lo, hi)
+    });
+    PeakRange {
+        mean,
+        natural,
+        usable,
+    }
+}
+
+fn profile_at(
+    f: &Follower,
+    q: &LoopPosture,
+    lm: &LeastMax,
+    v: f64,
+) -> Result<Result<HalfProfile, ProfileShortfall>, SeriesError> {
+    let rho = actual_ratio(f, q)?;
+    Ok(HalfProfile::solve(
+        (q[J9], q[J4], rho),
+        (lm.q[J9], lm.q[J4]),
+        v,
+    ))
+}
+
+/// [`peak_range_at`] with the actual path's ratio at `q` from its series.
+pub fn peak_range(
+    f: &Follower,
+    q: &LoopPosture,
+    lm: &LeastMax,
+    limits: (f64, f64),
+) -> Result<PeakRange, SeriesError> {
+    Ok(peak_range_at(
+        q,
+        actual_ratio(f, q)?,
+        lm,
+        limits.0,
+        limits.1,
+    ))
+}
+
+/// The common peak of two usable intervals: the largest in magnitude, or `None`.
+fn common_peak(a: (f64, f64), b: (f64, f64)) -> Option<f64> {
+    let (lo, hi) = (a.0.max(b.0), a.1.min(b.1));
+    (lo <= hi).then(|| if hi.abs() >= lo.abs() { hi } else { lo })
+}
+
+/// A gap between the halves' usable peaks this small (in C4/C9) is a rounding of a
+/// zero-deviation case (the path through a true singularity, where both halves are nearly
+/// flat): each half then keeps its own peak, and the mismatch at θ9ref is reported.
+pub const NEGLIGIBLE_PEAK_GAP: f64 = 1e-4;
+
+/// Moves along the actual path from `q0` in direction `out` (loop sign of θ9) to the first
+/// point where `usable(q, ρ)` holds (ρ the actual path's C4/C9 there), within `max_travel`
+/// (rad of θ9). Within the step where it starts to hold, the point is located on the step's
+/// series: by the lower-bound root iteration of Appendix B on `F(τ)` when a fixed peak `v` and
+/// only the acceleration limit are at stake ([`first_feasible`]), else by bisection.
+#[allow(clippy::too_many_arguments)]
+fn move_until(
+    f: &Follower,
+    q0: &LoopPosture,
+    out: f64,
+    lm: &LeastMax,
+    fixed_peak: Option<(f64, f64)>,
+    max_travel: f64,
+    usable: &dyn Fn(&LoopPosture, f64) -> bool,
+) -> Result<Option<LoopPosture>, SeriesError> {
+    let roles = actual_path_by_j9(out);
+    let mut q = *q0;
+    let mut h_plan = 0.01_f64;
+    let mut travelled = 0.0;
+    for _ in 0..f.settings.max_steps {
+        let remaining = max_travel - travelled;
+        if remaining <= 0.0 {
+            break;
+        }
+        let st = f.step_start(&q, h_plan);
+        let e = expand(&st, &roles, f.settings.order)?;
+        let mut h = f.series_step(&e, remaining.min(2.0 * h_plan), &q)?;
+        let step = f.finish_step(&q, e, &mut h)?;
+        let e = &step.expansion;
+        // ρ = C4/C9 with joint 9 at rate `out`
+        if usable(&step.end, out * e.rate(J4, step.h)) {
+            let tau = first_feasible(e, &q, out, lm, fixed_peak, step.h, usable);
+            let mut p = e.angles_at(&q, tau);
+            p[J7] = 0.0;
+            return Ok(Some(f.correct(&p, &ROBOT)?));
+        }
+        travelled += step.h;
+        h_plan = step.h.max(1e-9);
+        q = step.end;
+    }
+    Ok(None)
+}
+
+/// The first step parameter in `(0, h]` at which `usable` holds, on the step's series. With a
+/// fixed peak `V` and acceleration limit `A` (`fixed_peak`), and the profile's span of the
+/// right sign at the step start, it is the first root of
+/// `F(τ) = (V − ρ(τ))² − 2 A σ (V Δ(τ) − D4(τ))` (the acceleration limit met exactly), found by
+/// the lower-bound iteration of Appendix B; otherwise, or if that root does not make `usable`
+/// hold, bisection of `usable` on the series.
+fn first_feasible(
+    e: &crate::series::Expansion,
+    q: &LoopPosture,
+    out: f64,
+    lm: &LeastMax,
+    fixed_peak: Option<(f64, f64)>,
+    h: f64,
+    usable: &dyn Fn(&LoopPosture, f64) -> bool,
+) -> f64 {
+    let ok = |tau: f64| usable(&e.angles_at(q, tau), out * e.rate(J4, tau));
+    if let Some((v, amax)) = fixed_peak {
+        let p = e.order;
+        let delta0 = lm.q[J9] - q[J9];
+        let g0 = v * delta0 - angle_diff(lm.q[J4], q[J4]);
+        let sigma = (delta0 * (v - out * e.c[J4][0])).signum();
+        if sigma * g0 > 0.0 {
+            // u = V − ρ(τ); F = u² − 2 A σ (g0 − V out τ + Σ C4[k] τ^{k+1}/(k+1))
+            let mut u = [0.0; MAX_ORDER + 2];
+            for k in 0..p {
+                u[k] = -out * e.c[J4][k];
+            }
+            u[0] += v;
+            let mut fc = [0.0; MAX_ORDER + 2];
+            for n in 0..=p {
+                fc[n] = (0..=n)
+                    .filter(|&i| i < p && n - i < p)
+                    .map(|i| u[i] * u[n - i])
+                    .sum();
+            }
+            let c = 2.0 * amax * sigma;
+            fc[0] -= c * g0;
+            fc[1] += c * v * out;
+            for k in 0..p {
+                fc[k + 1] -= c * e.c[J4][k] / (k + 1) as f64;
+            }
+            if let Some(t) = crate::roots::first_root_in(&fc[..=p], h) {
+                // the root meets the limit exactly; the least nudge past it makes it hold
+                for nudge in [0.0, 1e-14, 1e-12, 1e-10] {
+                    let t1 = (t + nudge * h.max(1.0)).min(h);
+                    if ok(t1) {
+                        return t1;
+                    }
+                }
+            }
+        }
+    }
+    let (mut lo, mut hi) = (0.0, h);
+    for _ in 0..100 {
+        let mid = 0.5 * (lo + hi);
+        if ok(mid) {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+        if hi - lo <= 1e-15 * h {
+            break;
+        }
+    }
+    hi
+}
+
+/// Plans the maneuver of one case from its least-maximum point (Sections 3.4.1-3.4.3); `f`
+/// must know the singular point ([`crate::method::singular::located`]); `window` bounds every search along θ9
+/// (rad).
+pub fn plan_maneuver(
+    f: &Follower,
+    lm: &LeastMax,
+    limits: &ManeuverLimits,
+    window: f64,
+) -> Result<ManeuverPlan, PlanError> {
+    let sides = [
+        locate_side(f, lm, Side::Before, window)?,
+        locate_side(f, lm, Side::After, window)?,
+    ];
+    let actual_peak = sides[0].actual_peak.max(sides[1].actual_peak);
+    // the halving rule of Section 4 (the rate limit below the actual path's peak, "otherwise
+    // the avoidance maneuver isn't needed"); unchanged for an infinite peak (a turning point)
+    let rate_limit = halving_limit(limits.rate_ratio, actual_peak).abs();
+    let amax = limits.acceleration_rad_s2;
+    // points are placed just inside the acceleration limit and checked just outside it, so
+    // that rounding cannot move a placed point out
+    let lim = (rate_limit, amax * (1.0 + LIMIT_SLACK));
+    let amax_placed = amax * (1.0 - LIMIT_SLACK);
+    // Section 3.4.2: each half moves away from the singularity to its first point where some
+    // peak meets both limits
+    let mut points = [sides[0].initial, sides[1].initial];
+    for (h, s) in sides.iter().enumerate() {
+        if peak_range(f, &points[h], lm, lim)?.usable.is_none() {
+            let usable = |q: &LoopPosture, rho: f64| {
+                peak_range_at(q, rho, lm, rate_limit, amax_placed)
+                    .usable
+                    .is_some()
+            };
+            points[h] = move_until(
+                f,
+                &points[h],
+                s.side.outward_loop(),
+                lm,
+                None,
+                window,
+                &usable,
+            )?
+            .ok_or(PlanError::NoFeasibleStart {
+                side: side_name(s.side),
+                peak: rate_limit,
+                acceleration: amax,
+                travel_deg: window.to_degrees(),
+            })?;
+        }
+    }
+    // Section 3.4.3: one peak for both halves, the largest both can use; where their usable
+    // peaks do not meet, the half whose peaks lie beyond the other's moves on until it can use
+    // the other's best
+    let mut ranges = [PeakRange {
+        mean: 0.0,
+        natural: 0.0,
+        usable: None,
+    }; 2];
+    for pass in 1..=MAX_MATCHING_PASSES {
+        ranges = [
+            peak_range(f, &points[0], lm, lim)?,
+            peak_range(f, &points[1], lm, lim)?,
+        ];
+        let not_matched = |passes| PlanError::NotMatched {
+            passes,
+            limit: rate_limit,
+            before_mean: ranges[0].mean,
+            before_natural: ranges[0].natural,
+            after_mean: ranges[1].mean,
+            after_natural: ranges[1].natural,
+        };
+        let (Some(ib), Some(ia)) = (ranges[0].interval(), ranges[1].interval()) else {
+            return Err(not_matched(pass));
+        };
+        let peaks = match common_peak(ib, ia) {
+            Some(v) => [v, v],
+            None => {
+                let gap = (ib.0 - ia.1).max(ia.0 - ib.1);
+                if gap <= NEGLIGIBLE_PEAK_GAP {
+                    [ranges[0].usable, ranges[1].usable].map(|u| u.map_or(0.0, |u| u.1))
+                } else {
+                    // the half whose interval lies farther from zero moves, aiming at the
+                    // other's end nearest to it
+                    let (mover, target) = if ib.0.abs().min(ib.1.abs()) > ia.0.abs().min(ia.1.abs())
+                    {
+                        (0, if ia.1.abs() >= ia.0.abs() { ia.1 } else { ia.0 })
+                    } else {
+                        (1, if ib.1.abs() >= ib.0.abs() { ib.1 } else { ib.0 })
+                    };
+                    if ib.0.signum() != ia.0.signum() {
+                        return Err(not_matched(pass));
+                    }
+                    let s = &sides[mover];
+                    // it stops where the target becomes usable, or where its natural peak
+                    // falls to the target (the usable band can be narrower than a step): the
+                    // next pass takes the peak there
+                    let usable = |q: &LoopPosture, rho: f64| match HalfProfile::solve(
+                        (q[J9], q[J4], rho),
+                        (lm.q[J9], lm.q[J4]),
+                        target,
+                    ) {
+                        Ok(p) => p.acceleration.abs() <= amax_placed,
+                        Err(ProfileShortfall::Unreached { .. }) => true,
+                        Err(ProfileShortfall::TooSlow) => false,
+                    };
+                    points[mover] = move_until(
+                        f,
+                        &points[mover],
+                        s.side.outward_loop(),
+                        lm,
+                        Some((target, amax_placed)),
+                        window,
+                        &usable,
+                    )?
+                    .ok_or(not_matched(pass))?;
+                    continue;
+                }
+            }
+        };
+        let mut halves = Vec::with_capacity(2);
+        for (h, s) in sides.iter().enumerate() {
+            let p = profile_at(f, &points[h], lm, peaks[h])?;
+            match p {
+                Ok(p) if p.acceleration.abs() <= amax * (1.0 + LIMIT_SLACK) => {
+                    halves.push(HalfPlan {
+                        start: *s,
+                        actual: points[h],
+                        profile: p,
+                        moved_rad: (points[h][J9] - s.initial[J9]).abs(),
+                    })
+                }
+                _ => return Err(not_matched(pass)),
+            }
+        }
+        if let [before, after] = halves[..] {
+            return Ok(ManeuverPlan {
+                least_max: lm.q,
+                halves: [before, after],
+                rate_limit,
+                actual_peak,
+                limit_active: (peaks[0].abs() - rate_limit).abs() <= 1e-12 * rate_limit,
+                passes: pass,
+            });
+        }
+    }
+    Err(PlanError::NotMatched {
+        passes: MAX_MATCHING_PASSES,
+        limit: rate_limit,
+        before_mean: ranges[0].mean,
+        before_natural: ranges[0].natural,
+        after_mean: ranges[1].mean,
+        after_natural: ranges[1].natural,
+    })
+}

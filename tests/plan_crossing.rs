@@ -1,0 +1,409 @@
+//! The planned crossing (Sections 3.4.1-3.5) checked from outside the planner: every
+//! trajectory sample by forward kinematics of the robot (the TCP on the desired circle, the
+//! tool within |θ7| of its desired direction), the joint-4 rate and acceleration by finite
+//! differences of the samples, and the optimality of the Start and End by an independent
+//! search on actual-path points from an FK-only Newton solver.
+
+#[allow(dead_code)]
+mod common;
+
+use common::{loop_of, newton};
+use wristcross::closed_loop::{ClosedLoop, LoopPosture, TiltCentre};
+use wristcross::follow::Follower;
+use wristcross::joints::{J4, J5, J6, J7, J8, J9, ROBOT};
+use wristcross::method::least_max::{least_max, LeastMax, STATIONARITY_TOL};
+use wristcross::method::locate::locate;
+use wristcross::method::maneuver::execute::{execute_crossing, Crossing, ExecStep, Segment};
+use wristcross::method::maneuver::plan::{plan_maneuver, ManeuverLimits, ManeuverPlan};
+use wristcross::method::maneuver::sample::{sample_crossing, TrajectorySample};
+use wristcross::method::singular::located;
+
+const WINDOW: f64 = 30.0 * std::f64::consts::PI / 180.0;
+const PAPER_LIMITS: ManeuverLimits = ManeuverLimits {
+    rate_ratio: 48.0,
+    acceleration_rad_s2: 5000.0,
+};
+
+fn make_loop(urdf: &str, deflection_deg: f64, tilt: TiltCentre) -> ClosedLoop {
+    loop_of(urdf, deflection_deg, tilt)
+}
+
+struct Planned {
+    lm: LeastMax,
+    plan: ManeuverPlan,
+    crossing: Crossing,
+}
+
+fn plan(lp: &ClosedLoop, limits: &ManeuverLimits) -> Planned {
+    let f = Follower::new(lp);
+    let q0 = locate(&f).unwrap();
+    let lm = least_max(&f, &q0, STATIONARITY_TOL).unwrap();
+    let near = located(&f, &lm);
+    let plan = plan_maneuver(&near, &lm, limits, WINDOW).unwrap();
+    let crossing = execute_crossing(&near, &plan, WINDOW).unwrap();
+    Planned { lm, plan, crossing }
+}
+
+/// Angle between two unit vectors (rad), robust near 0.
+fn angle(a: &nalgebra::Vector3<f64>, b: &nalgebra::Vector3<f64>) -> f64 {
+    a.cross(b).norm().atan2(a.dot(b))
+}
+
+/// The FK tool axis and TCP of the robot at a sample, and the desired ones at its θ9.
+fn fk_errors(lp: &ClosedLoop, s: &TrajectorySample) -> (f64, f64) {
+    let x = lp.robot.tcp_frame(&s.joints_rad);
+    let d = lp.desired_frame(s.q[J9]);
+    let tcp_err = (x.translation.vector - d.translation.vector).norm();
+    let z = nalgebra::Vector3::z();
+    let tool_angle = angle(&(x.rotation * z), &(d.rotation * z));
+    (tcp_err, tool_angle)
+}
+
+/// Checks one crossing by forward kinematics and finite differences; returns the worst TCP
+/// error (m) for the report.
+fn check_crossing(name: &str, lp: &ClosedLoop, p: &Planned, limits: &ManeuverLimits) -> f64 {
+    let c9 = 1.0;
+    let period = 1e-3;
+    let samples = sample_crossing(&p.crossing, c9, period);
+    assert!(samples.len() > 100, "{name}: {} samples", samples.len());
+    let deviation = p.lm.q[J7].abs();
+    let mut worst_tcp: f64 = 0.0;
+    let mut worst_tool: f64 = 0.0;
+    let mut max_avoid_angle: f64 = 0.0;
+    for s in &samples {
+        let (tcp, tool) = fk_errors(lp, s);
+        worst_tcp = worst_tcp.max(tcp);
+        // the tool deviates from its desired direction by exactly |θ7| (Section 2)
+        worst_tool = worst_tool.max((tool - s.q[J7].abs()).abs());
+        match s.segment {
+            Segment::Before | Segment::After => {
+                assert!(
+                    tool < 1e-9,
+                    "{name}: actual path at t = {} has θ7 {tool:e}",
+                    s.time_s
+                )
+            }
+            Segment::Avoid => max_avoid_angle = max_avoid_angle.max(tool),
+        }
+    }
+    assert!(
+        worst_tcp < 1e-6,
+        "{name}: TCP off the desired circle by {worst_tcp:e} m"
+    );
+    assert!(
+        worst_tool < 1e-6f64.to_radians(),
+        "{name}: tool angle differs from |θ7| by {:e}°",
+        worst_tool.to_degrees()
+    );
+    // the largest deviation is the least maximum, reached at θ9ref
+    assert!(
+        max_avoid_angle <= deviation + 1e-9,
+        "{name}: maneuver deviates {:.9}° > least maximum {:.9}°",
+        max_avoid_angle.to_degrees(),
+        deviation.to_degrees()
+    );
+    let at_ref = p
+        .crossing
+        .steps
+        .iter()
+        .find(|s| s.segment == Segment::Avoid && s.step.end[J9] == p.lm.q[J9])
+        .expect("a maneuver step ends at θ9ref");
+    let q = at_ref.step.end;
+    let joints = wristcross::closed_loop::physical_joints(&q);
+    let x = lp.robot.tcp_frame(&joints);
+    let d = lp.desired_frame(q[J9]);
+    let z = nalgebra::Vector3::z();
+    let at_ref_angle = angle(&(x.rotation * z), &(d.rotation * z));
+    assert!(
+        (at_ref_angle - deviation).abs() < 1e-6f64.to_radians(),
+        "{name}: deviation at θ9ref {:.9}° vs least maximum {:.9}°",
+        at_ref_angle.to_degrees(),
+        deviation.to_degrees()
+    );
+    // joint-4 rate and acceleration from the samples, inside the maneuver: a secant slope is a
+    // mean of the slope (≤ the peak), a second difference a mean of the second derivative
+    // (≤ the acceleration limit); what is left is rounding, about 1e-16/T² rad/s²
+    let peak = p
+        .plan
+        .halves
+        .iter()
+        .map(|h| h.profile.peak_ratio.abs())
+        .fold(0.0, f64::max);
+    assert!(peak <= limits.rate_ratio * (1.0 + 1e-12));
+    let amax = limits.acceleration_rad_s2 * c9 * c9;
+    for w in samples.windows(3) {
+        if w.iter().any(|s| s.segment != Segment::Avoid) {
+            continue;
+        }
+        let slope = (w[1].joints_rad[J4] - w[0].joints_rad[J4])
+            / (w[1].theta9_paper_rad() - w[0].theta9_paper_rad());
+        assert!(
+            slope.abs() <= peak * (1.0 + 1e-9) + 1e-9,
+            "{name}: secant |C4/C9| {slope} above the peak {peak} at t = {}",
+            w[1].time_s
+        );
+        let second = (w[2].joints_rad[J4] - 2.0 * w[1].joints_rad[J4] + w[0].joints_rad[J4])
+            / (period * period);
+        assert!(
+            second.abs() <= amax * (1.0 + 1e-6) + 1e-6,
+            "{name}: second difference {second} rad/s² above {amax} at t = {}",
+            w[1].time_s
+        );
+    }
+    // θ4 and its rate continuous where the maneuver leaves and rejoins the actual path
+    let ratio =
+        |s: &ExecStep, tau: f64| s.step.expansion.rate(J4, tau) / s.step.expansion.rate(J9, tau);
+    let steps = &p.crossing.steps;
+    let first_avoid = steps
+        .iter()
+        .position(|s| s.segment == Segment::Avoid)
+        .unwrap();
+    let last_avoid = steps
+        .iter()
+        .rposition(|s| s.segment == Segment::Avoid)
+        .unwrap();
+    // the before steps were traced outward from the Start: the one next to it starts there
+    let before = &steps[first_avoid - 1];
+    let avoid0 = &steps[first_avoid];
+    assert!((before.step.start[J4] - avoid0.step.start[J4]).abs() < 1e-12);
+    assert!(
+        (ratio(before, 0.0) - ratio(avoid0, 0.0)).abs() < 1e-7 * ratio(avoid0, 0.0).abs().max(1.0),
+        "{name}: C4/C9 jumps at the Start: {} → {}",
+        ratio(before, 0.0),
+        ratio(avoid0, 0.0)
+    );
+    let avoid1 = &steps[last_avoid];
+    let after = &steps[last_avoid + 1];
+    assert!((avoid1.step.end[J4] - after.step.start[J4]).abs() < 1e-9);
+    assert!(
+        (ratio(avoid1, avoid1.step.h) - ratio(after, 0.0)).abs()
+            < 1e-7 * ratio(after, 0.0).abs().max(1.0),
+        "{name}: C4/C9 jumps at the End: {} → {}",
+        ratio(avoid1, avoid1.step.h),
+        ratio(after, 0.0)
+    );
+    worst_tcp
+}
+
+#[test]
+fn crossings_pass_forward_kinematics_and_the_limits() {
+    let cases: &[(&str, f64, TiltCentre)] = &[
+        ("urdf/ma1400.urdf", -8.0, TiltCentre::Tcp),
+        ("urdf/ma1400.urdf", -1.0, TiltCentre::Tcp),
+        ("urdf/ma1400.urdf", -0.196, TiltCentre::Tcp),
+        ("urdf/ma1400.urdf", 0.15, TiltCentre::Tcp),
+        ("urdf/ma1400.urdf", 2.0, TiltCentre::Pivot),
+        ("urdf/m710ic50e.urdf", -4.0, TiltCentre::Tcp),
+        ("urdf/m710ic50e.urdf", 0.0, TiltCentre::Tcp),
+        ("urdf/m710ic50e.urdf", 4.0, TiltCentre::Tcp),
+        ("urdf/m710ic50e.urdf", 12.2, TiltCentre::Tcp),
+        ("urdf/m710ic50e.urdf", 16.0, TiltCentre::Tcp),
+        ("urdf/m710ic50e.urdf", 6.0, TiltCentre::Pivot),
+    ];
+    for &(urdf, defl, tilt) in cases {
+        let lp = make_loop(urdf, defl, tilt);
+        let p = plan(&lp, &PAPER_LIMITS);
+        let name = format!("{urdf} {defl}° {tilt:?}");
+        let tcp = check_crossing(&name, &lp, &p, &PAPER_LIMITS);
+        println!(
+            "{name}: limit {:.3}, start {:.3}°, end {:.3}°, worst TCP error {tcp:.1e} m",
+            p.plan.peak_ratio(),
+            p.plan.start_theta9_rad().to_degrees(),
+            p.plan.end_theta9_rad().to_degrees()
+        );
+    }
+}
+
+#[test]
+fn limit_of_the_ma1400_through_rows_is_the_halving_rule_with_the_papers_sign() {
+    // Table 2's through rows: Limit 6, 12, 24, 48 for δ = −8, −4, −2, −1 and −24, −12, −6 for
+    // δ = 2, 4, 8; the maneuver's own C4/C9 (θ9 in the loop's sign) must be exactly that
+    for (defl, paper) in [
+        (-8.0, 6.0),
+        (-4.0, 12.0),
+        (-2.0, 24.0),
+        (-1.0, 48.0),
+        (2.0, -24.0),
+        (4.0, -12.0),
+        (8.0, -6.0),
+    ] {
+        let lp = make_loop("urdf/ma1400.urdf", defl, TiltCentre::Tcp);
+        let p = plan(&lp, &PAPER_LIMITS);
+        assert!(p.plan.limit_active, "δ = {defl}");
+        assert_eq!(p.plan.peak_ratio(), paper, "δ = {defl}");
+    }
+}
+
+#[test]
+fn halving_the_traversal_rate_doubles_the_duration_and_keeps_the_path() {
+    let lp = make_loop("urdf/ma1400.urdf", -1.0, TiltCentre::Tcp);
+    let p = plan(&lp, &PAPER_LIMITS);
+    // the same θ9 grid: period 1 ms at 1 rad/s, 2 ms at 0.5 rad/s
+    let fast = sample_crossing(&p.crossing, 1.0, 1e-3);
+    let slow = sample_crossing(&p.crossing, 0.5, 2e-3);
+    assert_eq!(fast.len(), slow.len());
+    let (tf, ts) = (fast.last().unwrap().time_s, slow.last().unwrap().time_s);
+    assert!((ts - 2.0 * tf).abs() < 1e-9, "{tf} s vs {ts} s");
+    for (a, b) in fast.iter().zip(&slow) {
+        for j in 0..6 {
+            assert!((a.joints_rad[j] - b.joints_rad[j]).abs() < 1e-15);
+            assert!((a.rates_rad_s[j] - 2.0 * b.rates_rad_s[j]).abs() < 1e-9);
+        }
+        assert!((a.joint4_acceleration_rad_s2 - 4.0 * b.joint4_acceleration_rad_s2).abs() < 1e-6);
+        assert_eq!(a.c4_per_c9, b.c4_per_c9);
+    }
+}
+
+#[test]
+fn a_lower_acceleration_limit_starts_earlier_and_a_lower_rate_limit_lowers_the_peak() {
+    let lp = make_loop("urdf/ma1400.urdf", -1.0, TiltCentre::Tcp);
+    let base = plan(&lp, &PAPER_LIMITS);
+    let gentle = plan(
+        &lp,
+        &ManeuverLimits {
+            acceleration_rad_s2: 500.0,
+            ..PAPER_LIMITS
+        },
+    );
+    let from_ref = |p: &Planned| (p.plan.start_theta9_rad() - p.lm.q[J9]).abs();
+    assert!(
+        from_ref(&gentle) > from_ref(&base) + 0.1f64.to_radians(),
+        "{} vs {}",
+        from_ref(&gentle).to_degrees(),
+        from_ref(&base).to_degrees()
+    );
+    check_crossing(
+        "gentle",
+        &lp,
+        &gentle,
+        &ManeuverLimits {
+            acceleration_rad_s2: 500.0,
+            ..PAPER_LIMITS
+        },
+    );
+    let slow = ManeuverLimits {
+        rate_ratio: 12.0,
+        ..PAPER_LIMITS
+    };
+    let lower = plan(&lp, &slow);
+    let peak = |p: &Planned| {
+        sample_crossing(&p.crossing, 1.0, 1e-3)
+            .iter()
+            .filter(|s| s.segment == Segment::Avoid)
+            .map(|s| s.c4_per_c9.abs())
+            .fold(0.0, f64::max)
+    };
+    assert!(
+        peak(&lower) <= 12.0 + 1e-9 && peak(&base) > 40.0,
+        "{} {}",
+        peak(&lower),
+        peak(&base)
+    );
+    check_crossing("rate 12", &lp, &lower, &slow);
+}
+
+/// An actual-path point at `theta9` (loop sign) by the FK-only Newton solver from `guess`.
+fn actual_point(lp: &ClosedLoop, guess: &LoopPosture, theta9: f64) -> LoopPosture {
+    let mut g = *guess;
+    g[J9] = theta9;
+    g[J7] = 0.0;
+    newton::solve(lp, &g, &ROBOT).unwrap().q
+}
+
+/// (θ4, dθ4/dθ9) of the actual path at `theta9`, the slope by central differences of Newton
+/// points (h = 1e-6 rad: truncation ~1e-12 · |θ4'''|, rounding ~1e-14/1e-6).
+fn actual_slope(lp: &ClosedLoop, guess: &LoopPosture, theta9: f64) -> (LoopPosture, f64) {
+    let h = 1e-6;
+    let q = actual_point(lp, guess, theta9);
+    let a = actual_point(lp, &q, theta9 + h);
+    let b = actual_point(lp, &q, theta9 - h);
+    (q, (a[J4] - b[J4]) / (2.0 * h))
+}
+
+/// Eqs. (1)-(2) written out independently: whether peak `v` serves the half from the actual
+/// point (θ9a, θ4a, ρa) to (θ9ref, θ4ref) within the acceleration limit.
+fn serves(a: (f64, f64, f64), reference: (f64, f64), v: f64, amax: f64) -> bool {
+    let delta = reference.0 - a.0;
+    let mut d4 = (reference.1 - a.1).rem_euclid(std::f64::consts::TAU);
+    if d4 > std::f64::consts::PI {
+        d4 -= std::f64::consts::TAU;
+    }
+    let r = 2.0 * (v * delta - d4) / (v - a.2);
+    let frac = r / delta;
+    frac > 0.0 && frac <= 1.0 + 1e-9 && ((v - a.2) / r).abs() <= amax
+}
+
+/// No Start (End) 0.01° nearer the singularity than the planned one meets both limits with any
+/// peak that the other half also meets (a grid of peaks 1e-3 apart over ±limit).
+fn assert_optimal(name: &str, lp: &ClosedLoop, p: &Planned, limits: &ManeuverLimits) {
+    let reference = (p.lm.q[J9], p.lm.q[J4]);
+    let step = 0.01f64.to_radians();
+    // the rate limit after the halving rule (Section 4)
+    let limit = p.plan.rate_limit;
+    let n = (2.0 * limit / 1e-3) as i64;
+    let peaks: Vec<f64> = (0..=n).map(|i| -limit + 1e-3 * i as f64).collect();
+    let amax = limits.acceleration_rad_s2;
+    let mut probed = 0;
+    for (h, half) in p.plan.halves.iter().enumerate() {
+        // only a point the limits moved can move back: the 0.5° rule of Section 3.4.1 binds
+        // the others
+        if half.moved_rad < step {
+            continue;
+        }
+        probed += 1;
+        let other = &p.plan.halves[1 - h];
+        let (qo, ro) = actual_slope(lp, &other.actual, other.actual[J9]);
+        let inward = (reference.0 - half.actual[J9]).signum();
+        let (q, r) = actual_slope(lp, &half.actual, half.actual[J9] + inward * step);
+        let shorter = peaks.iter().find(|&&v| {
+            serves((q[J9], q[J4], r), reference, v, amax)
+                && serves((qo[J9], qo[J4], ro), reference, v, amax)
+        });
+        assert!(
+            shorter.is_none(),
+            "{name}: half {h} could start 0.01° nearer with peak {shorter:?}"
+        );
+    }
+    assert!(
+        probed > 0,
+        "{name}: no half was moved by the limits; nothing to probe"
+    );
+}
+
+#[test]
+fn start_and_end_are_the_nearest_that_meet_both_limits() {
+    let gentle = ManeuverLimits {
+        rate_ratio: 48.0,
+        acceleration_rad_s2: 300.0,
+    };
+    for (urdf, defl, limits) in [
+        ("urdf/ma1400.urdf", -8.0, PAPER_LIMITS),
+        ("urdf/ma1400.urdf", 2.0, PAPER_LIMITS),
+        ("urdf/m710ic50e.urdf", -4.0, PAPER_LIMITS),
+        // a reversal: at 5000 rad/s² its start stays 0.5° from the turning point; a gentler
+        // acceleration limit makes the limits bind
+        ("urdf/m710ic50e.urdf", 4.0, gentle),
+    ] {
+        let lp = make_loop(urdf, defl, TiltCentre::Tcp);
+        let p = plan(&lp, &limits);
+        assert_optimal(&format!("{urdf} {defl}°"), &lp, &p, &limits);
+    }
+}
+
+#[test]
+fn the_virtual_wrist_is_turned_without_moving_the_robot() {
+    // at θ7 = 0 trading θ6 against θ8 leaves the chain frame as it is
+    let lp = make_loop("urdf/m710ic50e.urdf", 12.2, TiltCentre::Tcp);
+    let mut q = lp.construction_posture();
+    q[J7] = 0.0;
+    q[J6] += 1.9;
+    let a = wristcross::method::maneuver::execute::align_virtual_wrist(&lp, &q);
+    assert!((a[J6] + a[J8] - q[J6] - q[J8]).abs() < 1e-15);
+    let (w0, w1) = (lp.chain_frame(&q), lp.chain_frame(&a));
+    assert!((w0.translation.vector - w1.translation.vector).norm() < 1e-15);
+    assert!(w0.rotation.angle_to(&w1.rotation) < 1e-14);
+    // and joint 7 is normal to joints 5 and 6 again
+    let s = lp.joint_screws(&a);
+    assert!(s[J7].w.dot(&s[J5].w).abs() < 1e-12);
+    assert!(s[J7].w.dot(&s[J8].w).abs() < 1e-12);
+}
