@@ -3,19 +3,36 @@
 //! halved on rejection) are followed outward until θ7 = 0, before and after the singularity,
 //! and the intercept is accepted or rejected.
 //!
-//! **Acceptance rule** (DESIGN 7.6). The paper accepts an intercept by the signs of the actual
-//! path's slope, curvature and rate of change of curvature there, stated for its Fig. 7 case
-//! only. We accept an intercept from which the actual path leads outward to the window edge
-//! without a turning point: it lies on the segment the traversal arrives on (before) or leaves
-//! by (after). Of two accepted signs of the ratio the nearer intercept is taken (the shorter
-//! avoidance).
+//! **Acceptance rule** (Section 4.1; DESIGN 7.6). The paper accepts an intercept by the signs of
+//! the actual path's slope, curvature and rate of change of curvature there, stated for its
+//! Fig. 7 case (θ9 as a function of θ4: "positive slope and negative curvature" usable, negative
+//! slope and positive curvature "the wrong segment", slope and curvature both positive "between
+//! the inflections"). Stated so that they hold for either side, either sign of θ9 and of θ4, with
+//! `u = dθ9/dθ4`, `c = d²θ9/dθ4²`, `r = d³θ9/dθ4³` on the actual path at the intercept and `σ`
+//! the side's outward direction of θ9:
+//!
+//! 1. *slope*: `u` has the opposite sign to the intercept's C4/C9: the maneuver joins the actual
+//!    path against its steep rise (Section 4: "joins two branches with a shallower slope"); the
+//!    same sign is the wrong segment;
+//! 2. *curvature*: `c` has the sign of `σ`: going outward |dθ9/dθ4| grows, the path flattens
+//!    towards its far field; the other sign is a region between inflections;
+//! 3. *rate of curvature*: `r` has the sign of `u`: the curvature grows outward, as on the far
+//!    field; the other sign is the bend of a turning point or of an inflection (the paper's "in
+//!    instances where these tests fail, the actual path could be followed backward to identify
+//!    missed inflections").
+//!
+//! For the spherical model `s = d tan θ` of Section 4.1.1 these are exactly the signs on either
+//! side (before: `u > 0, c < 0, r > 0` for `d > 0`). The rule is local: one series expansion at
+//! the intercept, no tracing. Of two accepted signs of the ratio the nearer intercept is taken
+//! (the shorter avoidance).
 
 use crate::closed_loop::LoopPosture;
 use crate::error::SeriesError;
 use crate::follow::Follower;
 use crate::joints::{J7, J9, ROBOT};
 use crate::method::singular::Side;
-use crate::method::trace::{adjusted_roles, trace_actual, EventKind, Exit};
+use crate::method::trace::{actual_path_by_j4, adjusted_roles, trace_actual, EventKind, Exit};
+use crate::series::expand;
 
 /// First intercept ratio |C4/C9| (Section 4.1: ±6 worked for every reported case).
 pub const INTERCEPT_RATIO: f64 = 6.0;
@@ -51,7 +68,7 @@ pub fn find_intercept(
             let Some(q) = intercept(f, lm, end, ratio)? else {
                 continue;
             };
-            if accepted(f, &q, end)? {
+            if verdict(f, &q, side, ratio)? == Verdict::Usable {
                 let dist = (q[J9] - lm[J9]).abs();
                 if best.is_none_or(|b| dist < b.0) {
                     best = Some((dist, q, ratio));
@@ -66,10 +83,54 @@ pub fn find_intercept(
     Ok(None)
 }
 
-/// The acceptance rule: the actual path from the intercept `q` leads outward to `end` (θ9, rad,
-/// loop sign) without turning back; inflections far out (d(θ) of Eq. (5) varying) do not
-/// disqualify it.
-pub fn accepted(f: &Follower, q: &LoopPosture, end: f64) -> Result<bool, SeriesError> {
+/// What the acceptance rule says of an intercept (Section 4.1, Fig. 7(a)).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Verdict {
+    /// All three signs as on the usable region.
+    Usable,
+    /// The slope has the intercept's sign: the wrong segment.
+    WrongSegment,
+    /// The curvature has the wrong sign: a region between inflections.
+    BetweenInflections,
+    /// The curvature falls outward: the bend of a turning point or an inflection.
+    CurvatureFalls,
+}
+
+/// The derivatives `(dθ9/dθ4, d²θ9/dθ4², d³θ9/dθ4³)` of the actual path at `q` (θ9 in the loop
+/// sign), from the series with joint 4 driving at unit rate, joint 9 passive (Section 3.4).
+pub fn theta9_of_theta4(f: &Follower, q: &LoopPosture) -> Result<[f64; 3], SeriesError> {
+    let e = expand(
+        &f.step_start(q, 0.0),
+        &actual_path_by_j4(1.0),
+        f.settings.order,
+    )?;
+    // θ9(t) = θ9 + Σ C9[k] t^{k+1}/(k+1), t the change of θ4
+    Ok([e.c[J9][0], e.c[J9][1], 2.0 * e.c[J9][2]])
+}
+
+/// The acceptance rule (see the module documentation) at the intercept `q` on `side`, reached
+/// at `ratio_loop`.
+pub fn verdict(
+    f: &Follower,
+    q: &LoopPosture,
+    side: Side,
+    ratio_loop: f64,
+) -> Result<Verdict, SeriesError> {
+    let [u, c, r] = theta9_of_theta4(f, q)?;
+    Ok(if u * ratio_loop >= 0.0 {
+        Verdict::WrongSegment
+    } else if c * side.outward_loop() <= 0.0 {
+        Verdict::BetweenInflections
+    } else if r * u <= 0.0 {
+        Verdict::CurvatureFalls
+    } else {
+        Verdict::Usable
+    })
+}
+
+/// The former, global acceptance test, kept as an independent check of [`verdict`]: the actual
+/// path from the intercept `q` leads outward to `end` (θ9, rad, loop sign) without turning back.
+pub fn leads_outward(f: &Follower, q: &LoopPosture, end: f64) -> Result<bool, SeriesError> {
     let out = trace_actual(f, q, end, 1)?;
     Ok(out.exit == Exit::End && out.count(EventKind::Turning) == 0)
 }

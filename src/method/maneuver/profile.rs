@@ -216,19 +216,42 @@ mod tests {
     }
 
     #[test]
-    fn eq3_step_turns_joint_4_by_one_radian() {
-        for (c4, a) in [(2.0, 5.0), (-3.0, 40.0), (0.1, -7.0), (6.0, -0.5)] {
+    fn eq3_step_is_the_one_radian_turn_or_shorter() {
+        // Eq. (3) takes |C4/Ċ4|, as if rate and acceleration agreed in sign: exact where they
+        // do, shorter than the first 1-rad turn (conservative) where they do not
+        for (c4, a) in [
+            (2.0, 5.0),
+            (-3.0, -40.0),
+            (6.0, -0.5),
+            (-3.0, 40.0),
+            (0.1, -7.0),
+        ] {
             let s = one_radian_step(c4, a);
-            let turn = |s: f64| c4 * s + 0.5 * a * s * s;
+            let turn = |t: f64| c4 * t + 0.5 * a * t * t;
+            // the first time |θ4 change| = 1, by a fine scan and bisection
+            let mut t = 0.0;
+            while turn(t + 1e-4).abs() < 1.0 {
+                t += 1e-4;
+            }
+            let (mut lo, mut hi) = (t, t + 1e-4);
+            for _ in 0..60 {
+                let m = 0.5 * (lo + hi);
+                if turn(m).abs() < 1.0 {
+                    lo = m
+                } else {
+                    hi = m
+                }
+            }
             assert!(
-                close(turn(s).abs(), 1.0, 1e-12),
-                "c4 {c4} a {a}: s {s} turns {}",
-                turn(s)
+                s <= hi * (1.0 + 1e-12),
+                "c4 {c4} a {a}: {s} > first turn {hi}"
             );
-            // and no shorter step turns it by 1 rad either way
-            for i in 1..100 {
-                let t = s * i as f64 / 100.0;
-                assert!(turn(t).abs() < 1.0 + 1e-12);
+            if c4 * a > 0.0 {
+                assert!(
+                    close(turn(s).abs(), 1.0, 1e-12),
+                    "c4 {c4} a {a}: turns {}",
+                    turn(s)
+                );
             }
         }
     }
