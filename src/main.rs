@@ -308,20 +308,22 @@ fn run_plan(task: &std::path::Path, overrides: &PlanOverrides) -> Result<(), Com
     }
     let path = dir.join("summary.csv");
     write_atomic(&path, report.summary_csv()?.as_bytes())?;
-    stdout(&report.text());
-    eprintln!(
+    // The files are complete; only now the terminal.
+    let printed = print(&report.text());
+    note(&format!(
         "wrote {} and {} trajectories in {}",
         path.display(),
         report.cases.len() - report.failures(),
         dir.display()
-    );
+    ));
+    for c in &report.cases {
+        if let Err(e) = &c.outcome {
+            note(&format!("error: case {}: {e}", c.case.name));
+        }
+    }
+    printed?;
     let failed = report.failures();
     if failed > 0 {
-        for c in &report.cases {
-            if let Err(e) = &c.outcome {
-                eprintln!("error: case {}: {e}", c.case.name);
-            }
-        }
         return Err(CommandError::CasesFailed {
             failed,
             total: report.cases.len(),
