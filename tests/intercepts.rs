@@ -2,7 +2,6 @@
 //! verdict checked against what the actual path does when traced, independently of the three
 //! signs the rule reads at the intercept.
 
-#[allow(dead_code)]
 mod common;
 
 use common::loop_of;

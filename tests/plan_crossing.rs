@@ -4,7 +4,6 @@
 //! differences of the samples, and the optimality of the Start and End by an independent
 //! search on actual-path points from an FK-only Newton solver.
 
-#[allow(dead_code)]
 mod common;
 
 use common::{loop_of, newton};

@@ -449,8 +449,8 @@ fn first_feasible(
         if sigma * g0 > 0.0 {
             // u = V − ρ(τ); F = u² − 2 A σ (g0 − V out τ + Σ C4[k] τ^{k+1}/(k+1))
             let mut u = [0.0; MAX_ORDER + 2];
-            for k in 0..p {
-                u[k] = -out * e.c[J4][k];
+            for (uk, ck) in u.iter_mut().zip(&e.c[J4][..p]) {
+                *uk = -out * ck;
             }
             u[0] += v;
             let mut fc = [0.0; MAX_ORDER + 2];
@@ -463,8 +463,8 @@ fn first_feasible(
             let c = 2.0 * amax * sigma;
             fc[0] -= c * g0;
             fc[1] += c * v * out;
-            for k in 0..p {
-                fc[k + 1] -= c * e.c[J4][k] / (k + 1) as f64;
+            for (k, ck) in e.c[J4][..p].iter().enumerate() {
+                fc[k + 1] -= c * ck / (k + 1) as f64;
             }
             if let Some(t) = crate::roots::first_root_in(&fc[..=p], h) {
                 // the root meets the limit exactly; the least nudge past it makes it hold

@@ -78,7 +78,8 @@ impl HalfProfile {
         let d4 = crate::joints::angle_diff(theta4_ref, theta4a);
         let span = 2.0 * (v * delta - d4) / (v - rho_a);
         let frac = span / delta;
-        if !(frac > 0.0) {
+        // NaN (V at ρa) counts as too slow
+        if frac.is_nan() || frac <= 0.0 {
             return Err(ProfileShortfall::TooSlow);
         }
         if frac > 1.0 + SPAN_SLACK {
