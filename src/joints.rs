@@ -6,10 +6,11 @@
 //! [`number`] gives the paper's number for messages.
 //!
 //! **Sign of joint 9.** Inside, θ9 has the sign of the plain D-H loop `A1⋯A8·A9(θ9) = I`
-//! (DESIGN 3.3); the paper's tables report θ9, and so C4/C9, with the opposite sign (its Limit
-//! column is positive for negative deflections). Every conversion between the two goes through
-//! [`theta9_paper`] / [`theta9_loop`] and [`ratio_paper`] / [`ratio_loop`]; names ending in
-//! `_loop` or `_paper` say which sign a value has.
+//! (DESIGN 3.2). The paper's tables report θ9 and C4/C9 with that same sign: read with its Limit
+//! column as the maneuver's own C4/C9, they give the sign of every Limit in Tables 2 and 3
+//! (DESIGN 3.4). The reported sign is still set in one place, here: every conversion goes
+//! through [`theta9_paper`] / [`theta9_loop`] and [`ratio_paper`] / [`ratio_loop`], and names
+//! ending in `_loop` or `_paper` say which convention a value is in.
 
 use std::fmt;
 
@@ -73,24 +74,27 @@ impl fmt::Display for JointSet {
     }
 }
 
+/// The sign of the paper's θ9 relative to the loop's (DESIGN 3.4): `+1`, the two run together.
+pub const PAPER_SIGN: f64 = 1.0;
+
 /// θ9 in the paper's sign (Tables 2, 3: θA9) from the loop sign (rad or deg alike).
 pub fn theta9_paper(theta9_loop: f64) -> f64 {
-    -theta9_loop
+    PAPER_SIGN * theta9_loop
 }
 
 /// θ9 in the loop sign from the paper's sign (rad or deg alike).
 pub fn theta9_loop(theta9_paper: f64) -> f64 {
-    -theta9_paper
+    PAPER_SIGN * theta9_paper
 }
 
 /// C4/C9 in the paper's sign of θ9 from the loop sign (dimensionless).
 pub fn ratio_paper(ratio_loop: f64) -> f64 {
-    -ratio_loop
+    PAPER_SIGN * ratio_loop
 }
 
 /// C4/C9 in the loop sign of θ9 from the paper's sign (dimensionless).
 pub fn ratio_loop(ratio_paper: f64) -> f64 {
-    -ratio_paper
+    PAPER_SIGN * ratio_paper
 }
 
 /// The signed difference `a − b` wrapped to (−π, π] (rad).

@@ -76,8 +76,8 @@ fn check_tcp_on_the_desired_path(csv: &Csv, lp: &ClosedLoop) {
         let tcp = lp.robot.tcp_point(&q);
         let radius = line_distance(&axis, &Screw::line(&tcp, &axis.w));
         assert!((radius - 0.3).abs() < 1e-9, "TCP {radius} m from joint 9");
-        // θ9 (paper sign) is minus the loop angle of the desired TCP
-        let desired = lp.desired_tcp(-r[t9].to_radians());
+        // θ9 in the paper's sign, converted to the loop's (DESIGN 3.4)
+        let desired = lp.desired_tcp(wristcross::joints::theta9_loop(r[t9].to_radians()));
         assert!(
             (tcp - desired).norm() < 1e-9,
             "TCP off the desired point by {:e} m at θ9 = {}°",
@@ -129,15 +129,16 @@ fn ma1400_minus_8_is_a_through_path_on_both_branches() {
             - seg.iter().map(|r| r[t4]).fold(f64::MAX, f64::min);
         assert!(span > 120.0 && span < 200.0, "θ4 span {span}");
     }
-    // DESIGN 4.5 (independent implementation): peak |dθ4/dθ9| 8.3 on the through path, and
-    // positive for a negative deflection in the paper's sign
+    // DESIGN 4.5 (independent implementation): peak |dθ4/dθ9| 8.3 on the through path; with
+    // θ9 in the paper's sign it is negative for a negative deflection, against the sign of the
+    // paper's Limit (+6), the maneuver's own C4/C9 (DESIGN 3.4)
     let peak = csv
         .rows
         .iter()
         .map(|r| r[ratio])
         .filter(|x| x.is_finite())
-        .fold(f64::MIN, f64::max);
-    assert!((peak - 8.3).abs() < 0.1, "peak C4/C9 {peak}");
+        .fold(0.0_f64, |a, x| if x.abs() > a.abs() { x } else { a });
+    assert!((peak + 8.3).abs() < 0.1, "peak C4/C9 {peak}");
 }
 
 #[test]

@@ -18,6 +18,16 @@ use wristcross::method::trace::{
 
 const WINDOW: f64 = 30.0 * std::f64::consts::PI / 180.0;
 
+/// The side whose outward direction is `+1` in the loop sign of θ9 (the cases below are chosen
+/// there; which of before and after that is, is the reporting convention's business).
+fn plus_side() -> Side {
+    if Side::Before.outward_loop() > 0.0 {
+        Side::Before
+    } else {
+        Side::After
+    }
+}
+
 fn least_max_of(lp: &ClosedLoop) -> LeastMax {
     let f = Follower::new(lp);
     let q0 = locate(&f).unwrap();
@@ -41,27 +51,36 @@ fn follow_to(near: &Follower, q: &LoopPosture, theta9: f64) -> LoopPosture {
 #[test]
 fn usable_and_wrong_segment_are_the_two_branches_of_a_through_path() {
     // Section 4: the maneuver "joins two branches": it leaves the actual path on one branch
-    // before the singularity and meets the other after it. The usable intercept before is on
-    // the branch the after-side intercept is not; the wrong segment is the after side's branch
+    // before the singularity and meets the other after it. The usable intercept on one side is on
+    // the branch the other side's intercept is not; the wrong segment is on the other's branch
     for (urdf, defl) in [("urdf/ma1400.urdf", -8.0), ("urdf/m710ic50e.urdf", -4.0)] {
         let lp = loop_of(urdf, defl, TiltCentre::Tcp);
         let lm = least_max_of(&lp);
         let f = Follower::new(&lp);
         let near = located(&f, &lm);
-        let after = find_intercept(&near, &lm.q, Side::After, WINDOW)
+        let side = plus_side();
+        let other = if side == Side::Before {
+            Side::After
+        } else {
+            Side::Before
+        };
+        let across = find_intercept(&near, &lm.q, other, WINDOW)
             .unwrap()
-            .expect("an after-side intercept");
+            .expect("an intercept on the other side");
         let mut seen = Vec::new();
         for ratio in [6.0, -6.0] {
-            let (q, v) = at(&near, &lm, Side::Before, ratio).expect("an intercept");
-            // follow this branch through the singular region to the after intercept's θ9
-            let there = follow_to(&near, &q, after.q[J9]);
-            let same_branch = same_robot_posture(&there, &after.q);
+            let (q, v) = at(&near, &lm, side, ratio).expect("an intercept");
+            // follow this branch through the singular region to the other intercept's θ9
+            let there = follow_to(&near, &q, across.q[J9]);
+            let same_branch = same_robot_posture(&there, &across.q);
             println!(
-                "{urdf} {defl}° ratio {ratio}: {v:?}, on the after side's branch: {same_branch}"
+                "{urdf} {defl}° ratio {ratio}: {v:?}, on the other side's branch: {same_branch}"
             );
             match v {
-                Verdict::Usable => assert!(!same_branch, "{urdf}: usable but on the after branch"),
+                Verdict::Usable => assert!(
+                    !same_branch,
+                    "{urdf}: usable but on the other side's branch"
+                ),
                 Verdict::WrongSegment => assert!(same_branch, "{urdf}: wrong segment elsewhere"),
                 other => panic!("{urdf} {defl}° ratio {ratio}: {other:?}"),
             }
@@ -79,8 +98,9 @@ fn no_intercept_is_detected_where_the_deviation_never_vanishes() {
     let lm = least_max_of(&lp);
     let f = Follower::new(&lp);
     let near = located(&f, &lm);
-    assert!(at(&near, &lm, Side::Before, -3.0).is_none());
-    let end = lm.q[J9] + Side::Before.outward_loop() * WINDOW;
+    let side = plus_side();
+    assert!(at(&near, &lm, side, -3.0).is_none());
+    let end = lm.q[J9] + side.outward_loop() * WINDOW;
     let t = trace_adjusted(&near, &lm.q, end, -3.0).unwrap();
     let sign = lm.q[J7].signum();
     let least = t
@@ -100,16 +120,17 @@ fn curvature_of_the_wrong_sign_steepens_outward() {
     let lm = least_max_of(&lp);
     let f = Follower::new(&lp);
     let near = located(&f, &lm);
-    let out = Side::Before.outward_loop();
+    let side = plus_side();
+    let out = side.outward_loop();
     let trend = |q: &LoopPosture| {
         let t = trace_actual(&near, q, q[J9] + out * 1f64.to_radians(), 4).unwrap();
         let r = |i: usize| t.samples[i].c4_per_c9.abs();
         r(t.samples.len() - 1) - r(1)
     };
-    let (q, v) = at(&near, &lm, Side::Before, -12.0).expect("an intercept");
+    let (q, v) = at(&near, &lm, side, -12.0).expect("an intercept");
     assert_eq!(v, Verdict::BetweenInflections);
     assert!(trend(&q) > 0.0, "|C4/C9| falls outward: {}", trend(&q));
-    let (q, v) = at(&near, &lm, Side::Before, 6.0).expect("an intercept");
+    let (q, v) = at(&near, &lm, side, 6.0).expect("an intercept");
     assert_eq!(v, Verdict::Usable);
     assert!(trend(&q) < 0.0, "|C4/C9| grows outward: {}", trend(&q));
 }
@@ -122,17 +143,18 @@ fn falling_curvature_marks_the_bend_of_a_turning_point() {
     let lm = least_max_of(&lp);
     let f = Follower::new(&lp);
     let near = located(&f, &lm);
-    let toward = lm.q[J9] - Side::Before.outward_loop() * WINDOW;
+    let side = plus_side();
+    let toward = lm.q[J9] - side.outward_loop() * WINDOW;
     let to_turn = |q: &LoopPosture| {
         let t = trace_actual_to_event(&near, q, toward).unwrap();
         let e = t.events.iter().find(|e| e.is_singular_feature()).unwrap();
         assert_eq!(e.kind, EventKind::Turning);
         (q[J9] - e.q[J9]).abs().to_degrees()
     };
-    let (q, v) = at(&near, &lm, Side::Before, -33.0).expect("an intercept");
+    let (q, v) = at(&near, &lm, side, -33.0).expect("an intercept");
     assert_eq!(v, Verdict::CurvatureFalls);
     let bend = to_turn(&q);
-    let (q, v) = at(&near, &lm, Side::Before, -6.0).expect("an intercept");
+    let (q, v) = at(&near, &lm, side, -6.0).expect("an intercept");
     assert_eq!(v, Verdict::Usable);
     let far = to_turn(&q);
     println!("turning point {bend:.3}° from the rejected intercept, {far:.3}° from the used one");

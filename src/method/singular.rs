@@ -67,12 +67,13 @@ pub enum Side {
 }
 
 impl Side {
-    /// The direction of θ9 in the loop sign that leads away from the singularity on this side
-    /// (paper-sign before = smaller paper θ9 = larger loop θ9).
+    /// The direction of θ9 in the loop sign that leads away from the singularity on this side:
+    /// before is at smaller θ9 in the paper's sign, and the paper's sign is the loop's times
+    /// [`crate::joints::PAPER_SIGN`] (DESIGN 3.4).
     pub fn outward_loop(&self) -> f64 {
         match self {
-            Side::Before => 1.0,
-            Side::After => -1.0,
+            Side::Before => -crate::joints::PAPER_SIGN,
+            Side::After => crate::joints::PAPER_SIGN,
         }
     }
 }
