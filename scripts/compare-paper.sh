@@ -1,10 +1,16 @@
 #!/usr/bin/env bash
-# Regenerates docs/paper-comparison.md: the analysis of every row of the paper's Tables 2 and 3
-# under both deflection constructions (tcp, pivot), beside the paper's values, with the reasons
-# for each difference. Usage: scripts/compare-paper.sh
+# Regenerates docs/paper-comparison.md: the analysis and the planned maneuver of every row of
+# the paper's Tables 2 and 3 under both deflection constructions (tcp, pivot), beside the
+# paper's values, with the reasons for each difference. Usage: scripts/compare-paper.sh
 set -euo pipefail
 cd "$(dirname "$0")/.."
-cargo build --release --quiet
+# the binary: $WRISTCROSS if set, else this checkout's release build
+if [ -n "${WRISTCROSS:-}" ]; then
+  bin=$WRISTCROSS
+else
+  cargo build --release --quiet
+  bin=target/release/wristcross
+fi
 out=docs/paper-comparison.md
 tmp=$(mktemp "${out}.XXXXXX")
 trap 'rm -f "$tmp"' EXIT
@@ -15,10 +21,10 @@ trap 'rm -f "$tmp"' EXIT
   echo "\`tasks/table2_ma1400.yaml\` and \`tasks/table3_m710ic50e.yaml\`; the paper's values are its"
   echo "Tables 2 and 3 as transcribed in \`tests/data/\`. \`tcp\` and \`pivot\` are the two deflection"
   echo "constructions of \`docs/DESIGN.md\` (the paper's Fig. 3(b), which would fix it, is missing)."
-  echo "The avoidance start/end and closure-error columns of the tables belong to the planning stage"
-  echo "and are compared there."
+  echo "The first table of each robot is the analysis (deviation, class, the halving rule's Limit);"
+  echo "the second is the avoidance maneuver of \`wristcross plan\` (Limit, Start, End, closure)."
   echo
-  target/release/wristcross compare tasks/table2_ma1400.yaml tasks/table3_m710ic50e.yaml
+  "$bin" compare tasks/table2_ma1400.yaml tasks/table3_m710ic50e.yaml
 } > "$tmp"
 mv "$tmp" "$out"
 trap - EXIT

@@ -4,21 +4,25 @@
 //! `docs/paper-comparison.md`.
 
 use super::analyze::{analyze, AnalyzeError, AnalyzeReport, Overrides};
+use super::plan::{plan, PlanOverrides, PlanReport};
 use crate::closed_loop::TiltCentre;
-use crate::report::markdown::{comparison, Comparison};
+use crate::report::markdown::{comparison, plan_comparison, Comparison, PlanComparison};
 use std::path::PathBuf;
 
-/// The result of `compare`: each task analysed under `tcp` and under `pivot`.
+/// The result of `compare`: each task analysed and planned under `tcp` and under `pivot`.
 #[derive(Debug)]
 pub struct CompareReport {
     /// Per task, the `tcp` and the `pivot` analysis.
     pub tasks: Vec<[AnalyzeReport; 2]>,
+    /// Per task, the `tcp` and the `pivot` plan.
+    pub plans: Vec<[PlanReport; 2]>,
 }
 
 impl CompareReport {
     /// Number of failed case analyses, over both constructions.
     pub fn failures(&self) -> usize {
-        self.tasks.iter().flatten().map(|r| r.failures()).sum()
+        self.tasks.iter().flatten().map(|r| r.failures()).sum::<usize>()
+            + self.plans.iter().flatten().map(|r| r.failures()).sum::<usize>()
     }
 
     /// The comparison as Markdown.
@@ -45,13 +49,28 @@ impl CompareReport {
                 pivot: pivot.views(),
             })
             .collect();
-        comparison(&tasks)
+        let plans: Vec<PlanComparison> = self
+            .tasks
+            .iter()
+            .zip(&self.plans)
+            .map(|(t, [tcp, pivot])| PlanComparison {
+                robot: t[0]
+                    .task
+                    .robot
+                    .file_name()
+                    .map_or(String::new(), |n| n.to_string_lossy().into_owned()),
+                tcp: tcp.views(),
+                pivot: pivot.views(),
+            })
+            .collect();
+        format!("{}\n{}", comparison(&tasks), plan_comparison(&plans))
     }
 }
 
-/// Analyses each task under both deflection constructions.
+/// Analyses and plans each task under both deflection constructions.
 pub fn compare(tasks: &[PathBuf]) -> Result<CompareReport, AnalyzeError> {
     let mut out = Vec::new();
+    let mut plans = Vec::new();
     for t in tasks {
         let run = |tilt| {
             let o = Overrides {
@@ -61,6 +80,14 @@ pub fn compare(tasks: &[PathBuf]) -> Result<CompareReport, AnalyzeError> {
             analyze(t, &o, |_, _| {})
         };
         out.push([run(TiltCentre::Tcp)?, run(TiltCentre::Pivot)?]);
+        let run_plan = |tilt| {
+            let o = PlanOverrides {
+                out: None,
+                tilt: Some(tilt),
+            };
+            plan(t, &o, |_, _| {})
+        };
+        plans.push([run_plan(TiltCentre::Tcp)?, run_plan(TiltCentre::Pivot)?]);
     }
-    Ok(CompareReport { tasks: out })
+    Ok(CompareReport { tasks: out, plans })
 }

@@ -2,7 +2,7 @@
 //! row by row, under both deflection constructions (DESIGN 5). Every finding in it is computed
 //! from the reports it is given: nothing about the numerics is written here by hand.
 
-use super::view::CaseView;
+use super::view::{CaseView, PlanCaseView};
 use crate::reference::PaperRow;
 use std::fmt::Write as _;
 
@@ -318,4 +318,99 @@ Reasons for the differences (the construction and the search behind them: DESIGN
 ";
         assert_eq!(got, want, "\n{got}");
     }
+}
+
+/// Half a unit of the last decimal the paper prints its closure errors with (three decimals of
+/// 10⁻⁶ m and 10⁻⁶ °).
+const PRINTED_HALF_UNIT: f64 = 0.0005;
+
+/// One task planned under both constructions, against its reference table.
+#[derive(Clone, Debug)]
+pub struct PlanComparison {
+    /// The robot's file name.
+    pub robot: String,
+    /// The cases under `tcp`.
+    pub tcp: Vec<PlanCaseView>,
+    /// The same cases under `pivot`.
+    pub pivot: Vec<PlanCaseView>,
+}
+
+/// The avoidance columns of Tables 2 and 3 (Limit, Start, End, closure errors) beside `plan`'s,
+/// row by row under both constructions, with the agreement counted.
+pub fn plan_comparison(tasks: &[PlanComparison]) -> String {
+    let mut s = String::new();
+    let cell = |c: &PlanCaseView, f: &dyn Fn(&super::view::PlanValues) -> String| {
+        c.values.as_ref().map_or("failed".into(), f)
+    };
+    for t in tasks {
+        let _ = writeln!(s, "## {}: the avoidance maneuver (`plan`)
+", t.robot);
+        let _ = writeln!(
+            s,
+            "Limit is the maneuver's peak C4/C9 (the rate limit after the halving rule, or the \
+             halves' matched peak where it is not reached); Start and End are θA9 (°); closure \
+             errors are the maneuver's largest, in 10⁻⁶ m and 10⁻⁶ °.\n"
+        );
+        let _ = writeln!(
+            s,
+            "| δ (°) | Limit paper | tcp | pivot | Start paper | tcp | pivot | End paper | tcp | \
+             pivot | pos. paper | tcp | pivot | angle paper | tcp | pivot |"
+        );
+        let _ = writeln!(s, "|{}", "---|".repeat(16));
+        let (mut rows, mut sign, mut equal_through, mut through, mut below) = (0, 0, 0, 0, 0);
+        for (a, b) in t.tcp.iter().zip(&t.pivot) {
+            let Some(p) = &a.paper else { continue };
+            rows += 1;
+            if let Ok(v) = &a.values {
+                if v.limit_c4_per_c9.signum() == p.limit_c4_c9.signum() {
+                    sign += 1;
+                }
+                if p.actual_path == "Through" {
+                    through += 1;
+                    if v.limit_c4_per_c9 == p.limit_c4_c9 {
+                        equal_through += 1;
+                    }
+                }
+                // the paper prints three decimals: its 0.000 is anything below 0.0005
+                if v.closure_position_um <= p.closure_position_um + PRINTED_HALF_UNIT
+                    && v.closure_angle_udeg <= p.closure_angle_udeg + PRINTED_HALF_UNIT
+                {
+                    below += 1;
+                }
+            }
+            let lim = |v: &super::view::PlanValues| format!("{:.3}", v.limit_c4_per_c9);
+            let st = |v: &super::view::PlanValues| format!("{:.3}", v.start_theta9_deg);
+            let en = |v: &super::view::PlanValues| format!("{:.3}", v.end_theta9_deg);
+            let pos = |v: &super::view::PlanValues| format!("{:.1e}", v.closure_position_um);
+            let ang = |v: &super::view::PlanValues| format!("{:.1e}", v.closure_angle_udeg);
+            let _ = writeln!(
+                s,
+                "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {:.3} | {} | {} | {:.3} | {} | {} |",
+                p.deflection_deg,
+                p.limit_c4_c9,
+                cell(a, &lim),
+                cell(b, &lim),
+                p.avoid_start_deg,
+                cell(a, &st),
+                cell(b, &st),
+                p.avoid_end_deg,
+                cell(a, &en),
+                cell(b, &en),
+                p.closure_position_um,
+                cell(a, &pos),
+                cell(b, &pos),
+                p.closure_angle_udeg,
+                cell(a, &ang),
+                cell(b, &ang),
+            );
+        }
+        let _ = writeln!(
+            s,
+            "\nUnder `tcp`: the Limit's sign as the paper's on {sign} of {rows} rows; the Limit \
+             equal to the paper's on {equal_through} of the paper's {through} through rows; both \
+             closure errors at or below the paper's (to its three printed decimals) on {below} \
+             of {rows} rows.\n"
+        );
+    }
+    s
 }
