@@ -91,8 +91,9 @@ pub fn order_is_followable(order: usize) -> bool {
 /// The result of one step.
 #[derive(Clone, Debug)]
 pub struct Step {
-    /// The expansion at the start of the step.
-    pub expansion: Expansion,
+    /// The expansion at the start of the step, boxed: it is some 20 kB (coefficient arrays
+    /// sized for the highest order), and steps are moved and collected by the hundred.
+    pub expansion: Box<Expansion>,
     /// The posture at the start.
     pub start: LoopPosture,
     /// The step length taken.
@@ -222,7 +223,7 @@ impl<'a> Follower<'a> {
             let closure = self.lp.closure_error(&end);
             if closure.within(limit) {
                 return Ok(Step {
-                    expansion,
+                    expansion: Box::new(expansion),
                     start: *q,
                     h: *h,
                     end,
@@ -339,8 +340,14 @@ impl<'a> Follower<'a> {
     /// [`crate::roots::first_root_in`]), and steps exactly there (so it never overruns the zero),
     /// otherwise the allowed step; the corrector of the next step removes what the predictor
     /// left. It stops when `value · initial ≤ |initial| · 1e-10` (the value has fallen to 1e-10
-    /// or changed sign) or the root is closer than 1e-12 (the paper's conditions). Returns the posture there, or `None` if the zero is not
-    /// reached within `max_travel`.
+    /// or changed sign) or the root is closer than 1e-12 (the paper's conditions). Returns the
+    /// posture there, or `None` if the zero is not reached within `max_travel`.
+    ///
+    /// `receding_stops`: Appendix B's case (e), the value moving away from zero with upward
+    /// curvature at a step's start, "is taken to be the absence of a root and the search stops"
+    /// (`None` at once); otherwise the search goes on with the next step, as the paper also
+    /// allows, up to `max_travel`.
+    #[allow(clippy::too_many_arguments)]
     pub fn find_zero_angle_derivative(
         &self,
         start: &LoopPosture,
@@ -349,6 +356,7 @@ impl<'a> Follower<'a> {
         d: usize,
         target: f64,
         max_travel: f64,
+        receding_stops: bool,
     ) -> Result<Option<LoopPosture>, SeriesError> {
         let mut q = *start;
         let mut h_plan = self.settings.max_step_rad.min(0.05);
@@ -369,6 +377,11 @@ impl<'a> Follower<'a> {
             }
             let remaining = max_travel - travelled;
             if remaining <= 0.0 {
+                return Ok(None);
+            }
+            if receding_stops
+                && crate::roots::t_zero_bound(&buf[..n]).case == crate::roots::BoundCase::E
+            {
                 return Ok(None);
             }
             let tx = self.series_step(&e, remaining.min(2.0 * h_plan), &q)?;

@@ -7,13 +7,14 @@ mod common;
 use common::loop_of;
 use wristcross::closed_loop::{ClosedLoop, LoopPosture, TiltCentre};
 use wristcross::follow::Follower;
-use wristcross::joints::{J7, J9};
+use wristcross::joints::{J7, J9, ROBOT};
 use wristcross::method::intercept::{find_intercept, intercept, verdict, Verdict};
 use wristcross::method::least_max::{least_max, LeastMax, STATIONARITY_TOL};
 use wristcross::method::locate::locate;
 use wristcross::method::singular::{located, Side};
 use wristcross::method::trace::{
-    same_robot_posture, trace_actual, trace_actual_to_event, trace_adjusted, EventKind,
+    adjusted_roles, same_robot_posture, trace_actual, trace_actual_to_event, trace_adjusted,
+    EventKind,
 };
 
 const WINDOW: f64 = 30.0 * std::f64::consts::PI / 180.0;
@@ -68,7 +69,7 @@ fn usable_and_wrong_segment_are_the_two_branches_of_a_through_path() {
             .unwrap()
             .expect("an intercept on the other side");
         let mut seen = Vec::new();
-        for ratio in [6.0, -6.0] {
+        for ratio in [24.0, -24.0] {
             let (q, v) = at(&near, &lm, side, ratio).expect("an intercept");
             // follow this branch through the singular region to the other intercept's θ9
             let there = follow_to(&near, &q, across.q[J9]);
@@ -113,22 +114,36 @@ fn no_intercept_is_detected_where_the_deviation_never_vanishes() {
 
 #[test]
 fn curvature_of_the_wrong_sign_steepens_outward() {
-    // MA1400 at −0.196° (an s-curve case): before the singularity, C4/C9 = −12 meets the
-    // branch near θ4 = 180° where θ9(θ4) curves the other way (the paper's "between the
-    // inflections"); traced outward, |C4/C9| there grows, where on a usable intercept it falls
+    // MA1400 at −0.196° (an s-curve case): C4/C9 = −12 followed on past the point where θ7
+    // turns away from zero (which `intercept` stops at, Appendix B case (e)) meets the branch
+    // near θ4 = 180° where θ9(θ4) curves the other way, the paper's "between the inflections";
+    // traced outward, |C4/C9| there grows, where on a usable intercept it falls
     let lp = loop_of("urdf/ma1400.urdf", -0.196, TiltCentre::Tcp);
     let lm = least_max_of(&lp);
     let f = Follower::new(&lp);
     let near = located(&f, &lm);
     let side = plus_side();
     let out = side.outward_loop();
+    assert!(
+        at(&near, &lm, side, -12.0).is_none(),
+        "the search stops at case (e)"
+    );
+    let roles = |q: &LoopPosture, h: f64| adjusted_roles(q, out, -12.0, h);
+    let mut q = near
+        .find_zero_angle_derivative(&lm.q, &roles, J7, 0, 0.0, WINDOW, false)
+        .unwrap()
+        .expect("θ7 reaches zero further out");
+    q[J7] = 0.0;
+    let q = near.correct(&q, &ROBOT).unwrap();
     let trend = |q: &LoopPosture| {
         let t = trace_actual(&near, q, q[J9] + out * 1f64.to_radians(), 4).unwrap();
         let r = |i: usize| t.samples[i].c4_per_c9.abs();
         r(t.samples.len() - 1) - r(1)
     };
-    let (q, v) = at(&near, &lm, side, -12.0).expect("an intercept");
-    assert_eq!(v, Verdict::BetweenInflections);
+    assert_eq!(
+        verdict(&near, &q, side, -12.0).unwrap(),
+        Verdict::BetweenInflections
+    );
     assert!(trend(&q) > 0.0, "|C4/C9| falls outward: {}", trend(&q));
     let (q, v) = at(&near, &lm, side, 6.0).expect("an intercept");
     assert_eq!(v, Verdict::Usable);

@@ -49,7 +49,7 @@ fn turning_point_of_the_50e_reversal() {
     let dir = -e.c[J9][0].signum();
     let roles = |_: &LoopPosture, _: f64| actual_path_by_j4(dir);
     let q = f
-        .find_zero_angle_derivative(&q0, &roles, J9, 1, 0.0, std::f64::consts::PI)
+        .find_zero_angle_derivative(&q0, &roles, J9, 1, 0.0, std::f64::consts::PI, false)
         .unwrap()
         .expect("a turning point within half a turn of joint 4");
     // independent: θ9 as a function of θ4 is stationary at the found θ4
@@ -80,7 +80,7 @@ fn inflection_of_the_ma1400_through_path() {
     // joint 9 drives towards the singular region (loop θ9 decreasing)
     let roles = |_: &LoopPosture, _: f64| actual_path_by_j9(-1.0);
     let q = f
-        .find_zero_angle_derivative(&q0, &roles, 3, 2, 0.0, 20f64.to_radians())
+        .find_zero_angle_derivative(&q0, &roles, 3, 2, 0.0, 20f64.to_radians(), false)
         .unwrap()
         .expect("an inflection within 20°");
     let unknowns = [0, 1, 2, 3, 4, 5];

@@ -21,8 +21,17 @@ pub struct CompareReport {
 impl CompareReport {
     /// Number of failed case analyses, over both constructions.
     pub fn failures(&self) -> usize {
-        self.tasks.iter().flatten().map(|r| r.failures()).sum::<usize>()
-            + self.plans.iter().flatten().map(|r| r.failures()).sum::<usize>()
+        self.tasks
+            .iter()
+            .flatten()
+            .map(|r| r.failures())
+            .sum::<usize>()
+            + self
+                .plans
+                .iter()
+                .flatten()
+                .map(|r| r.failures())
+                .sum::<usize>()
     }
 
     /// The comparison as Markdown.

@@ -137,7 +137,9 @@ pub fn leads_outward(f: &Follower, q: &LoopPosture, end: f64) -> Result<bool, Se
 
 /// The adjusted path at constant `ratio` (loop sign) from `start` towards `end` (θ9, rad,
 /// loop sign) until θ7 reaches zero (Appendix B, `findZeroAngleDerivative(0)` on joint 7),
-/// then placed exactly on the actual path. `None` if θ7 does not reach zero before `end`.
+/// then placed exactly on the actual path. `None` if θ7 does not reach zero before `end`, or
+/// turns away from zero first (Appendix B case (e): "the absence of a root and the search
+/// stops", Section 4.1: the intercept path that "does not intercept any branch").
 pub fn intercept(
     f: &Follower,
     start: &LoopPosture,
@@ -147,7 +149,7 @@ pub fn intercept(
     let rate = (end - start[J9]).signum();
     let roles = |q: &LoopPosture, h_plan: f64| adjusted_roles(q, rate, ratio, h_plan);
     let travel = (end - start[J9]).abs();
-    let Some(mut p) = f.find_zero_angle_derivative(start, &roles, J7, 0, 0.0, travel)? else {
+    let Some(mut p) = f.find_zero_angle_derivative(start, &roles, J7, 0, 0.0, travel, true)? else {
         return Ok(None);
     };
     if (p[J9] - start[J9]).abs() < 1e-9 {

@@ -343,8 +343,12 @@ pub fn plan_comparison(tasks: &[PlanComparison]) -> String {
         c.values.as_ref().map_or("failed".into(), f)
     };
     for t in tasks {
-        let _ = writeln!(s, "## {}: the avoidance maneuver (`plan`)
-", t.robot);
+        let _ = writeln!(
+            s,
+            "## {}: the avoidance maneuver (`plan`)
+",
+            t.robot
+        );
         let _ = writeln!(
             s,
             "Limit is the maneuver's peak C4/C9 (the rate limit after the halving rule, or the \
