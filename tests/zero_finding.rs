@@ -109,7 +109,10 @@ fn intercept_of_an_adjusted_path_with_the_actual_path() {
     let f = Follower::new(&lp);
     let lm = least_max(&f, &lp.construction_posture(), 1e-12).unwrap();
     let end = lm.q[J9] - 30f64.to_radians();
-    let q = intercept(&f, &lm.q, end, -6.0)
+    // towards smaller θ9 at C4/C9 = +6: at −6 θ7 turns away from zero first, which ends the
+    // search as Appendix B's case (e) ("no intercept", Section 4.1)
+    assert!(intercept(&f, &lm.q, end, -6.0).unwrap().is_none());
+    let q = intercept(&f, &lm.q, end, 6.0)
         .unwrap()
         .expect("θ7 reaches zero");
     // on the actual path: θ7 = 0 and the loop closed (independently: Newton leaves it in place)
