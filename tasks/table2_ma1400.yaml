@@ -42,7 +42,7 @@ tip: tcp
 tool_length: 0.0
 tilt_about: tcp
 pivot: 0.3
-traversal_rate: 1.0
+traversal_rate: 0.1   # rad/s; the normalised results do not depend on it (DESIGN 11.6)
 rate_limit: 48
 acceleration_limit: 5000
 order: 10
