@@ -406,3 +406,29 @@ fn the_virtual_wrist_is_turned_without_moving_the_robot() {
     assert!(s[J7].w.dot(&s[J5].w).abs() < 1e-12);
     assert!(s[J7].w.dot(&s[J8].w).abs() < 1e-12);
 }
+
+#[test]
+fn where_neither_rate_limit_is_active_the_accelerations_are_adjusted() {
+    // MA1400 at ±0.15° (an s-curve case): the halves' natural peaks (accelerating all the way)
+    // are below the rate limit 48 and differ; both meet at the lower one, the half that could
+    // go faster accelerating over part of its length only (Section 3.4.3)
+    for defl in [-0.15, 0.15] {
+        let lp = make_loop("urdf/ma1400.urdf", defl, TiltCentre::Tcp);
+        let p = plan(&lp, &PAPER_LIMITS);
+        assert!(!p.plan.limit_active, "δ = {defl}");
+        let [b, a] = p.plan.halves.map(|h| h.profile);
+        assert_eq!(b.peak_ratio, a.peak_ratio, "δ = {defl}: one peak at θ9ref");
+        assert!(b.peak_ratio.abs() < 48.0);
+        // one half accelerates over all of its length (R = Δ), the other over part of it
+        let frac = |h: &wristcross::method::maneuver::profile::HalfProfile| {
+            h.span_rad / (h.theta9_ref_rad - h.theta9_actual_rad)
+        };
+        let (fb, fa) = (frac(&b), frac(&a));
+        assert!(
+            ((fb - 1.0).abs() < 1e-9) != ((fa - 1.0).abs() < 1e-9),
+            "δ = {defl}: spans {fb} and {fa}"
+        );
+        assert!(fb.min(fa) < 1.0 - 1e-3);
+        check_crossing(&format!("MA1400 {defl}°"), &lp, &p, &PAPER_LIMITS);
+    }
+}
