@@ -141,8 +141,6 @@ pub struct Expansion {
     pub order: usize,
     /// Rate coefficients `C[j][k]`, `k < p`.
     pub c: [[f64; K]; N],
-    /// Screw coefficients `T[j][k]`, `k ≤ p`.
-    pub t: [[Screw; K]; N],
     /// Virtual displacement rate coefficients `C_V[r][j][k]`, `k ≤ p`.
     pub cv: [[[f64; K]; N]; MAX_GUIDED],
     /// Number of virtual displacements.
@@ -303,13 +301,14 @@ pub fn expand(start: &StepStart, roles: &Roles, order: usize) -> Result<Expansio
     let mut e = Expansion {
         order,
         c: [[0.0; K]; N],
-        t: [[Screw::ZERO; K]; N],
         cv: [[[0.0; K]; N]; MAX_GUIDED],
         virtual_count: nu,
         gamma: [[0.0; K]; MAX_GUIDED],
     };
+    // the screw series T[j][k], k ≤ p: needed only while expanding
+    let mut t = [[Screw::ZERO; K]; N];
     for j in 0..N {
-        e.t[j][0] = t0[j];
+        t[j][0] = t0[j];
     }
     let mut t6p = [Screw::ZERO; K];
     t6p[0] = start.screw_6p;
@@ -395,7 +394,7 @@ pub fn expand(start: &StepStart, roles: &Roles, order: usize) -> Result<Expansio
         let mut t_bc = if k == 0 { start.t_bc0 } else { Screw::ZERO };
         for j in 0..N {
             for m in 0..k {
-                t_bc += e.t[j][k - m] * e.c[j][m];
+                t_bc += t[j][k - m] * e.c[j][m];
             }
         }
         // baseline rates C_β[k] (A7)
@@ -423,7 +422,7 @@ pub fn expand(start: &StepStart, roles: &Roles, order: usize) -> Result<Expansio
             if i < N {
                 acc += t0[i] * c_beta[i];
                 for m in 0..k {
-                    acc += e.t[i][k - m] * e.c[i][m];
+                    acc += t[i][k - m] * e.c[i][m];
                 }
             }
         }
@@ -435,7 +434,7 @@ pub fn expand(start: &StepStart, roles: &Roles, order: usize) -> Result<Expansio
             }
             let mut s = t_beta_c[i].lie(&t0[i]);
             for m in 0..k {
-                s += tc[i][m].lie(&e.t[i][k - m]);
+                s += tc[i][m].lie(&t[i][k - m]);
             }
             t_beta_next[i] = s * inv;
         }
@@ -457,7 +456,7 @@ pub fn expand(start: &StepStart, roles: &Roles, order: usize) -> Result<Expansio
                 for i in 0..N {
                     rhs += t_beta_next[i] * e.cv[v][i][0];
                     for m in 1..=k {
-                        rhs += e.t[i][k + 1 - m] * e.cv[v][i][m];
+                        rhs += t[i][k + 1 - m] * e.cv[v][i][m];
                     }
                 }
                 if vd.driver == VirtualDriver::Joint6p {
@@ -525,7 +524,7 @@ pub fn expand(start: &StepStart, roles: &Roles, order: usize) -> Result<Expansio
             for r in 0..nu {
                 s += t_gamma[i][r] * (gamma[r] * inv);
             }
-            e.t[i][k + 1] = s;
+            t[i][k + 1] = s;
         }
         let mut s = t6p_beta_next;
         for r in 0..nu {
