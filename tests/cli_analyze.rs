@@ -360,7 +360,7 @@ fn tool_off_the_joint_6_axis_is_refused() {
 // ---- 3. Table 3 and the CSV format ---------------------------------------------------------
 
 /// The columns of `analysis.csv`, in order: `analyze_table` in `src/commands/analyze.rs`.
-const ANALYSIS_COLUMNS: [&str; 30] = [
+const ANALYSIS_COLUMNS: [&str; 31] = [
     "case",
     "deflection_deg",
     "status",
@@ -373,6 +373,7 @@ const ANALYSIS_COLUMNS: [&str; 30] = [
     "theta9_sing_after_deg",
     "sing_after_kind",
     "peak_actual_c4_per_c9",
+    "peak_actual_note",
     "limit_c4_per_c9_halving_rule",
     "min_sigma_actual_path",
     "model_d0_deg",
@@ -395,13 +396,14 @@ const ANALYSIS_COLUMNS: [&str; 30] = [
 
 /// The columns of [`ANALYSIS_COLUMNS`] without a unit: names, classes, kinds, counts, the
 /// dimensionless ratio C4/C9 and σ_min, and the error text.
-const UNITLESS_COLUMNS: [&str; 13] = [
+const UNITLESS_COLUMNS: [&str; 14] = [
     "case",
     "status",
     "actual_path",
     "sing_before_kind",
     "sing_after_kind",
     "peak_actual_c4_per_c9",
+    "peak_actual_note",
     "limit_c4_per_c9_halving_rule",
     "min_sigma_actual_path",
     "model_max_real_roots",
@@ -459,7 +461,10 @@ fn table3_runs_and_writes_the_csv() {
     let lines: Vec<&str> = stdout.lines().collect();
     assert_eq!(lines.len(), 14, "header + 13 cases:\n{stdout}");
     assert!(lines[0].starts_with("case"), "{}", lines[0]);
-    assert!(lines[0].contains("paper"), "{}", lines[0]);
+    // the paper's columns under headers of their own, each once
+    for h in ["p.dev°", "p.class", "p.limit"] {
+        assert_eq!(lines[0].matches(h).count(), 1, "{}", lines[0]);
+    }
     for (i, (line, (row, paper_row))) in lines[1..]
         .iter()
         .zip(csv.rows.iter().zip(&paper.rows))

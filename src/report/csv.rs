@@ -4,7 +4,7 @@
 //! header is an error ([`super::ReportError::Csv`]), never a corrupt file.
 
 use super::view::{CaseView, PlanCaseView, TraceView};
-use super::{num, num_opt, ReportError};
+use super::{num, num_opt, sci, ReportError};
 use crate::joints::J7;
 use crate::method::maneuver::sample::TrajectorySample;
 use crate::robot::Robot;
@@ -65,8 +65,11 @@ pub struct AnalysisRow {
     pub theta9_sing_after_deg: String,
     /// Kind of the singular feature after.
     pub sing_after_kind: String,
-    /// Peak C4/C9 on the actual path (paper sign).
+    /// Peak C4/C9 on the actual path (paper sign); empty where it is unbounded (see
+    /// `peak_actual_note`).
     pub peak_actual_c4_per_c9: String,
+    /// Why `peak_actual_c4_per_c9` is empty: `unbounded (turning point)`; empty otherwise.
+    pub peak_actual_note: String,
     /// The halving rule's Limit (through paths only).
     pub limit_c4_per_c9_halving_rule: String,
     /// Smallest singular value of the actual path's screw matrix.
@@ -131,8 +134,11 @@ impl AnalysisRow {
                 r.theta9_sing_after_deg = num_opt(v.theta9_sing_deg[1]);
                 r.sing_after_kind = v.sing_kind[1].to_string();
                 r.peak_actual_c4_per_c9 = num(v.peak_ratio_paper);
+                if !v.peak_ratio_paper.is_finite() {
+                    r.peak_actual_note = "unbounded (turning point)".into();
+                }
                 r.limit_c4_per_c9_halving_rule = num_opt(v.limit);
-                r.min_sigma_actual_path = num(v.min_sigma);
+                r.min_sigma_actual_path = sci(v.min_sigma);
                 if let Some(m) = &v.model {
                     r.model_d0_deg = num(m.d0_deg);
                     r.model_dc_deg = num(m.dc_deg);
@@ -212,8 +218,8 @@ impl TraceRow {
                     joints_deg: s.joints_deg.map(num),
                     theta7_deg: num(s.theta7_deg),
                     c4_per_c9_rad_per_rad: num(s.c4_per_c9),
-                    closure_position_m: num(s.closure_position_m),
-                    closure_angle_deg: num(s.closure_angle_deg),
+                    closure_position_m: sci(s.closure_position_m),
+                    closure_angle_deg: sci(s.closure_angle_deg),
                 });
             }
         }
@@ -328,8 +334,8 @@ impl SummaryRow {
                 r.limit_c4_per_c9 = num(v.limit_c4_per_c9);
                 r.start_theta9_deg = num(v.start_theta9_deg);
                 r.end_theta9_deg = num(v.end_theta9_deg);
-                r.closure_position_um = num(v.closure_position_um);
-                r.closure_angle_udeg = num(v.closure_angle_udeg);
+                r.closure_position_um = sci(v.closure_position_um);
+                r.closure_angle_udeg = sci(v.closure_angle_udeg);
                 r.rate_limit_used_c4_per_c9 = num(v.rate_limit_used);
                 r.limit_active = v.limit_active.to_string();
                 r.peak_c4_per_c9_reached = num(v.peak_c4_per_c9_reached);
@@ -443,9 +449,9 @@ mod tests {
     #[test]
     fn analysis_header_is_the_row_type() {
         let h = AnalysisRow::header();
-        assert_eq!(h.len(), 30);
+        assert_eq!(h.len(), 31);
         assert_eq!(h[0], "case");
-        assert_eq!(h[29], "error");
+        assert_eq!(h[30], "error");
         assert!(h
             .iter()
             .filter(|c| c.starts_with("time_"))

@@ -35,23 +35,35 @@ impl ReportError {
     }
 }
 
-/// A number for CSV: ten decimals (trailing zeros trimmed) in the usual range, scientific
-/// notation for very small or large magnitudes; `inf`/`-inf` for infinities; empty for NaN.
+/// Decimals of [`num`]: 1e-10 of a degree is 2e-12 rad, below every tolerance the method works
+/// to; a value smaller than half a unit of the last decimal prints as `0`.
+pub const DECIMALS: usize = 10;
+
+/// A number for CSV, in one format for every column it is used in: fixed-point with
+/// [`DECIMALS`] decimals, trailing zeros trimmed, never `-0` (a value that rounds to zero is
+/// `0`); an empty cell for a value that is not finite (the row's status or note columns say
+/// why). Spreadsheets and strict CSV readers parse every such cell.
 pub fn num(x: f64) -> String {
-    if x.is_nan() {
+    if !x.is_finite() {
         return String::new();
     }
-    if x.is_infinite() {
-        return if x > 0.0 { "inf" } else { "-inf" }.into();
-    }
-    if x == 0.0 {
-        return "0".into();
-    }
-    let a = x.abs();
-    if (1e-3..1e7).contains(&a) {
-        let s = format!("{x:.10}");
-        let s = s.trim_end_matches('0').trim_end_matches('.');
+    let s = format!("{x:.DECIMALS$}");
+    let s = s.trim_end_matches('0').trim_end_matches('.');
+    if s == "-0" || s.is_empty() {
+        "0".into()
+    } else {
         s.to_string()
+    }
+}
+
+/// A number for CSV columns of errors and other magnitudes that span many decades (closure
+/// errors, singular values), in one format: scientific with six decimals (`1.234567e-15`),
+/// `0` for zero, an empty cell for a value that is not finite.
+pub fn sci(x: f64) -> String {
+    if !x.is_finite() {
+        String::new()
+    } else if x == 0.0 {
+        "0".into()
     } else {
         format!("{x:.6e}")
     }
@@ -64,26 +76,27 @@ pub fn num_opt(x: Option<f64>) -> String {
 
 #[cfg(test)]
 mod tests {
-    use super::num;
+    use super::{num, sci};
 
     #[test]
     fn numbers_round_trip_to_their_precision() {
-        for x in [
-            1.0,
-            -29.71352110243,
-            1.661629672422e-15,
-            123456.5,
-            0.0,
-            -2.5e-9,
-        ] {
+        for x in [1.0, -29.71352110243, 123456.5, 0.0, -2.5e-9, 1.5e9] {
             let back: f64 = num(x).parse().unwrap();
-            assert!(
-                (back - x).abs() <= 1e-10 * x.abs().max(1e-5),
-                "{x} -> {}",
-                num(x)
-            );
+            assert!((back - x).abs() <= 0.5e-10, "{x} -> {}", num(x));
         }
-        assert_eq!(num(f64::NAN), "");
         assert_eq!(num(2.5), "2.5");
+        // one format: no exponent, no negative zero, non-finite as an empty cell
+        assert_eq!(num(3.54e-4), "0.000354");
+        assert_eq!(num(-2.640201e-14), "0");
+        assert_eq!(num(-0.0), "0");
+        assert_eq!(num(f64::NAN), "");
+        assert_eq!(num(f64::INFINITY), "");
+        for x in [1.661629672422e-15, 3.2e-9, -7.0] {
+            let back: f64 = sci(x).parse().unwrap();
+            assert!((back - x).abs() <= 1e-6 * x.abs(), "{x} -> {}", sci(x));
+            assert!(sci(x).contains('e'));
+        }
+        assert_eq!(sci(0.0), "0");
+        assert_eq!(sci(f64::NEG_INFINITY), "");
     }
 }

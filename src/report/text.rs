@@ -8,55 +8,87 @@ use crate::method::trace::Exit;
 use crate::wrist::WristClass;
 use std::fmt::Write as _;
 
-/// `analyze`'s table: one line per case, the paper's deviation, class and Limit beside ours.
+/// `x` with `decimals` decimals, never `-0.000` (a value that rounds to zero is `0.000`); `-`
+/// for a value that is not finite.
+pub fn fixed(x: f64, decimals: usize) -> String {
+    if !x.is_finite() {
+        return "-".into();
+    }
+    let s = format!("{x:.decimals$}");
+    if s.starts_with('-') && s[1..].chars().all(|c| c == '0' || c == '.') {
+        s[1..].to_string()
+    } else {
+        s
+    }
+}
+
+/// `analyze`'s table: one line per case, the paper's deviation, class and Limit beside ours
+/// when the task has a reference. θ9sing is `-` where none was found (the CSV's
+/// `sing_*_kind` says why) and the peak `unbounded` at a turning point.
 pub fn analyze_table(cases: &[CaseView]) -> String {
     let mut s = String::new();
+    let with_paper = cases.iter().any(|c| c.paper.is_some());
+    let paper_head = if with_paper {
+        format!(" | {:>8} {:<12} {:>7}", "p.dev°", "p.class", "p.limit")
+    } else {
+        String::new()
+    };
     let _ = writeln!(
         s,
-        "{:<10} {:>9} {:>10} {:>9}  {:<12} {:<12} {:>9} {:>9} {:>9} {:>9} {:>9} {:>7} {:>7}",
+        "{:<10} {:>9} {:>10}  {:<12} {:>9} {:>9} {:>9} {:>9} {:>10} {:>7}{paper_head}",
         "case",
         "defl°",
         "deviat°",
-        "paper",
         "actual path",
-        "paper",
         "θ9ref°",
         "θ4ref°",
-        "θ9sing-",
-        "θ9sing+",
+        "θ9sing-°",
+        "θ9sing+°",
         "peakC4/C9",
-        "limit",
-        "paper"
+        "limit"
     );
     for c in cases {
-        let p = c.paper.as_ref();
-        let pd = p.map_or(String::new(), |p| format!("{:.3}", p.deviation_deg));
-        let pc = p.map_or(String::new(), |p| p.actual_path.clone());
-        let pl = p.map_or(String::new(), |p| format!("{}", p.limit_c4_c9));
+        let paper = match (&c.paper, with_paper) {
+            (Some(p), _) => format!(
+                " | {:>8} {:<12} {:>7}",
+                fixed(p.deviation_deg, 3),
+                p.actual_path,
+                p.limit_c4_c9
+            ),
+            (None, true) => " |".to_string(),
+            (None, false) => String::new(),
+        };
         match &c.values {
             Ok(v) => {
-                let f = |x: Option<f64>| x.map_or("-".to_string(), |v| format!("{v:.3}"));
+                let f = |x: Option<f64>| x.map_or("-".to_string(), |v| fixed(v, 3));
                 let limit = v.limit.map_or("-".into(), |l| format!("{l}"));
+                let peak = if v.peak_ratio_paper.is_finite() {
+                    fixed(v.peak_ratio_paper, 2)
+                } else {
+                    "unbounded".into()
+                };
                 let _ = writeln!(
                     s,
-                    "{:<10} {:>9.3} {:>10.6} {:>9}  {:<12} {:<12} {:>9.4} {:>9.3} {:>9} {:>9} {:>9.2} {:>7} {:>7}",
+                    "{:<10} {:>9} {:>10}  {:<12} {:>9} {:>9} {:>9} {:>9} {:>10} {:>7}{paper}",
                     c.name,
-                    c.deflection_deg,
-                    v.deviation_deg,
-                    pd,
+                    fixed(c.deflection_deg, 3),
+                    fixed(v.deviation_deg, 6),
                     v.class.to_string(),
-                    pc,
-                    v.theta9_ref_deg,
-                    v.theta4_ref_deg,
+                    fixed(v.theta9_ref_deg, 4),
+                    fixed(v.theta4_ref_deg, 3),
                     f(v.theta9_sing_deg[0]),
                     f(v.theta9_sing_deg[1]),
-                    v.peak_ratio_paper,
+                    peak,
                     limit,
-                    pl
                 );
             }
             Err(e) => {
-                let _ = writeln!(s, "{:<10} {:>9.3} FAILED: {e}", c.name, c.deflection_deg);
+                let _ = writeln!(
+                    s,
+                    "{:<10} {:>9} FAILED: {e}",
+                    c.name,
+                    fixed(c.deflection_deg, 3)
+                );
             }
         }
     }
@@ -68,48 +100,71 @@ pub fn analyze_table(cases: &[CaseView]) -> String {
 /// under a case the URDF limits its trajectory exceeds.
 pub fn plan_table(cases: &[PlanCaseView]) -> String {
     let mut s = String::new();
+    let with_paper = cases.iter().any(|c| c.paper.is_some());
+    let paper_head = if with_paper {
+        format!(
+            " | {:>8} {:<11} {:>6} {:>6} {:>6} {:>7} {:>8}",
+            "p.dev°", "p.actual", "p.lim", "p.st°", "p.end°", "p.pos", "p.ang"
+        )
+    } else {
+        String::new()
+    };
     let _ = writeln!(
         s,
-        "{:<12} {:>8} {:>9} {:<11} {:>8} {:>8} {:>8} {:>10} {:>10}  {:<7} | {:>8} {:<11} {:>6} {:>6} {:>6} {:>7} {:>8}",
-        "case", "defl°", "deviat°", "actual", "limit", "start°", "end°", "pos 1e-6m",
-        "ang 1e-6°", "status", "p.dev°", "p.actual", "p.lim", "p.st°", "p.end°", "p.pos", "p.ang"
+        "{:<12} {:>8} {:>9} {:<11} {:>8} {:>8} {:>8} {:>10} {:>10}  {:<7}{paper_head}",
+        "case",
+        "defl°",
+        "deviat°",
+        "actual",
+        "limit",
+        "start°",
+        "end°",
+        "pos 1e-6m",
+        "ang 1e-6°",
+        "status"
     );
     for c in cases {
-        let paper = c.paper.as_ref().map_or(String::new(), |p| {
-            format!(
-                "{:>8.3} {:<11} {:>6} {:>6.1} {:>6.1} {:>7.3} {:>8.3}",
-                p.deviation_deg,
+        let paper = match (&c.paper, with_paper) {
+            (Some(p), _) => format!(
+                " | {:>8} {:<11} {:>6} {:>6} {:>6} {:>7} {:>8}",
+                fixed(p.deviation_deg, 3),
                 p.actual_path,
                 p.limit_c4_c9,
-                p.avoid_start_deg,
-                p.avoid_end_deg,
-                p.closure_position_um,
-                p.closure_angle_udeg
-            )
-        });
+                fixed(p.avoid_start_deg, 1),
+                fixed(p.avoid_end_deg, 1),
+                fixed(p.closure_position_um, 3),
+                fixed(p.closure_angle_udeg, 3)
+            ),
+            (None, true) => " |".to_string(),
+            (None, false) => String::new(),
+        };
         match &c.values {
             Ok(v) => {
                 let _ = writeln!(
                     s,
-                    "{:<12} {:>8.3} {:>9.4} {:<11} {:>8.3} {:>8.3} {:>8.3} {:>10.2e} {:>10.2e}  {:<7} | {}",
+                    "{:<12} {:>8} {:>9} {:<11} {:>8} {:>8} {:>8} {:>10.2e} {:>10.2e}  {:<7}{paper}",
                     c.name,
-                    c.deflection_deg,
-                    v.deviation_deg,
+                    fixed(c.deflection_deg, 3),
+                    fixed(v.deviation_deg, 4),
                     v.class.to_string(),
-                    v.limit_c4_per_c9,
-                    v.start_theta9_deg,
-                    v.end_theta9_deg,
+                    fixed(v.limit_c4_per_c9, 3),
+                    fixed(v.start_theta9_deg, 3),
+                    fixed(v.end_theta9_deg, 3),
                     v.closure_position_um,
                     v.closure_angle_udeg,
                     c.status,
-                    paper
                 );
                 for x in &v.violations {
                     let _ = writeln!(s, "{:<12}   beyond a URDF limit: {x}", "");
                 }
             }
             Err(e) => {
-                let _ = writeln!(s, "{:<12} {:>8.3} FAILED: {e}", c.name, c.deflection_deg);
+                let _ = writeln!(
+                    s,
+                    "{:<12} {:>8} FAILED: {e}",
+                    c.name,
+                    fixed(c.deflection_deg, 3)
+                );
             }
         }
     }
@@ -221,15 +276,15 @@ mod tests {
     use super::super::view::tests::synthetic_case_views;
     use super::*;
 
-    /// The table's format, pinned on a synthetic report: columns, widths, the paper's values,
-    /// absent values and a failed case.
+    /// The table's format, pinned on a synthetic report: columns, widths, the paper's values
+    /// under headers of their own, absent and unbounded values, a failed case.
     #[test]
     fn analyze_table_snapshot() {
         let got = analyze_table(&synthetic_case_views());
         let want = "\
-case           defl°    deviat°     paper  actual path  paper           θ9ref°    θ4ref°   θ9sing-   θ9sing+ peakC4/C9   limit   paper
-t2_r01        -8.000  -7.996201    -9.476  Through      Through         1.6338     0.238     1.391     1.397      8.34       6       6
-defl_4         4.000   4.000000            Reversal                     1.6338     0.238    -3.250         -       inf       -        
+case           defl°    deviat°  actual path     θ9ref°    θ4ref°  θ9sing-°  θ9sing+°  peakC4/C9   limit |   p.dev° p.class      p.limit
+t2_r01        -8.000  -7.996201  Through         1.6338     0.238     1.391     1.397       8.34       6 |   -9.476 Through            6
+defl_4         4.000   4.000000  Reversal        1.6338     0.238    -3.250         -  unbounded       - |
 bad           89.000 FAILED: least-maximum deviation (Section 3.2): it failed
 ";
         assert_eq!(got, want, "\n{got}");

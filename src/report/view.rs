@@ -56,8 +56,11 @@ pub struct CaseValues {
 /// What was found as θ9sing on one side.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum SingKind {
-    /// Nothing found.
+    /// An intercept, but no singular feature between it and the window's edge towards the
+    /// singularity.
     None,
+    /// No intercept of the actual path on this side within the window (Section 4.1).
+    NoIntercept,
     /// A turning point (path reversal).
     Turning,
     /// An inflection (the C9 minimum).
@@ -69,7 +72,8 @@ pub enum SingKind {
 impl std::fmt::Display for SingKind {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.write_str(match self {
-            SingKind::None => "",
+            SingKind::None => "none within the window",
+            SingKind::NoIntercept => "no intercept within the window",
             SingKind::Turning => "turning",
             SingKind::Inflection => "inflection",
             SingKind::ZeroDeviation => "at theta9_ref (zero deviation)",
@@ -103,13 +107,13 @@ impl CaseValues {
             if a.zero_deviation() {
                 return SingKind::ZeroDeviation;
             }
-            a.sides[side as usize]
-                .as_ref()
-                .and_then(|s| s.event)
-                .map_or(SingKind::None, |e| match e.kind {
+            match a.sides[side as usize].as_ref() {
+                None => SingKind::NoIntercept,
+                Some(s) => s.event.map_or(SingKind::None, |e| match e.kind {
                     EventKind::Turning => SingKind::Turning,
                     EventKind::Inflection => SingKind::Inflection,
-                })
+                }),
+            }
         };
         let deg = |x: Option<f64>| x.map(f64::to_degrees);
         let t = a.times;
