@@ -57,17 +57,35 @@ pub enum ReadError {
 
 /// Reads `path` as UTF-8 text of at most `limit` bytes, reading no more than `limit + 1`.
 pub fn read_limited(path: &Path, limit: u64) -> Result<String, ReadError> {
+    if path == Path::new("-") {
+        return read_limited_from(std::io::stdin().lock(), limit, None);
+    }
     let file = std::fs::File::open(path).map_err(ReadError::Io)?;
+    let size = || {
+        std::fs::metadata(path)
+            .ok()
+            .filter(|m| m.is_file())
+            .map(|m| m.len())
+    };
+    read_limited_from(file, limit, Some(&size))
+}
+
+/// [`read_limited`] of any reader (`-` is standard input); `size` tells the whole size for the
+/// message where it can be known.
+fn read_limited_from(
+    reader: impl Read,
+    limit: u64,
+    size: Option<&dyn Fn() -> Option<u64>>,
+) -> Result<String, ReadError> {
     let mut bytes = Vec::new();
-    file.take(limit.saturating_add(1))
+    reader
+        .take(limit.saturating_add(1))
         .read_to_end(&mut bytes)
         .map_err(ReadError::Io)?;
     if bytes.len() as u64 > limit {
-        let size = std::fs::metadata(path)
-            .ok()
-            .filter(|m| m.is_file())
-            .map(|m| m.len());
-        return Err(ReadError::TooLarge { bytes: size });
+        return Err(ReadError::TooLarge {
+            bytes: size.and_then(|f| f()),
+        });
     }
     String::from_utf8(bytes).map_err(|_| {
         ReadError::Io(io::Error::new(

@@ -84,7 +84,8 @@ enum Command {
     /// and the class of the actual path, as a table in the shape of the paper's Tables 2/3 and
     /// as CSV (`analysis.csv` in the task's output directory).
     Analyze {
-        /// The task file (YAML).
+        /// The task file (YAML); `-` reads it from standard input (relative paths in it are
+        /// then resolved against the working directory).
         task: PathBuf,
         /// Output directory (default: the task's `output`).
         #[arg(long, value_name = "DIR")]
@@ -92,13 +93,21 @@ enum Command {
         /// Deflection construction, overriding the task's `tilt_about`.
         #[arg(long, value_enum)]
         tilt_about: Option<Tilt>,
+        /// Write the table's CSV to this file instead of the output directory's
+        /// `analysis.csv` (`-`: standard output, and no table on the terminal).
+        #[arg(long, value_name = "FILE.csv")]
+        csv: Option<PathBuf>,
+        /// Print the results as JSON on standard output instead of the table.
+        #[arg(long)]
+        json: bool,
     },
     /// Plan and execute the crossing of every case of a task: the avoidance maneuver between
     /// the actual path before and after the singularity, as a table in the shape of the paper's
     /// Tables 2/3, `summary.csv` and one trajectory CSV per case (`<case>.csv`) in the task's
     /// output directory.
     Plan {
-        /// The task file (YAML).
+        /// The task file (YAML); `-` reads it from standard input (relative paths in it are
+        /// then resolved against the working directory).
         task: PathBuf,
         /// Output directory (default: the task's `output`).
         #[arg(long, value_name = "DIR")]
@@ -106,6 +115,13 @@ enum Command {
         /// Deflection construction, overriding the task's `tilt_about`.
         #[arg(long, value_enum)]
         tilt_about: Option<Tilt>,
+        /// Write the table's CSV to this file instead of the output directory's
+        /// `summary.csv` (`-`: standard output, and no table on the terminal).
+        #[arg(long, value_name = "FILE.csv")]
+        csv: Option<PathBuf>,
+        /// Print the results as JSON on standard output instead of the table.
+        #[arg(long)]
+        json: bool,
     },
     /// Compare the analysis of tasks carrying a `reference` (the paper's Tables 2/3) with the
     /// paper, row by row, under both deflection constructions; prints Markdown.
@@ -188,23 +204,29 @@ fn run(command: Command) -> Result<(), CommandError> {
             task,
             out,
             tilt_about,
+            csv,
+            json,
         } => run_analyze(
             &task,
             &Overrides {
                 out,
                 tilt: tilt_about.map(tilt_centre),
             },
+            &Terminal::new(csv, json)?,
         ),
         Command::Plan {
             task,
             out,
             tilt_about,
+            csv,
+            json,
         } => run_plan(
             &task,
             &PlanOverrides {
                 out,
                 tilt: tilt_about.map(tilt_centre),
             },
+            &Terminal::new(csv, json)?,
         ),
         Command::Compare { tasks } => {
             let report = compare(&tasks)?;
@@ -288,7 +310,63 @@ fn progress_bar() -> (
     (bar, update)
 }
 
-fn run_plan(task: &std::path::Path, overrides: &PlanOverrides) -> Result<(), CommandError> {
+/// Where a batch command's table goes: its CSV file (`None`: the output directory's) and what
+/// the terminal shows (the text table, JSON, or nothing when the CSV goes to standard output).
+struct Terminal {
+    csv: Option<PathBuf>,
+    json: bool,
+}
+
+impl Terminal {
+    fn new(csv: Option<PathBuf>, json: bool) -> Result<Self, CommandError> {
+        if json && csv.as_deref() == Some(std::path::Path::new("-")) {
+            return Err(CommandError::Option {
+                option: "--json",
+                reason: "standard output already carries the CSV (--csv -)".into(),
+            });
+        }
+        Ok(Terminal { csv, json })
+    }
+
+    /// The CSV's path: the option's, else `default` in `dir` (created).
+    fn csv_path(&self, dir: &std::path::Path, default: &str) -> Result<PathBuf, CommandError> {
+        match &self.csv {
+            Some(p) => Ok(p.clone()),
+            None => {
+                create_dir(dir)?;
+                Ok(dir.join(default))
+            }
+        }
+    }
+
+    /// Prints the table or the JSON, unless standard output carries the CSV.
+    fn show(
+        &self,
+        text: impl FnOnce() -> String,
+        json: impl FnOnce() -> Result<String, wristcross::report::ReportError>,
+    ) -> Result<(), CommandError> {
+        if self.json {
+            print(&json()?)
+        } else if self.csv.as_deref() == Some(std::path::Path::new("-")) {
+            Ok(())
+        } else {
+            print(&text())
+        }
+    }
+}
+
+fn create_dir(dir: &std::path::Path) -> Result<(), CommandError> {
+    std::fs::create_dir_all(dir).map_err(|source| CommandError::OutputDir {
+        dir: dir.to_path_buf(),
+        source,
+    })
+}
+
+fn run_plan(
+    task: &std::path::Path,
+    overrides: &PlanOverrides,
+    terminal: &Terminal,
+) -> Result<(), CommandError> {
     let (bar, update) = progress_bar();
     let report = plan(task, overrides, |done, total| update(&bar, done, total))?;
     if let Some(b) = bar {
@@ -296,20 +374,17 @@ fn run_plan(task: &std::path::Path, overrides: &PlanOverrides) -> Result<(), Com
     }
     // files first, then the terminal
     let dir = &report.task.output;
-    std::fs::create_dir_all(dir).map_err(|source| CommandError::OutputDir {
-        dir: dir.clone(),
-        source,
-    })?;
+    create_dir(dir)?;
     for c in &report.cases {
         if let Ok(p) = &c.outcome {
             let path = dir.join(format!("{}.csv", c.case.name));
             write_atomic(&path, report.trajectory_csv(p)?.as_bytes())?;
         }
     }
-    let path = dir.join("summary.csv");
+    let path = terminal.csv_path(dir, "summary.csv")?;
     write_atomic(&path, report.summary_csv()?.as_bytes())?;
     // The files are complete; only now the terminal.
-    let printed = print(&report.text());
+    let printed = terminal.show(|| report.text(), || report.json());
     note(&format!(
         "wrote {} and {} trajectories in {}",
         path.display(),
@@ -338,21 +413,20 @@ fn run_plan(task: &std::path::Path, overrides: &PlanOverrides) -> Result<(), Com
     }
 }
 
-fn run_analyze(task: &std::path::Path, overrides: &Overrides) -> Result<(), CommandError> {
+fn run_analyze(
+    task: &std::path::Path,
+    overrides: &Overrides,
+    terminal: &Terminal,
+) -> Result<(), CommandError> {
     let (bar, update) = progress_bar();
     let report = analyze(task, overrides, |done, total| update(&bar, done, total))?;
     if let Some(b) = bar {
         b.finish_and_clear();
     }
-    let dir = &report.task.output;
-    std::fs::create_dir_all(dir).map_err(|source| CommandError::OutputDir {
-        dir: dir.clone(),
-        source,
-    })?;
-    let path = dir.join("analysis.csv");
+    let path = terminal.csv_path(&report.task.output, "analysis.csv")?;
     write_atomic(&path, report.csv()?.as_bytes())?;
     // The file is complete; only now the terminal.
-    let printed = print(&report.text());
+    let printed = terminal.show(|| report.text(), || report.json());
     note(&format!("wrote {}", path.display()));
     for c in &report.cases {
         if let Err(e) = &c.outcome {

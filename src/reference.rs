@@ -9,7 +9,7 @@ use std::path::{Path, PathBuf};
 pub const SAME_ROW_DEG: f64 = 5e-4;
 
 /// A row of the paper's Tables 2/3.
-#[derive(Clone, Debug, PartialEq, serde::Deserialize)]
+#[derive(Clone, Debug, PartialEq, serde::Deserialize, serde::Serialize)]
 pub struct PaperRow {
     /// Tool deflection (deg).
     pub deflection_deg: f64,

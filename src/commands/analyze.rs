@@ -76,6 +76,12 @@ impl AnalyzeReport {
         to_csv(&AnalysisRow::header(), &rows)
     }
 
+    /// The results as JSON: the paper-sign, degree view of every case (non-finite values as
+    /// `null`).
+    pub fn json(&self) -> Result<String, ReportError> {
+        Ok(serde_json::to_string_pretty(&self.views())?)
+    }
+
     /// The table printed on the terminal.
     pub fn text(&self) -> String {
         text::analyze_table(&self.views())

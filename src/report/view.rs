@@ -13,8 +13,14 @@ use crate::method::singular::Side;
 use crate::method::trace::{EventKind, Exit, Trace};
 use crate::reference::PaperRow;
 
+/// A value serialised as its text (`Display`): the classes of actual path as the tables write
+/// them (`1 s-curve`, `Reversal`).
+fn as_text<T: std::fmt::Display, S: serde::Serializer>(v: &T, s: S) -> Result<S::Ok, S::Error> {
+    s.collect_str(v)
+}
+
 /// One case of `analyze`, in the paper's sign and degrees.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
 pub struct CaseView {
     /// Case name.
     pub name: String,
@@ -27,11 +33,12 @@ pub struct CaseView {
 }
 
 /// The values of a case that succeeded.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
 pub struct CaseValues {
     /// Least-maximum deviation θ7* (deg).
     pub deviation_deg: f64,
     /// Class of the actual path.
+    #[serde(serialize_with = "as_text")]
     pub class: PathClass,
     /// θ9ref (deg, paper sign).
     pub theta9_ref_deg: f64,
@@ -54,7 +61,8 @@ pub struct CaseValues {
 }
 
 /// What was found as θ9sing on one side.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
 pub enum SingKind {
     /// An intercept, but no singular feature between it and the window's edge towards the
     /// singularity.
@@ -82,7 +90,7 @@ impl std::fmt::Display for SingKind {
 }
 
 /// The fit of Section 4.1.1 in degrees.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
 pub struct ModelView {
     /// d0 (deg).
     pub d0_deg: f64,
@@ -313,7 +321,7 @@ pub(crate) mod tests {
 }
 
 /// The paper-sign, degree view of one case of `plan`.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, serde::Serialize)]
 pub struct PlanCaseView {
     /// Case name.
     pub name: String,
@@ -328,11 +336,12 @@ pub struct PlanCaseView {
 }
 
 /// The values of a planned case (angles in degrees, θ9 and C4/C9 in the paper's sign).
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, serde::Serialize)]
 pub struct PlanValues {
     /// Least-maximum deviation θ7* (deg).
     pub deviation_deg: f64,
     /// Class of the actual path.
+    #[serde(serialize_with = "as_text")]
     pub class: PathClass,
     /// The maneuver's peak C4/C9, the Limit of Tables 2-3.
     pub limit_c4_per_c9: f64,
