@@ -47,6 +47,18 @@ pub enum RobotError {
         /// The limit.
         limit: usize,
     },
+    /// A xacro file (or a URDF still holding `xacro:` elements) was given where an expanded URDF
+    /// is needed.
+    #[error(
+        "{path}: this is a xacro file ({what}); run xacro first, e.g. `xacro {path} > robot.urdf`, \
+         and give the expanded URDF"
+    )]
+    Xacro {
+        /// The file.
+        path: PathBuf,
+        /// What gave it away, e.g. `an <xacro:macro> element at line 12`.
+        what: String,
+    },
     /// The XML is malformed or does not follow the URDF schema.
     #[error("{path}: malformed URDF: {message}")]
     Malformed {

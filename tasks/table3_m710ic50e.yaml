@@ -20,7 +20,7 @@
 #   rate_limit          optional, limit of |C4/C9| (dimensionless), > 0, default 48.
 #   acceleration_limit  optional, joint-4 acceleration limit in rad/s² at C9 = 1 rad/s, > 0,
 #                       default 5000.
-#   order               optional, power-series order, integer 1..=24, default 10.
+#   order               optional, power-series order, integer 4..=24, default 10.
 #   window              optional, half-width of the θ9 window analysed around the
 #                       singularity, degrees, > 0 and ≤ 90, default 30.
 #   output              optional, output directory, default "out".

@@ -30,6 +30,16 @@ pub enum AnalyzeError {
     /// The reference table.
     #[error(transparent)]
     Reference(#[from] ReferenceError),
+    /// `compare` was given a task without a `reference` table.
+    #[error(
+        "{}: the task has no `reference` (the paper's table to compare with); `compare` needs \
+         one, `analyze` and `plan` do not",
+        task.display()
+    )]
+    NoReference {
+        /// The task file.
+        task: PathBuf,
+    },
 }
 
 impl AnalyzeError {

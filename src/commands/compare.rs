@@ -81,6 +81,11 @@ pub fn compare(tasks: &[PathBuf]) -> Result<CompareReport, AnalyzeError> {
     let mut out = Vec::new();
     let mut plans = Vec::new();
     for t in tasks {
+        // a comparison needs the paper's table: refuse a task without one before any work
+        let task = crate::task::load_task(t)?;
+        if task.reference.is_none() {
+            return Err(AnalyzeError::NoReference { task: t.clone() });
+        }
         let run = |tilt| {
             let o = Overrides {
                 out: None,

@@ -57,15 +57,13 @@ pub fn num(x: f64) -> String {
 }
 
 /// A number for CSV columns of errors and other magnitudes that span many decades (closure
-/// errors, singular values), in one format: scientific with six decimals (`1.234567e-15`),
-/// `0` for zero, an empty cell for a value that is not finite.
+/// errors, singular values), in one format: scientific with six decimals (`1.234567e-15`,
+/// zero as `0.000000e0`), an empty cell for a value that is not finite.
 pub fn sci(x: f64) -> String {
-    if !x.is_finite() {
-        String::new()
-    } else if x == 0.0 {
-        "0".into()
+    if x.is_finite() {
+        format!("{:.6e}", x + 0.0)
     } else {
-        format!("{x:.6e}")
+        String::new()
     }
 }
 
@@ -96,7 +94,8 @@ mod tests {
             assert!((back - x).abs() <= 1e-6 * x.abs(), "{x} -> {}", sci(x));
             assert!(sci(x).contains('e'));
         }
-        assert_eq!(sci(0.0), "0");
+        assert_eq!(sci(0.0), "0.000000e0");
+        assert_eq!(sci(-0.0), "0.000000e0");
         assert_eq!(sci(f64::NEG_INFINITY), "");
     }
 }

@@ -70,6 +70,9 @@ pub fn load_robot_str(
             limit: MAX_XML_DEPTH,
         });
     }
+    if let Some(what) = xacro_sign(text, path) {
+        return Err(RobotError::Xacro { path: p(), what });
+    }
     let urdf = urdf_rs::read_from_string(text).map_err(|e| RobotError::Malformed {
         path: p(),
         message: e.to_string(),
@@ -377,4 +380,23 @@ fn check_finite(joint: &urdf_rs::Joint, path: &Path) -> Result<(), RobotError> {
         }
     }
     Ok(())
+}
+
+/// What shows `text` to be an unexpanded xacro file, if anything: the `.xacro` file name, or an
+/// element in the xacro namespace (`<xacro:…`) with its line.
+fn xacro_sign(text: &str, path: &Path) -> Option<String> {
+    if path
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("xacro"))
+    {
+        return Some("its name ends in .xacro".into());
+    }
+    text.lines().enumerate().find_map(|(i, line)| {
+        let at = line.find("<xacro:")?;
+        let name: String = line[at + 1..]
+            .chars()
+            .take_while(|c| !c.is_whitespace() && *c != '>' && *c != '/')
+            .collect();
+        Some(format!("a <{name}> element at line {}", i + 1))
+    })
 }

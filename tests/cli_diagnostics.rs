@@ -1,0 +1,243 @@
+//! Honest diagnostics and outputs a spreadsheet or a script accepts (issue 11): every CSV cell
+//! parses as a finite number or is empty, blanks say why, `-` reads a task from standard input
+//! and writes CSV to standard output, `compare` refuses a task without the paper's table, a
+//! xacro file is told to be expanded first, and the task file's comments state the ranges the
+//! tool accepts.
+
+mod common;
+
+use common::{base_urdf, edit, repo_file, wristcross, write_urdf};
+use std::path::Path;
+use tempfile::TempDir;
+use wristcross::exit_codes;
+
+/// Columns that hold text, not numbers.
+const TEXT_COLUMNS: [&str; 12] = [
+    "case",
+    "status",
+    "actual_path",
+    "sing_before_kind",
+    "sing_after_kind",
+    "peak_actual_note",
+    "paper_actual_path",
+    "error",
+    "segment",
+    "reason",
+    "limit_active",
+    "step_end",
+];
+
+/// Every cell of every non-text column of the CSV at `path` parses as a finite number or is
+/// empty; no cell is `-0`, `inf` or `NaN`; a column uses one format (an exponent in all its
+/// numbers or in none). Returns the header and rows.
+fn strict(path: &Path) -> (Vec<String>, Vec<Vec<String>>) {
+    let mut r = csv::ReaderBuilder::new()
+        .flexible(false)
+        .from_path(path)
+        .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    let header: Vec<String> = r.headers().unwrap().iter().map(String::from).collect();
+    let rows: Vec<Vec<String>> = r
+        .records()
+        .map(|x| x.unwrap().iter().map(String::from).collect())
+        .collect();
+    for (c, h) in header.iter().enumerate() {
+        if TEXT_COLUMNS.contains(&h.as_str()) {
+            continue;
+        }
+        let mut with_e = None;
+        for row in &rows {
+            let cell = &row[c];
+            if cell.is_empty() {
+                continue;
+            }
+            let v: f64 = cell
+                .parse()
+                .unwrap_or_else(|_| panic!("{}: {h} = {cell:?} is not a number", path.display()));
+            assert!(v.is_finite(), "{}: {h} = {cell}", path.display());
+            assert!(
+                cell != "-0" && !cell.starts_with("-0.0000000000"),
+                "{h} = {cell}"
+            );
+            let e = cell.contains('e');
+            assert!(
+                with_e.is_none_or(|w| w == e),
+                "{}: column {h} mixes formats ({cell})",
+                path.display()
+            );
+            with_e = Some(e);
+        }
+    }
+    (header, rows)
+}
+
+fn task(dir: &TempDir, body: &str) -> std::path::PathBuf {
+    let path = dir.path().join("task.yaml");
+    let text = format!(
+        "robot: {:?}\n{body}",
+        repo_file("urdf/m710ic50e.urdf").display().to_string()
+    );
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+#[test]
+fn every_csv_cell_is_a_finite_number_or_empty() {
+    let dir = TempDir::new().unwrap();
+    // a reversal (unbounded peak) and a through path, at a traversal rate within the limits
+    let t = task(
+        &dir,
+        "traversal_rate: 0.08\nwindow: 20\nsample_period: 0.05\ncases:\n  - {deflection: 4}\n  \
+         - {deflection: -4}\n",
+    );
+    let out = dir.path().join("out");
+    for cmd in ["analyze", "plan"] {
+        wristcross()
+            .args([cmd, t.to_str().unwrap(), "--out", out.to_str().unwrap()])
+            .assert()
+            .code(exit_codes::OK);
+    }
+    let (h, rows) = strict(&out.join("analysis.csv"));
+    // the reversal's peak is unbounded: an empty cell and the reason beside it
+    let peak = h.iter().position(|x| x == "peak_actual_c4_per_c9").unwrap();
+    let note = h.iter().position(|x| x == "peak_actual_note").unwrap();
+    assert_eq!(rows[0][peak], "");
+    assert_eq!(rows[0][note], "unbounded (turning point)");
+    assert!(!rows[1][peak].is_empty() && rows[1][note].is_empty());
+    strict(&out.join("summary.csv"));
+    strict(&out.join("defl_4.csv"));
+    strict(&out.join("defl_-4.csv"));
+    let trace = dir.path().join("trace.csv");
+    wristcross()
+        .args(["trace", repo_file("urdf/m710ic50e.urdf").to_str().unwrap()])
+        .args(["--deflection", "4", "--out", trace.to_str().unwrap()])
+        .assert()
+        .success();
+    strict(&trace);
+}
+
+#[test]
+fn a_blank_theta9_sing_says_why() {
+    // a 1° window: the intercepts at C4/C9 = ±6 lie farther out, so no θ9sing either side
+    let dir = TempDir::new().unwrap();
+    let t = task(&dir, "window: 1\ncases:\n  - {deflection: -4}\n");
+    let out = dir.path().join("out");
+    wristcross()
+        .args([
+            "analyze",
+            t.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ])
+        .assert()
+        .code(exit_codes::OK);
+    let (h, rows) = strict(&out.join("analysis.csv"));
+    for side in ["before", "after"] {
+        let v = h
+            .iter()
+            .position(|x| *x == format!("theta9_sing_{side}_deg"))
+            .unwrap();
+        let k = h
+            .iter()
+            .position(|x| *x == format!("sing_{side}_kind"))
+            .unwrap();
+        assert_eq!(rows[0][v], "");
+        assert_eq!(rows[0][k], "no intercept within the window");
+    }
+}
+
+#[test]
+fn a_task_from_standard_input_and_csv_to_standard_output() {
+    let text = format!(
+        "robot: {:?}\ncases:\n  - {{deflection: -4}}\n",
+        repo_file("urdf/m710ic50e.urdf").display().to_string()
+    );
+    let dir = TempDir::new().unwrap();
+    let a = wristcross()
+        .current_dir(dir.path())
+        .args(["analyze", "-", "--csv", "-"])
+        .write_stdin(text)
+        .assert()
+        .code(exit_codes::OK);
+    let stdout = String::from_utf8_lossy(&a.get_output().stdout).into_owned();
+    let mut r = csv::Reader::from_reader(stdout.as_bytes());
+    assert_eq!(r.headers().unwrap().get(0), Some("case"));
+    assert_eq!(r.records().count(), 1, "{stdout}");
+    // nothing named `-`, and no output directory: the CSV went to standard output
+    assert!(!dir.path().join("-").exists());
+    assert!(!dir.path().join("out").exists());
+}
+
+#[test]
+fn compare_refuses_a_task_without_the_papers_table() {
+    let dir = TempDir::new().unwrap();
+    let t = task(&dir, "cases:\n  - {deflection: -4}\n");
+    let a = wristcross()
+        .args(["compare", t.to_str().unwrap()])
+        .assert()
+        .code(exit_codes::BAD_INPUT);
+    let stderr = String::from_utf8_lossy(&a.get_output().stderr).into_owned();
+    assert!(
+        stderr.contains("task.yaml") && stderr.contains("no `reference`"),
+        "{stderr}"
+    );
+    assert!(a.get_output().stdout.is_empty());
+}
+
+#[test]
+fn a_xacro_file_is_told_to_run_xacro_first() {
+    let dir = TempDir::new().unwrap();
+    let by_name = write_urdf(&dir, "robot.urdf.xacro", &base_urdf());
+    let macro_text = edit(
+        &base_urdf(),
+        "<link name=\"tcp\"/>",
+        "<link name=\"tcp\"/>\n  <xacro:include filename=\"tool.xacro\"/>",
+    );
+    let by_element = write_urdf(&dir, "robot.urdf", &macro_text);
+    for (path, what) in [
+        (&by_name, "name ends in .xacro"),
+        (&by_element, "<xacro:include> element at line"),
+    ] {
+        let a = wristcross()
+            .args(["inspect", path.to_str().unwrap()])
+            .assert()
+            .code(exit_codes::BAD_INPUT);
+        let stderr = String::from_utf8_lossy(&a.get_output().stderr).into_owned();
+        assert!(
+            stderr.contains("run xacro first") && stderr.contains(what),
+            "{stderr}"
+        );
+    }
+}
+
+#[test]
+fn the_task_comments_state_the_order_range_the_tool_accepts() {
+    // the commented example says `integer 4..=24`; both ends are accepted, one beyond each is not
+    let text = std::fs::read_to_string(repo_file("tasks/table2_ma1400.yaml")).unwrap();
+    let line = text
+        .lines()
+        .find(|l| l.trim_start().starts_with("#   order"))
+        .unwrap();
+    assert!(line.contains("integer 4..=24"), "{line}");
+    let dir = TempDir::new().unwrap();
+    for (order, ok) in [(3, false), (4, true), (24, true), (25, false)] {
+        let t = task(
+            &dir,
+            &format!("order: {order}\ncases:\n  - {{deflection: -4}}\n"),
+        );
+        let out = dir.path().join(format!("o{order}"));
+        let a = wristcross()
+            .args([
+                "analyze",
+                t.to_str().unwrap(),
+                "--out",
+                out.to_str().unwrap(),
+            ])
+            .assert();
+        let code = a.get_output().status.code();
+        if ok {
+            assert_ne!(code, Some(exit_codes::BAD_INPUT), "order {order}");
+        } else {
+            assert_eq!(code, Some(exit_codes::BAD_INPUT), "order {order}");
+        }
+    }
+}
