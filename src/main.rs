@@ -79,6 +79,15 @@ enum Command {
         /// Print JSON instead of a text listing.
         #[arg(long)]
         json: bool,
+        /// Also show the virtual joints 7-9 for this tool deflection (degrees).
+        #[arg(long, value_name = "DEG", allow_hyphen_values = true)]
+        deflection: Option<f64>,
+        /// Distance of the joint-9 pivot beyond the TCP, in metres (with --deflection).
+        #[arg(long, value_name = "M", default_value_t = DEFAULT_PIVOT_M)]
+        pivot: f64,
+        /// Where the deflection tilt is centred (with --deflection).
+        #[arg(long, value_enum, default_value = "tcp")]
+        tilt_about: Tilt,
     },
     /// Analyse every case of a task: least-maximum deviation, singularities on the actual path
     /// and the class of the actual path, as a table in the shape of the paper's Tables 2/3 and
@@ -188,11 +197,20 @@ fn main() -> ExitCode {
 /// as the error returned.
 fn run(command: Command) -> Result<(), CommandError> {
     match command {
-        Command::Inspect { robot, json } => {
+        Command::Inspect {
+            robot,
+            json,
+            deflection,
+            pivot,
+            tilt_about,
+        } => {
             let report = inspect(&InspectOptions {
                 urdf: robot.urdf,
                 tip: robot.tip,
                 tool_length_m: robot.tool_length,
+                deflection_rad: deflection.map(f64::to_radians),
+                pivot_m: pivot,
+                tilt: tilt_centre(tilt_about),
             })?;
             if json {
                 print(&report.json()?)

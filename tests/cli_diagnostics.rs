@@ -241,3 +241,57 @@ fn the_task_comments_state_the_order_range_the_tool_accepts() {
         }
     }
 }
+
+#[test]
+fn inspect_shows_the_whole_loop() {
+    let urdf = repo_file("urdf/ma1400.urdf");
+    let a = wristcross()
+        .args(["inspect", urdf.to_str().unwrap(), "--deflection", "-8"])
+        .assert()
+        .code(exit_codes::OK);
+    let text = String::from_utf8_lossy(&a.get_output().stdout).into_owned();
+    // joint origins and axes as written in the URDF, with the limits
+    let j6 = text.lines().find(|l| l.contains("joint_6_t ")).unwrap();
+    assert!(
+        j6.contains("-0.045 0 0 / 0 0 0") && j6.contains("0 1 0"),
+        "{j6}"
+    );
+    assert!(j6.contains("-200.0 .. 200.0, 10.647"), "{j6}");
+    assert!(
+        text.contains("virtual joints at the reference posture"),
+        "{text}"
+    );
+    // the same as JSON: joints 7 and 8 through the TCP, joint 9 through the pivot 0.3 m out
+    // along the desired tool axis (joint 8) and normal to it
+    let a = wristcross()
+        .args([
+            "inspect",
+            urdf.to_str().unwrap(),
+            "--deflection",
+            "-8",
+            "--json",
+        ])
+        .assert()
+        .code(exit_codes::OK);
+    let v: serde_json::Value = serde_json::from_slice(&a.get_output().stdout).unwrap();
+    let joints = v["virtual_loop"]["joints"].as_array().unwrap();
+    let vec3 = |j: &serde_json::Value, k: &str| -> nalgebra::Vector3<f64> {
+        let a = j[k].as_array().unwrap();
+        nalgebra::Vector3::new(
+            a[0].as_f64().unwrap(),
+            a[1].as_f64().unwrap(),
+            a[2].as_f64().unwrap(),
+        )
+    };
+    let tcp = vec3(&v, "tcp_at_zero_m");
+    assert!((vec3(&joints[0], "point_m") - tcp).norm() < 1e-9);
+    assert!((vec3(&joints[1], "point_m") - tcp).norm() < 1e-9);
+    let pivot = vec3(&joints[2], "point_m");
+    let tool = vec3(&joints[1], "axis");
+    assert!((pivot - (tcp + 0.3 * tool)).norm() < 1e-9, "pivot {pivot}");
+    assert!(vec3(&joints[2], "axis").dot(&tool).abs() < 1e-9);
+    // the desired tool axis is the tool's at the reference, tilted by the deflection
+    let at_zero = vec3(&v, "tool_direction_at_zero");
+    let tilt = tool.dot(&at_zero).clamp(-1.0, 1.0).acos().to_degrees();
+    assert!((tilt - 8.0).abs() < 1e-9, "{tilt}");
+}

@@ -17,6 +17,13 @@ pub struct InspectOptions {
     pub tip: Option<String>,
     /// Tool length beyond the tip link origin along the joint-6 axis (m).
     pub tool_length_m: f64,
+    /// Show the virtual joints 7-9 for this tool deflection (rad), with the pivot and the
+    /// construction below.
+    pub deflection_rad: Option<f64>,
+    /// Distance of the joint-9 pivot beyond the TCP (m).
+    pub pivot_m: f64,
+    /// The deflection construction.
+    pub tilt: crate::closed_loop::TiltCentre,
 }
 
 /// One joint of the chain at the zero posture, in the root frame.
@@ -32,8 +39,45 @@ pub struct JointLine {
     pub child: String,
     /// Axis direction (unit) for a moving joint.
     pub axis: Option<[f64; 3]>,
-    /// Origin of the child link frame at the zero posture (m).
+    /// A point of the joint's axis line at the zero posture, in the root frame (m): for a
+    /// moving joint the point nearest the previous joint's; for a fixed joint its child's origin.
     pub position_m: [f64; 3],
+    /// `origin xyz` as written in the URDF (m, parent link frame).
+    pub origin_xyz_m: [f64; 3],
+    /// `origin rpy` as written in the URDF (rad).
+    pub origin_rpy_rad: [f64; 3],
+    /// `axis xyz` as written in the URDF (joint frame).
+    pub axis_xyz: Option<[f64; 3]>,
+    /// Position limits (deg), where the URDF gives them.
+    pub limits_deg: Option<[f64; 2]>,
+    /// Velocity limit (rad/s), where the URDF gives one.
+    pub velocity_limit_rad_s: Option<f64>,
+}
+
+/// A virtual joint of the 9-joint loop (Section 2) at the reference posture, in the root frame.
+#[derive(Clone, Debug, Serialize)]
+pub struct VirtualJoint {
+    /// 7, 8 or 9.
+    pub number: usize,
+    /// What it is.
+    pub role: &'static str,
+    /// A point on its axis line (m).
+    pub point_m: [f64; 3],
+    /// Its axis direction (unit).
+    pub axis: [f64; 3],
+}
+
+/// The virtual joints 7-9 for one deflection.
+#[derive(Clone, Debug, Serialize)]
+pub struct VirtualLoop {
+    /// The tool deflection (deg).
+    pub deflection_deg: f64,
+    /// The construction.
+    pub tilt: crate::closed_loop::TiltCentre,
+    /// Distance of the joint-9 pivot beyond the TCP (m).
+    pub pivot_m: f64,
+    /// Joints 7, 8 (through the TCP) and 9 (through the pivot), at the reference posture.
+    pub joints: Vec<VirtualJoint>,
 }
 
 /// The result of `inspect`.
@@ -63,13 +107,70 @@ pub struct InspectReport {
     pub tcp_at_zero_m: [f64; 3],
     /// Tool direction (joint-6 axis out of the flange) at the zero posture.
     pub tool_direction_at_zero: [f64; 3],
+    /// The virtual joints 7-9 (with `--deflection`, where the wrist has a posture with
+    /// ω4 ∥ ω6).
+    pub virtual_loop: Option<VirtualLoop>,
 }
 
 /// Loads and classifies the robot.
 pub fn inspect(opts: &InspectOptions) -> Result<InspectReport, RobotError> {
     let robot = load_robot(&opts.urdf, opts.tip.as_deref(), opts.tool_length_m)?;
     let wrist = detect(&robot, Tolerance::default());
-    Ok(report(&robot, wrist, opts.urdf.display().to_string()))
+    let virtual_loop = match (opts.deflection_rad, wrist.reference_posture()) {
+        (Some(d), Some(reference)) => Some(virtual_loop(&robot, reference, d, opts)),
+        _ => None,
+    };
+    let mut r = report(&robot, wrist, opts.urdf.display().to_string());
+    r.virtual_loop = virtual_loop;
+    Ok(r)
+}
+
+/// Joints 7-9 of the loop at the reference posture (Section 2; DESIGN 3.1).
+fn virtual_loop(
+    robot: &Robot,
+    reference: [f64; crate::robot::DOF],
+    deflection_rad: f64,
+    opts: &InspectOptions,
+) -> VirtualLoop {
+    use crate::joints::{J7, J8, J9};
+    let setup = crate::closed_loop::LoopSetup {
+        deflection_rad,
+        pivot_m: opts.pivot_m,
+        tilt: opts.tilt,
+    };
+    let lp = crate::closed_loop::ClosedLoop::at_reference(robot.clone(), reference, setup);
+    let s = lp.joint_screws(&lp.construction_posture());
+    let tcp = robot.tcp_point(&reference);
+    // each line's point nearest the TCP: the TCP itself for joints 7 and 8, the pivot (the
+    // centre of the desired TCP circle) for joint 9
+    let joint = |number, role, j: usize| {
+        let p0 = s[j].point_on_line();
+        let w = s[j].w;
+        VirtualJoint {
+            number,
+            role,
+            point_m: xyz(&(p0 + w * (tcp - p0).dot(&w)).coords),
+            axis: xyz(&w),
+        }
+    };
+    VirtualLoop {
+        deflection_deg: deflection_rad.to_degrees(),
+        tilt: opts.tilt,
+        pivot_m: opts.pivot_m,
+        joints: vec![
+            joint(
+                7,
+                "virtual wrist, through the TCP: θ7 is the tool's deviation",
+                J7,
+            ),
+            joint(
+                8,
+                "virtual wrist, through the TCP, along the desired tool axis",
+                J8,
+            ),
+            joint(9, "the desired tool motion, through the pivot", J9),
+        ],
+    }
 }
 
 fn xyz(v: &nalgebra::Vector3<f64>) -> [f64; 3] {
@@ -109,6 +210,7 @@ fn report(robot: &Robot, wrist: WristGeometry, file: String) -> InspectReport {
             frame = Isometry3::translation(foot.x, foot.y, foot.z);
             (Some(moving), Some(xyz(&line.w)), foot.coords)
         };
+        let limits = number.map(|n| &robot.joints[n - 1].limits);
         chain.push(JointLine {
             name: cj.name.clone(),
             kind: cj.kind.clone(),
@@ -116,6 +218,11 @@ fn report(robot: &Robot, wrist: WristGeometry, file: String) -> InspectReport {
             child: cj.child.clone(),
             axis,
             position_m: xyz(&position),
+            origin_xyz_m: cj.origin_xyz_m,
+            origin_rpy_rad: cj.origin_rpy_rad,
+            axis_xyz: cj.axis_xyz,
+            limits_deg: limits.and_then(|l| Some([l.lower?.to_degrees(), l.upper?.to_degrees()])),
+            velocity_limit_rad_s: limits.and_then(|l| l.velocity),
         });
     }
     InspectReport {
@@ -131,6 +238,7 @@ fn report(robot: &Robot, wrist: WristGeometry, file: String) -> InspectReport {
         tcp_at_zero_m: xyz(&robot.tcp_at_zero.translation.vector),
         tool_direction_at_zero: xyz(&robot.tool_direction_at_zero()),
         wrist,
+        virtual_loop: None,
     }
 }
 

@@ -215,19 +215,63 @@ pub fn inspect_listing(r: &InspectReport) -> String {
     let _ = writeln!(s, "chain        {} -> {}", r.root_link, r.tip_link);
     let _ = writeln!(
         s,
-        "  {:<3} {:<24} {:<11} {:>27} {:>30}",
-        "#", "joint", "type", "axis (zero posture)", "position at zero (m)"
+        "  {:<3} {:<24} {:<11} {:<44} {:<22} {:<26}",
+        "#",
+        "joint",
+        "type",
+        "origin in the URDF: xyz (m) / rpy (rad)",
+        "axis in the URDF",
+        "limits (°), velocity (rad/s)"
     );
     for j in &r.chain {
         let num = j.number.map_or("-".to_string(), |n| n.to_string());
-        let axis = j.axis.map_or(String::new(), |a| {
-            format!("({:>7.4}, {:>7.4}, {:>7.4})", a[0], a[1], a[2])
+        let (o, q) = (j.origin_xyz_m, j.origin_rpy_rad);
+        let origin = format!(
+            "{} {} {} / {} {} {}",
+            short(o[0]),
+            short(o[1]),
+            short(o[2]),
+            short(q[0]),
+            short(q[1]),
+            short(q[2])
+        );
+        let axis = j.axis_xyz.map_or(String::new(), |a| {
+            format!("{} {} {}", short(a[0]), short(a[1]), short(a[2]))
         });
-        let p = j.position_m;
+        let limits = match (j.limits_deg, j.velocity_limit_rad_s) {
+            (Some([lo, hi]), v) => format!(
+                "{} .. {}{}",
+                fixed(lo, 1),
+                fixed(hi, 1),
+                v.map_or(String::new(), |v| format!(", {}", fixed(v, 3)))
+            ),
+            (None, Some(v)) => format!("continuous, {}", fixed(v, 3)),
+            (None, None) if j.number.is_some() => "continuous".into(),
+            _ => String::new(),
+        };
         let _ = writeln!(
             s,
-            "  {:<3} {:<24} {:<11} {:>27} ({:>8.4}, {:>8.4}, {:>8.4})",
-            num, j.name, j.kind, axis, p[0], p[1], p[2]
+            "  {:<3} {:<24} {:<11} {:<44} {:<22} {:<26}",
+            num, j.name, j.kind, origin, axis, limits
+        );
+    }
+    let _ = writeln!(
+        s,
+        "axis lines at zero (root frame): a point (m) and the direction of each moving joint"
+    );
+    for j in r.chain.iter().filter(|j| j.number.is_some()) {
+        let (p, a) = (j.position_m, j.axis.unwrap_or([0.0; 3]));
+        let _ = writeln!(
+            s,
+            "  {} {:<24} ({:>8.4}, {:>8.4}, {:>8.4})  ({:>7.4}, {:>7.4}, {:>7.4})",
+            j.number.unwrap_or(0),
+            j.name,
+            p[0],
+            p[1],
+            p[2],
+            a[0],
+            a[1],
+            a[2]
         );
     }
     let w = &r.wrist;
@@ -268,7 +312,39 @@ pub fn inspect_listing(r: &InspectReport) -> String {
         "TCP at zero  ({:.4}, {:.4}, {:.4}) m, tool direction ({:.4}, {:.4}, {:.4})",
         t[0], t[1], t[2], d[0], d[1], d[2]
     );
+    if let Some(v) = &r.virtual_loop {
+        let _ = writeln!(
+            s,
+            "virtual joints at the reference posture (ω4 ∥ ω6), deflection {}°, tilt about {}, \
+             pivot {} m beyond the TCP:",
+            fixed(v.deflection_deg, 4),
+            match v.tilt {
+                crate::closed_loop::TiltCentre::Tcp => "the TCP",
+                crate::closed_loop::TiltCentre::Pivot => "the pivot",
+            },
+            fixed(v.pivot_m, 4)
+        );
+        for j in &v.joints {
+            let (p, a) = (j.point_m, j.axis);
+            let _ = writeln!(
+                s,
+                "  {} through ({:>8.4}, {:>8.4}, {:>8.4}) along ({:>7.4}, {:>7.4}, {:>7.4})  {}",
+                j.number, p[0], p[1], p[2], a[0], a[1], a[2], j.role
+            );
+        }
+    }
     s
+}
+
+/// A number of the URDF as short as it reads: up to 7 decimals, trailing zeros trimmed.
+fn short(x: f64) -> String {
+    let s = format!("{:.7}", x + 0.0);
+    let s = s.trim_end_matches('0').trim_end_matches('.');
+    if s == "-0" {
+        "0".into()
+    } else {
+        s.to_string()
+    }
 }
 
 #[cfg(test)]

@@ -48,6 +48,12 @@ pub struct ChainJoint {
     pub kind: String,
     /// Child link name.
     pub child: String,
+    /// `origin xyz` as written in the URDF (m, in the parent link's frame).
+    pub origin_xyz_m: [f64; 3],
+    /// `origin rpy` as written in the URDF (rad).
+    pub origin_rpy_rad: [f64; 3],
+    /// `axis xyz` as written in the URDF (in the joint's frame), for a moving joint.
+    pub axis_xyz: Option<[f64; 3]>,
 }
 
 /// A serial 6R robot with its tool contact point (TCP) on the joint-6 axis.

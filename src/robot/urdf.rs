@@ -224,6 +224,9 @@ pub fn load_robot_str(
             name: joint.name.clone(),
             kind: kind.to_string(),
             child: joint.child.link.clone(),
+            origin_xyz_m: joint.origin.xyz.0,
+            origin_rpy_rad: joint.origin.rpy.0,
+            axis_xyz: (kind != "fixed").then_some(joint.axis.xyz.0),
         });
         if kind != "fixed" {
             let a = Vector3::from(joint.axis.xyz.0);
