@@ -1,16 +1,12 @@
-#!/usr/bin/env bash
+#!/bin/sh
 # Regenerates docs/paper-comparison.md: the analysis and the planned maneuver of every row of
 # the paper's Tables 2 and 3 under both deflection constructions (tcp, pivot), beside the
 # paper's values, with the reasons for each difference. Usage: scripts/compare-paper.sh
-set -euo pipefail
+# The binary: $WRISTCROSS, else `wristcross` on the PATH, else this checkout's build.
+set -eu
 cd "$(dirname "$0")/.."
-# the binary: $WRISTCROSS if set, else this checkout's release build
-if [ -n "${WRISTCROSS:-}" ]; then
-  bin=$WRISTCROSS
-else
-  cargo build --release --quiet
-  bin=target/release/wristcross
-fi
+here=$(pwd)
+. "$here/scripts/find-wristcross.sh"
 out=docs/paper-comparison.md
 tmp=$(mktemp "${out}.XXXXXX")
 trap 'rm -f "$tmp"' EXIT
@@ -24,7 +20,7 @@ trap 'rm -f "$tmp"' EXIT
   echo "The first table of each robot is the analysis (deviation, class, the halving rule's Limit);"
   echo "the second is the avoidance maneuver of \`wristcross plan\` (Limit, Start, End, closure)."
   echo
-  "$bin" compare tasks/table2_ma1400.yaml tasks/table3_m710ic50e.yaml
+  "$WX" compare tasks/table2_ma1400.yaml tasks/table3_m710ic50e.yaml
 } > "$tmp"
 mv "$tmp" "$out"
 trap - EXIT

@@ -1,13 +1,13 @@
-#!/usr/bin/env bash
-# Prints the wrist classification of every shipped robot model (and any URDF given as argument).
+#!/bin/sh
+# Prints the chain, limits and wrist classification of every shipped robot model (or of the
+# URDFs given as arguments).
 # Usage: scripts/inspect-robots.sh [ROBOT.urdf ...]
-set -euo pipefail
-cd "$(dirname "$0")/.."
-cargo build --release --quiet
-bin=target/release/wristcross
-files=("$@")
-[ ${#files[@]} -gt 0 ] || files=(urdf/*.urdf)
-for f in "${files[@]}"; do
-  "$bin" inspect "$f"
+# The binary: $WRISTCROSS, else `wristcross` on the PATH, else this checkout's build.
+set -eu
+here=$(cd "$(dirname "$0")/.." && pwd)
+. "$here/scripts/find-wristcross.sh"
+if [ $# -eq 0 ]; then set -- "$here"/urdf/*.urdf; fi
+for f in "$@"; do
+  "$WX" inspect "$f"
   echo
 done
