@@ -143,17 +143,18 @@ fn run_phase(
         let roles = |q: &LoopPosture, over: f64| -> Roles {
             adjusted_roles(q, w, 0.0, over).set(J4, Role::Active(c4))
         };
-        let st = f.step_start(q, h_plan);
-        let mut e = expand(&st, &roles(q, h_plan), f.settings.order)?;
-        let mut h = f.series_step(&e, cap, q)?;
-        // restore the side condition over exactly the step taken (as an adjusted path does)
+        // restore the side condition (and feed the closure residual back) over exactly the
+        // step taken: planned at the cap first, which is the step taken whenever the cap binds
+        // (one expansion), else shortened to what the series allows and expanded again
+        let mut h = cap;
+        let mut e = expand(&f.step_start(q, h), &roles(q, h), f.settings.order)?;
         for _ in 0..8 {
-            e = expand(&f.step_start(q, h), &roles(q, h), f.settings.order)?;
-            let h2 = f.allowed_step(&e, h);
+            let h2 = f.series_step(&e, h, q)?;
             if h2 >= h * (1.0 - 1e-12) {
                 break;
             }
             h = h2;
+            e = expand(&f.step_start(q, h), &roles(q, h), f.settings.order)?;
         }
         let mut step = f.finish_step(q, e, &mut h)?;
         if (theta9_to - step.end[J9]).abs() < 1e-12 {
