@@ -150,6 +150,26 @@ pub enum RobotError {
         /// Why.
         reason: String,
     },
+    /// Two links or two joints share a name (the CSV would have two columns of one name).
+    #[error("{path}: two {what}s are named '{name}'")]
+    DuplicateName {
+        /// The URDF file.
+        path: PathBuf,
+        /// `link` or `joint`.
+        what: &'static str,
+        /// The name.
+        name: String,
+    },
+    /// A joint's limits make no sense: lower above upper, or a negative velocity.
+    #[error("{path}: joint '{joint}': {problem}")]
+    BadLimit {
+        /// The URDF file.
+        path: PathBuf,
+        /// The joint name.
+        joint: String,
+        /// What is wrong, with the numbers.
+        problem: String,
+    },
     /// A link is the child of two joints.
     #[error("{path}: link '{link}' has two parents (joints '{first}' and '{second}')")]
     TwoParents {

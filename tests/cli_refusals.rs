@@ -629,3 +629,56 @@ fn revolute_joint_without_limit() {
         &["joint 'joint_5_b' is revolute with no <limit lower upper>"],
     );
 }
+
+#[test]
+fn duplicate_joint_and_link_names() {
+    // a second joint named like the first: the trajectory CSV would get two columns of one name
+    refuse_edit(
+        "dup_joint.urdf",
+        |t| {
+            edit(
+                t,
+                r#"<joint name="joint_2_l" type="revolute">"#,
+                r#"<joint name="joint_1_s" type="revolute">"#,
+            )
+        },
+        &["two joints are named 'joint_1_s'"],
+    );
+    refuse_edit(
+        "dup_link.urdf",
+        |t| append(t, r#"<link name="link_3_u"/>"#),
+        &["two links are named 'link_3_u'"],
+    );
+}
+
+#[test]
+fn inverted_limits_and_negative_velocity() {
+    refuse_edit(
+        "inverted.urdf",
+        |t| {
+            edit(
+                t,
+                r#"<limit lower="-2.6179939" upper="2.6179939" effort="0" velocity="7.1558499"/>"#,
+                r#"<limit lower="2.6179939" upper="-2.6179939" effort="0" velocity="7.1558499"/>"#,
+            )
+        },
+        &[
+            "joint 'joint_4_r'",
+            "limit lower (2.6179939) is above upper (-2.6179939)",
+        ],
+    );
+    refuse_edit(
+        "negative_velocity.urdf",
+        |t| {
+            edit(
+                t,
+                r#"<limit lower="-2.6179939" upper="2.6179939" effort="0" velocity="7.1558499"/>"#,
+                r#"<limit lower="-2.6179939" upper="2.6179939" effort="0" velocity="-7.1558499"/>"#,
+            )
+        },
+        &[
+            "joint 'joint_4_r'",
+            "limit velocity (-7.1558499) is negative",
+        ],
+    );
+}

@@ -79,6 +79,29 @@ pub fn load_robot_str(
     })?;
     for joint in &urdf.joints {
         check_finite(joint, path)?;
+        check_limits(joint, path)?;
+    }
+    for (what, names) in [
+        (
+            "link",
+            urdf.links
+                .iter()
+                .map(|l| l.name.as_str())
+                .collect::<Vec<_>>(),
+        ),
+        (
+            "joint",
+            urdf.joints.iter().map(|j| j.name.as_str()).collect(),
+        ),
+    ] {
+        let mut seen = HashSet::new();
+        if let Some(name) = names.into_iter().find(|n| !seen.insert(*n)) {
+            return Err(RobotError::DuplicateName {
+                path: p(),
+                what,
+                name: name.to_string(),
+            });
+        }
     }
     let links: HashSet<&str> = urdf.links.iter().map(|l| l.name.as_str()).collect();
     // child link -> joint index
@@ -402,4 +425,25 @@ fn xacro_sign(text: &str, path: &Path) -> Option<String> {
             .collect();
         Some(format!("a <{name}> element at line {}", i + 1))
     })
+}
+
+/// A moving joint's `<limit>` as a robot can have it: `lower ≤ upper` (for a revolute joint) and
+/// a velocity that is not negative (0 is URDF's "none given").
+fn check_limits(joint: &urdf_rs::Joint, path: &Path) -> Result<(), RobotError> {
+    let l = &joint.limit;
+    let bad = |problem: String| RobotError::BadLimit {
+        path: path.to_path_buf(),
+        joint: joint.name.clone(),
+        problem,
+    };
+    if joint.joint_type == JointType::Revolute && l.lower > l.upper {
+        return Err(bad(format!(
+            "limit lower ({}) is above upper ({})",
+            l.lower, l.upper
+        )));
+    }
+    if l.velocity < 0.0 {
+        return Err(bad(format!("limit velocity ({}) is negative", l.velocity)));
+    }
+    Ok(())
 }
