@@ -158,6 +158,8 @@ pub fn load_task(path: &Path) -> Result<Task, TaskError> {
 /// nesting against [`MAX_YAML_DEPTH`] ([`yaml_depth`], linear time), since the parser takes time
 /// quadratic in the depth of nested flow collections.
 pub fn parse_task(text: &str, path: &Path) -> Result<Task, TaskError> {
+    // a byte-order mark, as some Windows editors write one, is not content
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     if text.len() as u64 > MAX_TASK_BYTES {
         return Err(TaskError::TooLarge {
             path: path.to_path_buf(),
@@ -310,6 +312,16 @@ mod tests {
         .unwrap();
         assert_eq!(t.robot, Path::new("urdf/ma1400.urdf"));
         assert_eq!(t.output, Path::new("out"));
+    }
+
+    #[test]
+    fn a_byte_order_mark_is_not_content() {
+        let t = parse_task(
+            "\u{feff}robot: urdf/ma1400.urdf\ncases: [{deflection: 1}]\n",
+            Path::new("t.yaml"),
+        )
+        .unwrap();
+        assert_eq!(t.cases.len(), 1);
     }
 
     #[test]
