@@ -150,6 +150,14 @@ pub enum RobotError {
         /// Why.
         reason: String,
     },
+    /// The document's root element is not `<robot>`.
+    #[error("{path}: the root element is <{found}>, not <robot>: not a URDF robot description")]
+    NotARobot {
+        /// The file.
+        path: PathBuf,
+        /// The root element found.
+        found: String,
+    },
     /// Two links or two joints share a name (the CSV would have two columns of one name).
     #[error("{path}: two {what}s are named '{name}'")]
     DuplicateName {

@@ -682,3 +682,19 @@ fn inverted_limits_and_negative_velocity() {
         ],
     );
 }
+
+#[test]
+fn a_root_element_other_than_robot() {
+    refuse_edit(
+        "not_a_robot.urdf",
+        |t| {
+            edit(
+                t,
+                "<robot name=\"motoman_ma1400\">",
+                "<world name=\"cell\">",
+            )
+            .replace("</robot>", "</world>")
+        },
+        &["the root element is <world>, not <robot>"],
+    );
+}

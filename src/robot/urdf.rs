@@ -73,6 +73,12 @@ pub fn load_robot_str(
     if let Some(what) = xacro_sign(text, path) {
         return Err(RobotError::Xacro { path: p(), what });
     }
+    if let Some(found) = root_element(text).filter(|r| *r != "robot") {
+        return Err(RobotError::NotARobot {
+            path: p(),
+            found: found.to_string(),
+        });
+    }
     let urdf = urdf_rs::read_from_string(text).map_err(|e| RobotError::Malformed {
         path: p(),
         message: e.to_string(),
@@ -446,4 +452,25 @@ fn check_limits(joint: &urdf_rs::Joint, path: &Path) -> Result<(), RobotError> {
         return Err(bad(format!("limit velocity ({}) is negative", l.velocity)));
     }
     Ok(())
+}
+
+/// The name of the document's root element: the first tag that is not a declaration, a
+/// processing instruction or a comment.
+fn root_element(text: &str) -> Option<&str> {
+    let mut rest = text;
+    loop {
+        let at = rest.find('<')?;
+        rest = &rest[at..];
+        if let Some(r) = rest.strip_prefix("<!--") {
+            rest = &r[r.find("-->")? + 3..];
+        } else if rest.starts_with("<?") || rest.starts_with("<!") {
+            rest = &rest[rest.find('>')? + 1..];
+        } else {
+            let name = &rest[1..];
+            let end = name
+                .find(|c: char| c.is_whitespace() || c == '>' || c == '/')
+                .unwrap_or(name.len());
+            return Some(&name[..end]);
+        }
+    }
 }
