@@ -106,6 +106,11 @@ enum Command {
         /// Deflection construction, overriding the task's `tilt_about`.
         #[arg(long, value_enum)]
         tilt_about: Option<Tilt>,
+        /// Also write SVG figures beside the CSVs: per case `<case>_theta4.svg` (θ4 against
+        /// θ9, the paper's Figs. 4-7) and `<case>_wrist.svg` (the wrist map, Figs. 8-9), and
+        /// `sweep.svg` (deviation, class and Limit against deflection, Tables 2-3).
+        #[arg(long)]
+        plot: bool,
     },
     /// Compare the analysis of tasks carrying a `reference` (the paper's Tables 2/3) with the
     /// paper, row by row, under both deflection constructions; prints Markdown.
@@ -199,12 +204,14 @@ fn run(command: Command) -> Result<(), CommandError> {
             task,
             out,
             tilt_about,
+            plot,
         } => run_plan(
             &task,
             &PlanOverrides {
                 out,
                 tilt: tilt_about.map(tilt_centre),
             },
+            plot,
         ),
         Command::Compare { tasks } => {
             let report = compare(&tasks)?;
@@ -288,7 +295,11 @@ fn progress_bar() -> (
     (bar, update)
 }
 
-fn run_plan(task: &std::path::Path, overrides: &PlanOverrides) -> Result<(), CommandError> {
+fn run_plan(
+    task: &std::path::Path,
+    overrides: &PlanOverrides,
+    plot: bool,
+) -> Result<(), CommandError> {
     let (bar, update) = progress_bar();
     let report = plan(task, overrides, |done, total| update(&bar, done, total))?;
     if let Some(b) = bar {
@@ -308,10 +319,23 @@ fn run_plan(task: &std::path::Path, overrides: &PlanOverrides) -> Result<(), Com
     }
     let path = dir.join("summary.csv");
     write_atomic(&path, report.summary_csv()?.as_bytes())?;
+    let figures = if plot {
+        report.figures_svg()?
+    } else {
+        Vec::new()
+    };
+    for (name, svg) in &figures {
+        write_atomic(&dir.join(name), svg.as_bytes())?;
+    }
     // The files are complete; only now the terminal.
     let printed = print(&report.text());
+    let figures_note = if plot {
+        format!(" and {} figures", figures.len())
+    } else {
+        String::new()
+    };
     note(&format!(
-        "wrote {} and {} trajectories in {}",
+        "wrote {} and {} trajectories{figures_note} in {}",
         path.display(),
         report.cases.len() - report.failures(),
         dir.display()

@@ -24,6 +24,9 @@ pub enum CommandError {
     /// An output could not be rendered.
     #[error(transparent)]
     Report(#[from] crate::report::ReportError),
+    /// A figure could not be drawn (`plan --plot`).
+    #[error(transparent)]
+    Figure(#[from] crate::report::svg::FigureError),
     /// An output could not be written.
     #[error(transparent)]
     Output(#[from] crate::output::OutputError),
@@ -77,6 +80,7 @@ impl CommandError {
             CommandError::Trace(e) => e.exit_code(),
             CommandError::Robot(e) => e.exit_code(),
             CommandError::Report(e) => e.exit_code(),
+            CommandError::Figure(e) => e.exit_code(),
             CommandError::Output(_) | CommandError::OutputDir { .. } => OUTPUT_FAILED,
             CommandError::Option { .. } => BAD_INPUT,
             CommandError::CasesFailed { .. } | CommandError::AnalysesFailed { .. } => CASES_FAILED,

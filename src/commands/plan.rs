@@ -12,7 +12,7 @@
 //! `limit_c4_per_c9` is the maneuver's own peak C4/C9 in that sign, as every C4/C9 of the
 //! trajectory CSV.
 
-use crate::closed_loop::{LoopSetup, RobotModel};
+use crate::closed_loop::{ClosedLoop, LoopSetup, RobotModel};
 use crate::commands::analyze::AnalyzeError;
 use crate::error::{SeriesError, Stage};
 use crate::follow::{FollowSettings, Follower};
@@ -24,8 +24,11 @@ use crate::method::maneuver::execute::{execute_crossing, Crossing, Segment};
 use crate::method::maneuver::plan::{plan_maneuver, ManeuverLimits, ManeuverPlan, PlanError};
 use crate::method::maneuver::sample::{sample_crossing, TrajectorySample};
 use crate::method::singular::located;
+use crate::method::trace::Trace;
 use crate::reference::{read_reference, row_at, PaperRow};
 use crate::report::csv::{to_csv, SummaryRow, TrajectoryRow};
+use crate::report::figures::{CaseFigure, SweepFigure};
+use crate::report::svg::{self, FigureError};
 use crate::report::view::PlanCaseView;
 use crate::report::{text, ReportError};
 use crate::robot::{Robot, DOF};
@@ -97,6 +100,9 @@ pub struct CasePlan {
     pub least_max: LeastMax,
     /// The class of the actual path (Section 4).
     pub class: PathClass,
+    /// The actual path traced over θ9ref ± the task's window, every branch (the curves of
+    /// Figs. 4-7 that the class is read from; drawn by `plan --plot`).
+    pub actual_path: Vec<Trace>,
     /// The planned maneuver.
     pub plan: ManeuverPlan,
     /// The executed crossing.
@@ -142,6 +148,9 @@ pub struct PlanReport {
     pub task: Task,
     /// The robot.
     pub robot: Robot,
+    /// The robot's model (its reference posture), from which the loop of each case is built
+    /// again for the wrist maps of `plan --plot` ([`PlanReport::case_loop`]).
+    pub model: RobotModel,
     /// One result per case, in task order.
     pub cases: Vec<PlanCaseResult>,
 }
@@ -172,12 +181,7 @@ pub struct PlanOverrides {
 /// Plans one case: locate (3.1), least maximum (3.2), the maneuver (3.3-3.4.3), its execution
 /// (3.5), the class of the actual path (Section 4), samples and limit checks.
 pub fn plan_case(model: &RobotModel, task: &Task, case: &Case) -> Result<CasePlan, CaseError> {
-    let setup = LoopSetup {
-        deflection_rad: case.deflection_rad,
-        pivot_m: task.pivot_m,
-        tilt: task.tilt,
-    };
-    let lp = model.closed_loop(setup);
+    let lp = model.closed_loop(case_setup(task, case));
     let f = Follower {
         lp: &lp,
         settings: FollowSettings {
@@ -203,9 +207,8 @@ pub fn plan_case(model: &RobotModel, task: &Task, case: &Case) -> Result<CasePla
         execute_crossing(&near, &plan, task.window_rad).map_err(|e| e.in_stage(Stage::Execute))?;
     times.execute_s = t.elapsed().as_secs_f64();
     let t = Instant::now();
-    let class = actual_path_class(&near, &lm, task.window_rad)
-        .map_err(|e| e.in_stage(Stage::ActualPath))?
-        .class;
+    let actual = actual_path_class(&near, &lm, task.window_rad)
+        .map_err(|e| e.in_stage(Stage::ActualPath))?;
     times.classify_s = t.elapsed().as_secs_f64();
 
     let mut samples = sample_crossing(&crossing, task.traversal_rate_rad_s, task.sample_period_s);
@@ -218,7 +221,8 @@ pub fn plan_case(model: &RobotModel, task: &Task, case: &Case) -> Result<CasePla
         .fold(0.0, f64::max);
     Ok(CasePlan {
         least_max: lm,
-        class,
+        class: actual.class,
+        actual_path: actual.segments,
         plan,
         crossing,
         samples,
@@ -227,6 +231,15 @@ pub fn plan_case(model: &RobotModel, task: &Task, case: &Case) -> Result<CasePla
         peak_acceleration_reached,
         times,
     })
+}
+
+/// The loop setup of one case of a task: its deflection, the task's pivot and tilt centre.
+pub fn case_setup(task: &Task, case: &Case) -> LoopSetup {
+    LoopSetup {
+        deflection_rad: case.deflection_rad,
+        pivot_m: task.pivot_m,
+        tilt: task.tilt,
+    }
 }
 
 /// Joints 4 and 6 (the wrist rolls) turn freely through a whole turn in the loop; a revolute
@@ -324,7 +337,8 @@ pub fn plan(
     }
     Ok(PlanReport {
         task,
-        robot: model.robot,
+        robot: model.robot.clone(),
+        model,
         cases,
     })
 }
@@ -353,6 +367,46 @@ impl PlanReport {
     /// The table printed on the terminal.
     pub fn text(&self) -> String {
         text::plan_table(&self.views())
+    }
+
+    /// The figures of every planned case (`plan --plot`): (case name, figure).
+    pub fn case_figures(&self) -> Vec<(&str, CaseFigure)> {
+        self.cases
+            .iter()
+            .filter_map(|c| {
+                let p = c.outcome.as_ref().ok()?;
+                let lp = self.case_loop(&c.case);
+                Some((
+                    c.case.name.as_str(),
+                    CaseFigure::new(&self.robot.name, c, p, &lp),
+                ))
+            })
+            .collect()
+    }
+
+    /// The figure of the whole task: deviation, class and Limit against deflection.
+    pub fn sweep_figure(&self) -> SweepFigure {
+        SweepFigure::new(&self.robot.name, &self.views())
+    }
+
+    /// Every figure of `plan --plot` as (file name, SVG document): per planned case
+    /// `<case>_theta4.svg` and `<case>_wrist.svg`, and `sweep.svg` when a case was planned.
+    pub fn figures_svg(&self) -> Result<Vec<(String, String)>, FigureError> {
+        let mut out = Vec::new();
+        for (name, f) in self.case_figures() {
+            out.push((format!("{name}_theta4.svg"), svg::theta4_svg(&f)?));
+            out.push((format!("{name}_wrist.svg"), svg::wrist_svg(&f)?));
+        }
+        let sweep = self.sweep_figure();
+        if !sweep.points.is_empty() {
+            out.push(("sweep.svg".into(), svg::sweep_svg(&sweep)?));
+        }
+        Ok(out)
+    }
+
+    /// The 9-joint loop of one case, as `plan_case` built it.
+    pub fn case_loop(&self, case: &Case) -> ClosedLoop {
+        self.model.closed_loop(case_setup(&self.task, case))
     }
 }
 

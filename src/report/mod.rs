@@ -8,8 +8,10 @@
 //! every CSV column name carries its unit (DESIGN 9).
 
 pub mod csv;
+pub mod figures;
 pub mod json;
 pub mod markdown;
+pub mod svg;
 pub mod text;
 pub mod view;
 

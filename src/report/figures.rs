@@ -1,0 +1,447 @@
+//! The data of `plan --plot`'s figures: the paper-sign, degree view of the curves, built once
+//! per case and per task and rendered by [`super::svg`] (DESIGN 12).
+//!
+//! - [`CaseFigure`]: θ4 against θ9 as in the paper's Figs. 4-7 (Section 4): every branch of the
+//!   actual path over the task's window, the crossing as sampled in the trajectory CSV (the
+//!   maneuver drawn apart, its step ends marked), θ9ref / θ4ref, θ9sing of each side and the
+//!   Limit's slope through (θ9ref, θ4ref);
+//! - [`WristMap`]: the wrist map of Figs. 8-9 (Section 4.1.1): the pole of joint 6 (and, on the
+//!   maneuver, the pole of joint 8) in stereographic projection centred on the pole of joint 4;
+//! - [`SweepFigure`]: deviation, class and Limit against deflection, Tables 2-3 at a glance.
+//!
+//! Units: degrees; θ9 and C4/C9 in the paper's sign ([`crate::joints`]); θ4 as in the
+//! trajectory CSV (shifted by whole turns into the URDF's range, DESIGN 11.7).
+
+use super::view::PlanCaseView;
+use crate::closed_loop::{ClosedLoop, LoopPosture};
+use crate::commands::plan::{CasePlan, PlanCaseResult};
+use crate::joints::{ratio_paper, theta9_paper, J3, J4, J6, J8, J9};
+use crate::method::classes::PathClass;
+use crate::method::maneuver::execute::Segment;
+use nalgebra::Vector3;
+use std::f64::consts::TAU;
+
+/// A point of a figure: (abscissa, ordinate), in the figure's units (degrees).
+pub type Point = (f64, f64);
+
+/// Most points kept of one actual-path branch (every n-th sample beyond; the curves are smooth
+/// at that density).
+pub const MAX_BRANCH_POINTS: usize = 2000;
+
+/// One case's figures: θ4 against θ9 (Figs. 4-7) and its wrist map (Figs. 8-9).
+#[derive(Clone, Debug)]
+pub struct CaseFigure {
+    /// Case name.
+    pub name: String,
+    /// Robot name (the URDF's).
+    pub robot: String,
+    /// Tool deflection (deg).
+    pub deflection_deg: f64,
+    /// Class of the actual path.
+    pub class: PathClass,
+    /// Least-maximum deviation θ7* (deg).
+    pub deviation_deg: f64,
+    /// The Limit: the maneuver's peak C4/C9 (paper sign, dimensionless: deg of θ4 per deg of θ9).
+    pub limit_c4_per_c9: f64,
+    /// θ9ref (deg, paper sign).
+    pub theta9_ref_deg: f64,
+    /// θ4ref (deg), shifted by the trajectory's whole turns.
+    pub theta4_ref_deg: f64,
+    /// θ9sing before and after (deg, paper sign).
+    pub theta9_sing_deg: [f64; 2],
+    /// Every branch of the actual path, (θ9, θ4) in degrees: unwrapped along the branch and
+    /// shifted by the whole turns that bring it nearest the crossing.
+    pub branches: Vec<Vec<Point>>,
+    /// The crossing's samples, (θ9, θ4) in degrees, exactly as in the trajectory CSV: the actual
+    /// path before the maneuver, the maneuver (`avoid`) and the actual path after it.
+    pub crossing: [Vec<Point>; 3],
+    /// The ends of the maneuver's execution steps (and the start of the first), (θ9, θ4).
+    pub step_ends: Vec<Point>,
+    /// The wrist map.
+    pub wrist: WristMap,
+}
+
+/// The wrist map of Figs. 8-9: stereographic projection from the antipode of the pole of
+/// joint 4 onto the plane normal to it, in a frame fixed in the link before joint 4 (axes
+/// ω4 and the part of ω3 normal to it), turned so that the polar angle of the pole of joint 6
+/// reads θ4 at the crossing's sample farthest from the pole of joint 4 (on the other side of
+/// the pole, where θ5 has passed its value at ω4 ∥ ω6, it reads θ4 + 180°). A pole at angle α from the pole of joint 4 lies at the
+/// radius `2 tan(α/2)` (in degrees: ≈ α near the centre), so joint 5 sets the radius and joint 4
+/// the polar angle (Section 4.1.1).
+#[derive(Clone, Debug, Default)]
+pub struct WristMap {
+    /// The pole of joint 6 along every actual-path branch (map coordinates, deg).
+    pub branches: Vec<Vec<Point>>,
+    /// The pole of joint 6 along the crossing: before, the maneuver, after.
+    pub crossing_j6: [Vec<Point>; 3],
+    /// The pole of joint 8 (the desired tool direction) along the maneuver.
+    pub maneuver_j8: Vec<Point>,
+    /// Arcs of joint 7 from the pole of joint 8 to the pole of joint 6 at the maneuver's step
+    /// ends (the tool deviation θ7), each as a few points of the projected great circle.
+    pub arcs: Vec<Vec<Point>>,
+    /// The arc of the least-maximum deviation θ7* (at θ9ref).
+    pub least_max_arc: Vec<Point>,
+}
+
+/// The wrist-map projection of one loop (see [`WristMap`]).
+struct Projection<'a> {
+    lp: &'a ClosedLoop,
+    /// Turn of the polar angle (rad).
+    offset: f64,
+}
+
+impl Projection<'_> {
+    /// The frame (x, y, z) fixed in the link before joint 4 at `q`: z = ω4, x the part of ω3
+    /// normal to it.
+    fn frame(&self, q: &LoopPosture) -> [Vector3<f64>; 3] {
+        let s = self.lp.joint_screws(q);
+        let z = s[J4].w.normalize();
+        let a = s[J3].w;
+        let mut x = a - z * a.dot(&z);
+        if x.norm() < 1e-9 {
+            // ω3 ∥ ω4 (not a robot of the paper's kind): any normal fixed in ground
+            let g = if z.x.abs() < 0.9 {
+                Vector3::x()
+            } else {
+                Vector3::y()
+            };
+            x = g - z * g.dot(&z);
+        }
+        let x = x.normalize();
+        [x, z.cross(&x), z]
+    }
+
+    /// The map point of direction `v` in the frame `f` (deg).
+    fn point(&self, f: &[Vector3<f64>; 3], v: &Vector3<f64>) -> Point {
+        let v = v.normalize();
+        let alpha = f[2].dot(&v).clamp(-1.0, 1.0).acos();
+        let phi = f[1].dot(&v).atan2(f[0].dot(&v)) - self.offset;
+        let r = (2.0 * (0.5 * alpha).tan()).to_degrees();
+        (r * phi.cos(), r * phi.sin())
+    }
+
+    /// The polar angle of the pole of joint 6 at `q`, unturned (rad).
+    fn raw_angle(&self, q: &LoopPosture) -> f64 {
+        let f = self.frame(q);
+        let v = self.lp.joint_screws(q)[J6].w;
+        f[1].dot(&v).atan2(f[0].dot(&v))
+    }
+
+    /// The map point of the pole of `joint` at `q`.
+    fn pole(&self, q: &LoopPosture, joint: usize) -> Point {
+        let f = self.frame(q);
+        self.point(&f, &self.lp.joint_screws(q)[joint].w)
+    }
+
+    /// The arc of joint 7 at `q`: from the pole of joint 8 to the pole of joint 6 along their
+    /// great circle, `n` + 1 points.
+    fn arc(&self, q: &LoopPosture, n: usize) -> Vec<Point> {
+        let f = self.frame(q);
+        let s = self.lp.joint_screws(q);
+        let (a, b) = (s[J8].w.normalize(), s[J6].w.normalize());
+        let omega = a.dot(&b).clamp(-1.0, 1.0).acos();
+        (0..=n)
+            .map(|i| {
+                let t = i as f64 / n as f64;
+                let v = if omega < 1e-12 {
+                    a
+                } else {
+                    (a * ((1.0 - t) * omega).sin() + b * (t * omega).sin()) / omega.sin()
+                };
+                self.point(&f, &v)
+            })
+            .collect()
+    }
+}
+
+/// Unwraps a sequence of angles (rad) so that no step exceeds half a turn.
+pub fn unwrap(angles: impl IntoIterator<Item = f64>) -> Vec<f64> {
+    let mut out: Vec<f64> = Vec::new();
+    for a in angles {
+        let v = match out.last() {
+            Some(&p) => a - ((a - p) / TAU).round() * TAU,
+            None => a,
+        };
+        out.push(v);
+    }
+    out
+}
+
+/// The whole turns (deg, a multiple of 360) that bring `branch` nearest to any point of
+/// `near` (both (θ9, θ4) in degrees), judged on at most 200 points of each; 0 if `near` is empty.
+pub fn nearest_turns(branch: &[Point], near: &[Point]) -> f64 {
+    if near.is_empty() || branch.is_empty() {
+        return 0.0;
+    }
+    let thin = |p: &[Point]| -> Vec<Point> {
+        let k = p.len().div_ceil(200).max(1);
+        p.iter().step_by(k).copied().collect()
+    };
+    let (b, n) = (thin(branch), thin(near));
+    let distance = |shift: f64| {
+        b.iter()
+            .flat_map(|p| n.iter().map(move |c| (p.0 - c.0).hypot(p.1 + shift - c.1)))
+            .fold(f64::INFINITY, f64::min)
+    };
+    (-3..=3)
+        .map(|k| 360.0 * k as f64)
+        .min_by(|a, b| {
+            distance(*a)
+                .total_cmp(&distance(*b))
+                .then(a.abs().total_cmp(&b.abs()))
+        })
+        .unwrap_or(0.0)
+}
+
+/// Every `k`-th element of `items` (and the last), at most about `max` of them.
+fn thinned<T: Copy>(items: &[T], max: usize) -> Vec<T> {
+    let k = items.len().div_ceil(max.max(1)).max(1);
+    let mut out: Vec<T> = items.iter().step_by(k).copied().collect();
+    if let Some(&last) = items.last() {
+        if (items.len() - 1) % k != 0 {
+            out.push(last);
+        }
+    }
+    out
+}
+
+fn segment_index(s: Segment) -> usize {
+    match s {
+        Segment::Before => 0,
+        Segment::Avoid => 1,
+        Segment::After => 2,
+    }
+}
+
+impl CaseFigure {
+    /// The figures of one planned case; `lp` is the case's loop
+    /// ([`crate::commands::plan::PlanReport::case_loop`]), `robot` the robot's name.
+    pub fn new(robot: &str, c: &PlanCaseResult, p: &CasePlan, lp: &ClosedLoop) -> Self {
+        let deg = f64::to_degrees;
+        // the trajectory's whole-turn shift of joint 4 (DESIGN 11.7), the same for every sample
+        let turn = p
+            .samples
+            .first()
+            .map_or(0.0, |s| s.joints_rad[J4] - s.q[J4]);
+        let mut crossing: [Vec<Point>; 3] = Default::default();
+        for s in &p.samples {
+            crossing[segment_index(s.segment)]
+                .push((deg(s.theta9_paper_rad()), deg(s.joints_rad[J4])));
+        }
+        let theta9_ref = theta9_paper(p.least_max.q[J9]);
+        // θ4ref by the turns of the crossing's sample nearest θ9ref
+        let theta4_ref = {
+            let lm4 = p.least_max.q[J4];
+            let near = p.samples.iter().min_by(|a, b| {
+                (a.theta9_paper_rad() - theta9_ref)
+                    .abs()
+                    .total_cmp(&(b.theta9_paper_rad() - theta9_ref).abs())
+            });
+            near.map_or(lm4, |s| {
+                lm4 + ((s.joints_rad[J4] - lm4) / TAU).round() * TAU
+            })
+        };
+        let avoid_steps: Vec<&LoopPosture> = {
+            let mut v = Vec::new();
+            let mut steps = p
+                .crossing
+                .steps
+                .iter()
+                .filter(|s| s.segment == Segment::Avoid);
+            if let Some(first) = steps.next() {
+                v.push(&first.step.start);
+                v.push(&first.step.end);
+            }
+            v.extend(steps.map(|s| &s.step.end));
+            v
+        };
+        let step_ends = avoid_steps
+            .iter()
+            .map(|q| (deg(theta9_paper(q[J9])), deg(q[J4] + turn)))
+            .collect();
+        let all_crossing: Vec<Point> = crossing.iter().flatten().copied().collect();
+        let branches = p
+            .actual_path
+            .iter()
+            .map(|t| {
+                let samples = thinned(&t.samples, MAX_BRANCH_POINTS);
+                let th4 = unwrap(samples.iter().map(|s| s.q[J4]));
+                let pts: Vec<Point> = samples
+                    .iter()
+                    .zip(th4)
+                    .map(|(s, a)| (deg(theta9_paper(s.q[J9])), deg(a)))
+                    .collect();
+                let shift = nearest_turns(&pts, &all_crossing);
+                pts.into_iter().map(|(x, y)| (x, y + shift)).collect()
+            })
+            .collect();
+
+        // the polar angle reads θ4 at the crossing's sample farthest from the pole of joint 4
+        // (at the least-maximum point the poles of joints 4 and 6 nearly meet: no angle there)
+        let mut proj = Projection { lp, offset: 0.0 };
+        let far = p.samples.iter().max_by(|a, b| {
+            let r = |q: &LoopPosture| {
+                let (x, y) = proj.pole(q, J6);
+                x.hypot(y)
+            };
+            r(&a.q).total_cmp(&r(&b.q))
+        });
+        proj.offset = far.map_or(0.0, |s| proj.raw_angle(&s.q) - s.q[J4]);
+        let mut crossing_j6: [Vec<Point>; 3] = Default::default();
+        let mut maneuver_j8 = Vec::new();
+        for s in &p.samples {
+            crossing_j6[segment_index(s.segment)].push(proj.pole(&s.q, J6));
+            if s.segment == Segment::Avoid {
+                maneuver_j8.push(proj.pole(&s.q, J8));
+            }
+        }
+        let wrist = WristMap {
+            branches: p
+                .actual_path
+                .iter()
+                .map(|t| {
+                    thinned(&t.samples, MAX_BRANCH_POINTS)
+                        .iter()
+                        .map(|s| proj.pole(&s.q, J6))
+                        .collect()
+                })
+                .collect(),
+            crossing_j6,
+            maneuver_j8,
+            arcs: avoid_steps.iter().map(|q| proj.arc(q, 8)).collect(),
+            least_max_arc: proj.arc(&p.least_max.q, 16),
+        };
+        let m = &p.plan;
+        CaseFigure {
+            name: c.case.name.clone(),
+            robot: robot.to_string(),
+            deflection_deg: deg(c.case.deflection_rad),
+            class: p.class,
+            deviation_deg: deg(p.deviation()),
+            limit_c4_per_c9: ratio_paper(m.peak_ratio()),
+            theta9_ref_deg: deg(theta9_ref),
+            theta4_ref_deg: deg(theta4_ref),
+            theta9_sing_deg: m.halves.map(|h| deg(theta9_paper(h.start.theta9_sing_rad))),
+            branches,
+            crossing,
+            step_ends,
+            wrist,
+        }
+    }
+}
+
+/// One planned case of a sweep.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SweepPoint {
+    /// Case name.
+    pub case: String,
+    /// Tool deflection (deg).
+    pub deflection_deg: f64,
+    /// Least-maximum deviation (deg).
+    pub deviation_deg: f64,
+    /// The Limit (the maneuver's peak C4/C9, paper sign).
+    pub limit_c4_per_c9: f64,
+    /// Class of the actual path.
+    pub class: PathClass,
+}
+
+/// Deviation, class and Limit against deflection over a task's cases (Tables 2-3).
+#[derive(Clone, Debug)]
+pub struct SweepFigure {
+    /// Robot name.
+    pub robot: String,
+    /// The planned cases, by increasing deflection.
+    pub points: Vec<SweepPoint>,
+    /// Names of the cases that failed (not drawn).
+    pub failed: Vec<String>,
+}
+
+impl SweepFigure {
+    /// The sweep of a task's case views (the values of `summary.csv`).
+    pub fn new(robot: &str, views: &[PlanCaseView]) -> Self {
+        let mut points: Vec<SweepPoint> = views
+            .iter()
+            .filter_map(|v| {
+                v.values.as_ref().ok().map(|x| SweepPoint {
+                    case: v.name.clone(),
+                    deflection_deg: v.deflection_deg,
+                    deviation_deg: x.deviation_deg,
+                    limit_c4_per_c9: x.limit_c4_per_c9,
+                    class: x.class,
+                })
+            })
+            .collect();
+        points.sort_by(|a, b| a.deflection_deg.total_cmp(&b.deflection_deg));
+        let failed = views
+            .iter()
+            .filter(|v| v.values.is_err())
+            .map(|v| v.name.clone())
+            .collect();
+        SweepFigure {
+            robot: robot.to_string(),
+            points,
+            failed,
+        }
+    }
+
+    /// The class bands along the deflection axis: (from, to, class), each run of equal class
+    /// reaching halfway to its neighbours (half the neighbouring spacing beyond the ends).
+    pub fn bands(&self) -> Vec<(f64, f64, PathClass)> {
+        let p = &self.points;
+        let mut out: Vec<(f64, f64, PathClass)> = Vec::new();
+        for (i, pt) in p.iter().enumerate() {
+            let x = pt.deflection_deg;
+            let left = if i > 0 {
+                0.5 * (p[i - 1].deflection_deg + x)
+            } else {
+                x - p.get(1).map_or(0.5, |n| 0.5 * (n.deflection_deg - x))
+            };
+            let right = if i + 1 < p.len() {
+                0.5 * (p[i + 1].deflection_deg + x)
+            } else {
+                x + if i > 0 {
+                    0.5 * (x - p[i - 1].deflection_deg)
+                } else {
+                    0.5
+                }
+            };
+            match out.last_mut() {
+                Some(b) if b.2 == pt.class => b.1 = right,
+                _ => out.push((left, right, pt.class)),
+            }
+        }
+        out
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn unwrapping_removes_whole_turns_between_neighbours() {
+        let a = unwrap([3.0, -3.0, -2.9, 3.1]);
+        for w in a.windows(2) {
+            assert!((w[1] - w[0]).abs() < 0.5, "{a:?}");
+        }
+        assert_eq!(a[0], 3.0);
+    }
+
+    #[test]
+    fn a_branch_is_shifted_by_the_turns_that_bring_it_nearest() {
+        let crossing = [(0.0, 10.0), (1.0, 20.0)];
+        let branch = [(0.0, 10.0 - 360.0), (2.0, 30.0 - 360.0)];
+        assert_eq!(nearest_turns(&branch, &crossing), 360.0);
+        assert_eq!(nearest_turns(&crossing, &crossing), 0.0);
+        assert_eq!(nearest_turns(&branch, &[]), 0.0);
+    }
+
+    #[test]
+    fn thinning_keeps_the_ends() {
+        let v: Vec<usize> = (0..10).collect();
+        assert_eq!(thinned(&v, 4), vec![0, 3, 6, 9]);
+        assert_eq!(thinned(&v, 100), v);
+        let t = thinned(&v, 3);
+        assert_eq!((t[0], *t.last().unwrap()), (0, 9));
+    }
+}
