@@ -282,7 +282,7 @@ fn without_plot_no_figure_is_written() {
     )
     .unwrap();
     let out = dir.path().join("out");
-    wristcross()
+    let a = wristcross()
         .args([
             "plan",
             task.to_str().unwrap(),
@@ -290,6 +290,8 @@ fn without_plot_no_figure_is_written() {
             out.to_str().unwrap(),
         ])
         .assert();
+    let code = a.get_output().status.code();
+    assert!(matches!(code, Some(0) | Some(5)), "{:?}", a.get_output());
     assert!(out.join("a.csv").is_file());
     let svgs = std::fs::read_dir(&out)
         .unwrap()

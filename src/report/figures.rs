@@ -198,7 +198,7 @@ fn thinned<T: Copy>(items: &[T], max: usize) -> Vec<T> {
     let k = items.len().div_ceil(max.max(1)).max(1);
     let mut out: Vec<T> = items.iter().step_by(k).copied().collect();
     if let Some(&last) = items.last() {
-        if (items.len() - 1) % k != 0 {
+        if !(items.len() - 1).is_multiple_of(k) {
             out.push(last);
         }
     }

@@ -419,7 +419,9 @@ fn notes_below(
     figure: &'static str,
 ) -> Result<(), FigureError> {
     let e = draw_error(figure);
-    let style = TextStyle::from((FONT, 12).into_font().color(&DARK))
+    let style = (FONT, 12)
+        .into_font()
+        .color(&DARK)
         .pos(Pos::new(HPos::Left, VPos::Center));
     let y0 = 56 + 24 * entries as i32 + 12;
     for (i, n) in notes.iter().enumerate() {
@@ -512,7 +514,9 @@ pub fn wrist_svg(f: &CaseFigure) -> Result<String, FigureError> {
             .into_iter()
             .find(|s| map_radius(6.0 * s) >= half_y || *s >= 45.0)
             .unwrap_or(45.0);
-        let grid_text = TextStyle::from((FONT, 12).into_font().color(&GREY))
+        let grid_text = (FONT, 12)
+            .into_font()
+            .color(&GREY)
             .pos(Pos::new(HPos::Left, VPos::Bottom));
         let mut k = 1.0;
         while map_radius(k * step) <= r && k < 40.0 {
@@ -541,7 +545,9 @@ pub fn wrist_svg(f: &CaseFigure) -> Result<String, FigureError> {
             }
             k += 1.0;
         }
-        let spoke_text = TextStyle::from((FONT, 12).into_font().color(&GREY))
+        let spoke_text = (FONT, 12)
+            .into_font()
+            .color(&GREY)
             .pos(Pos::new(HPos::Center, VPos::Center));
         for i in 0..12 {
             let t = (30.0 * i as f64).to_radians();
