@@ -137,34 +137,39 @@ fn num(row: &HashMap<String, String>, col: &str) -> f64 {
         .unwrap_or_else(|_| panic!("{col} = {:?}", row[col]))
 }
 
-/// Plans a small 50E task (two reversal cases and a through case, coarse sampling) with
-/// `--plot` into a fresh directory.
-fn planned() -> (TempDir, std::path::PathBuf) {
+/// Plans the task `robot: <urdf>` + `body` into a fresh directory, with `--plot` if `plot`;
+/// the output directory. Exit code 5 (a URDF limit exceeded, the shipped robots' velocity
+/// limits at C9 = 1 rad/s) still plans and writes everything.
+fn plan_task(urdf: &str, body: &str, plot: bool) -> (TempDir, std::path::PathBuf) {
     let dir = TempDir::new().unwrap();
     let task = dir.path().join("task.yaml");
-    std::fs::write(
-        &task,
-        format!(
-            "robot: {:?}\nsample_period: 0.005\ncases:\n  - {{name: a, deflection: 4}}\n  \
-             - {{name: b, deflection: 8}}\n  - {{name: c, deflection: -8}}\n",
-            repo_file("urdf/m710ic50e.urdf").display().to_string()
-        ),
-    )
-    .unwrap();
+    let robot = repo_file(urdf).display().to_string();
+    std::fs::write(&task, format!("robot: {robot:?}\n{body}")).unwrap();
     let out = dir.path().join("out");
-    let a = wristcross()
-        .args([
-            "plan",
-            task.to_str().unwrap(),
-            "--out",
-            out.to_str().unwrap(),
-            "--plot",
-        ])
-        .assert();
-    // the 50E's URDF velocity limits are exceeded at C9 = 1 rad/s: planned all the same
+    let mut args = vec![
+        "plan",
+        task.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ];
+    if plot {
+        args.push("--plot");
+    }
+    let a = wristcross().args(&args).assert();
     let code = a.get_output().status.code();
     assert!(matches!(code, Some(0) | Some(5)), "{:?}", a.get_output());
     (dir, out)
+}
+
+/// A small 50E task (two reversal cases and a through case, coarse sampling) planned with
+/// `--plot`.
+fn planned() -> (TempDir, std::path::PathBuf) {
+    plan_task(
+        "urdf/m710ic50e.urdf",
+        "sample_period: 0.005\ncases:\n  - {name: a, deflection: 4}\n  \
+         - {name: b, deflection: 8}\n  - {name: c, deflection: -8}\n",
+        true,
+    )
 }
 
 #[test]
@@ -271,27 +276,11 @@ fn every_figure_renders_to_a_png_with_ink() {
 
 #[test]
 fn without_plot_no_figure_is_written() {
-    let dir = TempDir::new().unwrap();
-    let task = dir.path().join("task.yaml");
-    std::fs::write(
-        &task,
-        format!(
-            "robot: {:?}\nsample_period: 0.01\ncases:\n  - {{name: a, deflection: -8}}\n",
-            repo_file("urdf/ma1400.urdf").display().to_string()
-        ),
-    )
-    .unwrap();
-    let out = dir.path().join("out");
-    let a = wristcross()
-        .args([
-            "plan",
-            task.to_str().unwrap(),
-            "--out",
-            out.to_str().unwrap(),
-        ])
-        .assert();
-    let code = a.get_output().status.code();
-    assert!(matches!(code, Some(0) | Some(5)), "{:?}", a.get_output());
+    let (_dir, out) = plan_task(
+        "urdf/ma1400.urdf",
+        "sample_period: 0.01\ncases:\n  - {name: a, deflection: -8}\n",
+        false,
+    );
     assert!(out.join("a.csv").is_file());
     let svgs = std::fs::read_dir(&out)
         .unwrap()
