@@ -131,6 +131,11 @@ enum Command {
         /// Print the results as JSON on standard output instead of the table.
         #[arg(long)]
         json: bool,
+        /// Also write SVG figures beside the CSVs: per case `<case>_theta4.svg` (θ4 against
+        /// θ9, the paper's Figs. 4-7) and `<case>_wrist.svg` (the wrist map, Figs. 8-9), and
+        /// `sweep.svg` (deviation, class and Limit against deflection, Tables 2-3).
+        #[arg(long)]
+        plot: bool,
     },
     /// Compare the analysis of tasks carrying a `reference` (the paper's Tables 2/3) with the
     /// paper, row by row, under both deflection constructions; prints Markdown.
@@ -238,6 +243,7 @@ fn run(command: Command) -> Result<(), CommandError> {
             tilt_about,
             csv,
             json,
+            plot,
         } => run_plan(
             &task,
             &PlanOverrides {
@@ -245,6 +251,7 @@ fn run(command: Command) -> Result<(), CommandError> {
                 tilt: tilt_about.map(tilt_centre),
             },
             &Terminal::new(csv, json)?,
+            plot,
         ),
         Command::Compare { tasks } => {
             let report = compare(&tasks)?;
@@ -384,6 +391,7 @@ fn run_plan(
     task: &std::path::Path,
     overrides: &PlanOverrides,
     terminal: &Terminal,
+    plot: bool,
 ) -> Result<(), CommandError> {
     let (bar, update) = progress_bar();
     let report = plan(task, overrides, |done, total| update(&bar, done, total))?;
@@ -401,10 +409,23 @@ fn run_plan(
     }
     let path = terminal.csv_path(dir, "summary.csv")?;
     write_atomic(&path, report.summary_csv()?.as_bytes())?;
+    let figures = if plot {
+        report.figures_svg()?
+    } else {
+        Vec::new()
+    };
+    for (name, svg) in &figures {
+        write_atomic(&dir.join(name), svg.as_bytes())?;
+    }
     // The files are complete; only now the terminal.
     let printed = terminal.show(|| report.text(), || report.json());
+    let figures_note = if plot {
+        format!(" and {} figures", figures.len())
+    } else {
+        String::new()
+    };
     note(&format!(
-        "wrote {} and {} trajectories in {}",
+        "wrote {} and {} trajectories{figures_note} in {}",
         path.display(),
         report.cases.len() - report.failures(),
         dir.display()
