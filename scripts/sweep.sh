@@ -1,6 +1,6 @@
 #!/bin/sh
-# Sweeps the tool deflection for one robot: plans every case and writes summary.csv and one
-# trajectory per case into OUTDIR.
+# Sweeps the tool deflection for one robot: plans every case and writes summary.csv, one
+# trajectory per case, the figures of each case and the sweep figure (sweep.svg) into OUTDIR.
 # Usage: scripts/sweep.sh ROBOT.urdf FROM TO STEP [OUTDIR] [EXTRA TASK LINES...]
 #   e.g. scripts/sweep.sh urdf/m710ic50e.urdf -16 16 0.5 out/sweep50e 'traversal_rate: 0.08'
 # FROM, TO, STEP in degrees; OUTDIR defaults to out/sweep. Extra arguments are appended to the
@@ -22,4 +22,4 @@ trap 'rm -f "$task"' EXIT
   for line in "$@"; do echo "$line"; done
   echo "sweep: {from: $from, to: $to, step: $step}"
 } > "$task"
-"$WX" plan "$task" --out "$out"
+"$WX" plan "$task" --out "$out" --plot
