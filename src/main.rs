@@ -19,7 +19,7 @@ use wristcross::closed_loop::{TiltCentre, DEFAULT_PIVOT_M};
 use wristcross::commands::analyze::{analyze, Overrides};
 use wristcross::commands::compare::compare;
 use wristcross::commands::inspect::{inspect, InspectOptions};
-use wristcross::commands::plan::{plan, PlanOverrides};
+use wristcross::commands::plan::plan;
 use wristcross::commands::trace::{trace, PathKind, TraceOptions};
 use wristcross::commands::CommandError;
 use wristcross::exit_codes;
@@ -69,6 +69,39 @@ struct RobotArgs {
     tool_length: f64,
 }
 
+/// The task and output options of the batch commands, `analyze` and `plan`.
+#[derive(clap::Args, Debug)]
+struct BatchArgs {
+    /// The task file (YAML); `-` reads it from standard input (relative paths in it are then
+    /// resolved against the working directory).
+    task: PathBuf,
+    /// Output directory (default: the task's `output`).
+    #[arg(long, value_name = "DIR")]
+    out: Option<PathBuf>,
+    /// Deflection construction, overriding the task's `tilt_about`.
+    #[arg(long, value_enum)]
+    tilt_about: Option<Tilt>,
+    /// Write the table's CSV to this file instead of the output directory's (`analysis.csv`,
+    /// `summary.csv`); `-`: standard output, and no table on the terminal.
+    #[arg(long, value_name = "FILE.csv")]
+    csv: Option<PathBuf>,
+    /// Print the results as JSON on standard output instead of the table.
+    #[arg(long)]
+    json: bool,
+}
+
+impl BatchArgs {
+    /// The overrides of the task, and where the table goes.
+    fn split(self) -> Result<(PathBuf, Overrides, Terminal), CommandError> {
+        let terminal = Terminal::new(self.csv, self.json)?;
+        let overrides = Overrides {
+            out: self.out,
+            tilt: self.tilt_about.map(tilt_centre),
+        };
+        Ok((self.task, overrides, terminal))
+    }
+}
+
 #[derive(Subcommand, Debug)]
 enum Command {
     /// Print a URDF robot's chain, wrist class and offset, the joint-5 angle of ω4 ∥ ω6 and the
@@ -93,44 +126,16 @@ enum Command {
     /// and the class of the actual path, as a table in the shape of the paper's Tables 2/3 and
     /// as CSV (`analysis.csv` in the task's output directory).
     Analyze {
-        /// The task file (YAML); `-` reads it from standard input (relative paths in it are
-        /// then resolved against the working directory).
-        task: PathBuf,
-        /// Output directory (default: the task's `output`).
-        #[arg(long, value_name = "DIR")]
-        out: Option<PathBuf>,
-        /// Deflection construction, overriding the task's `tilt_about`.
-        #[arg(long, value_enum)]
-        tilt_about: Option<Tilt>,
-        /// Write the table's CSV to this file instead of the output directory's
-        /// `analysis.csv` (`-`: standard output, and no table on the terminal).
-        #[arg(long, value_name = "FILE.csv")]
-        csv: Option<PathBuf>,
-        /// Print the results as JSON on standard output instead of the table.
-        #[arg(long)]
-        json: bool,
+        #[command(flatten)]
+        batch: BatchArgs,
     },
     /// Plan and execute the crossing of every case of a task: the avoidance maneuver between
     /// the actual path before and after the singularity, as a table in the shape of the paper's
     /// Tables 2/3, `summary.csv` and one trajectory CSV per case (`<case>.csv`) in the task's
     /// output directory.
     Plan {
-        /// The task file (YAML); `-` reads it from standard input (relative paths in it are
-        /// then resolved against the working directory).
-        task: PathBuf,
-        /// Output directory (default: the task's `output`).
-        #[arg(long, value_name = "DIR")]
-        out: Option<PathBuf>,
-        /// Deflection construction, overriding the task's `tilt_about`.
-        #[arg(long, value_enum)]
-        tilt_about: Option<Tilt>,
-        /// Write the table's CSV to this file instead of the output directory's
-        /// `summary.csv` (`-`: standard output, and no table on the terminal).
-        #[arg(long, value_name = "FILE.csv")]
-        csv: Option<PathBuf>,
-        /// Print the results as JSON on standard output instead of the table.
-        #[arg(long)]
-        json: bool,
+        #[command(flatten)]
+        batch: BatchArgs,
         /// Also write SVG figures beside the CSVs: per case `<case>_theta4.svg` (θ4 against
         /// θ9, the paper's Figs. 4-7) and `<case>_wrist.svg` (the wrist map, Figs. 8-9), and
         /// `sweep.svg` (deviation, class and Limit against deflection, Tables 2-3).
@@ -223,36 +228,14 @@ fn run(command: Command) -> Result<(), CommandError> {
                 print(&report.text())
             }
         }
-        Command::Analyze {
-            task,
-            out,
-            tilt_about,
-            csv,
-            json,
-        } => run_analyze(
-            &task,
-            &Overrides {
-                out,
-                tilt: tilt_about.map(tilt_centre),
-            },
-            &Terminal::new(csv, json)?,
-        ),
-        Command::Plan {
-            task,
-            out,
-            tilt_about,
-            csv,
-            json,
-            plot,
-        } => run_plan(
-            &task,
-            &PlanOverrides {
-                out,
-                tilt: tilt_about.map(tilt_centre),
-            },
-            &Terminal::new(csv, json)?,
-            plot,
-        ),
+        Command::Analyze { batch } => {
+            let (task, overrides, terminal) = batch.split()?;
+            run_analyze(&task, &overrides, &terminal)
+        }
+        Command::Plan { batch, plot } => {
+            let (task, overrides, terminal) = batch.split()?;
+            run_plan(&task, &overrides, &terminal, plot)
+        }
         Command::Compare { tasks } => {
             let report = compare(&tasks)?;
             print(&report.markdown())?;
@@ -389,7 +372,7 @@ fn create_dir(dir: &std::path::Path) -> Result<(), CommandError> {
 
 fn run_plan(
     task: &std::path::Path,
-    overrides: &PlanOverrides,
+    overrides: &Overrides,
     terminal: &Terminal,
     plot: bool,
 ) -> Result<(), CommandError> {

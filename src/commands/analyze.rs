@@ -134,35 +134,76 @@ pub struct Overrides {
     pub tilt: Option<TiltCentre>,
 }
 
+/// A task as a batch command runs it: the task with the command line's overrides, its robot
+/// model and the paper's rows (empty without a `reference`). Shared by `analyze` and `plan`.
+#[derive(Debug)]
+pub struct Batch {
+    /// The task.
+    pub task: Task,
+    /// Its robot.
+    pub model: RobotModel,
+    /// The paper's rows.
+    pub reference: Vec<PaperRow>,
+}
+
+impl Batch {
+    /// Loads the task at `task_path` (`-`: standard input), applies `overrides`, loads the
+    /// robot and the reference table.
+    pub fn load(task_path: &Path, overrides: &Overrides) -> Result<Batch, AnalyzeError> {
+        let mut task = load_task(task_path)?;
+        if let Some(o) = &overrides.out {
+            task.output = o.clone();
+        }
+        if let Some(t) = overrides.tilt {
+            task.tilt = t;
+        }
+        let model = RobotModel::load(&task.robot, task.tip.as_deref(), task.tool_length_m)?;
+        let reference = match &task.reference {
+            Some(p) => read_reference(p)?,
+            None => Vec::new(),
+        };
+        Ok(Batch {
+            task,
+            model,
+            reference,
+        })
+    }
+
+    /// Runs `f` on every case in task order, with the paper's row at its deflection;
+    /// `progress` is called after each case with (done, total).
+    pub fn run<T>(
+        &self,
+        mut f: impl FnMut(&Case, Option<PaperRow>) -> T,
+        mut progress: impl FnMut(usize, usize),
+    ) -> Vec<T> {
+        let total = self.task.cases.len();
+        let mut out = Vec::with_capacity(total);
+        for (i, case) in self.task.cases.iter().enumerate() {
+            let paper = row_at(&self.reference, case.deflection_rad.to_degrees()).cloned();
+            out.push(f(case, paper));
+            progress(i + 1, total);
+        }
+        out
+    }
+}
+
 /// Runs `analyze` on a task file; `progress` is called after each case with (done, total).
 pub fn analyze(
     task_path: &Path,
     overrides: &Overrides,
-    mut progress: impl FnMut(usize, usize),
+    progress: impl FnMut(usize, usize),
 ) -> Result<AnalyzeReport, AnalyzeError> {
-    let mut task = load_task(task_path)?;
-    if let Some(o) = &overrides.out {
-        task.output = o.clone();
-    }
-    if let Some(t) = overrides.tilt {
-        task.tilt = t;
-    }
-    let model = RobotModel::load(&task.robot, task.tip.as_deref(), task.tool_length_m)?;
-    let reference = match &task.reference {
-        Some(p) => read_reference(p)?,
-        None => Vec::new(),
-    };
-    let total = task.cases.len();
-    let mut cases = Vec::with_capacity(total);
-    for (i, case) in task.cases.iter().enumerate() {
-        let outcome = analyze_case(&model, &task, case);
-        let paper = row_at(&reference, case.deflection_rad.to_degrees()).cloned();
-        cases.push(CaseResult {
+    let batch = Batch::load(task_path, overrides)?;
+    let cases = batch.run(
+        |case, paper| CaseResult {
             case: case.clone(),
-            outcome,
+            outcome: analyze_case(&batch.model, &batch.task, case),
             paper,
-        });
-        progress(i + 1, total);
-    }
-    Ok(AnalyzeReport { task, cases })
+        },
+        progress,
+    );
+    Ok(AnalyzeReport {
+        task: batch.task,
+        cases,
+    })
 }

@@ -13,7 +13,7 @@
 //! trajectory CSV.
 
 use crate::closed_loop::{ClosedLoop, LoopSetup, RobotModel};
-use crate::commands::analyze::AnalyzeError;
+use crate::commands::analyze::{AnalyzeError, Batch};
 use crate::error::{SeriesError, Stage};
 use crate::follow::{FollowSettings, Follower};
 use crate::joints::{J4, J7};
@@ -25,15 +25,15 @@ use crate::method::maneuver::plan::{plan_maneuver, ManeuverLimits, ManeuverPlan,
 use crate::method::maneuver::sample::{sample_crossing, TrajectorySample};
 use crate::method::singular::located;
 use crate::method::trace::Trace;
-use crate::reference::{read_reference, row_at, PaperRow};
+use crate::reference::PaperRow;
 use crate::report::csv::{to_csv, SummaryRow, TrajectoryRow};
 use crate::report::figures::{CaseFigure, SweepFigure};
 use crate::report::svg::{self, FigureError};
 use crate::report::view::PlanCaseView;
 use crate::report::{text, ReportError};
 use crate::robot::{Robot, DOF};
-use crate::task::{load_task, Case, Task};
-use std::path::{Path, PathBuf};
+use crate::task::{Case, Task};
+use std::path::Path;
 use std::time::Instant;
 
 /// Why one case could not be planned.
@@ -169,14 +169,8 @@ impl PlanReport {
     }
 }
 
-/// Command-line settings that override the task file's.
-#[derive(Clone, Debug, Default)]
-pub struct PlanOverrides {
-    /// Output directory.
-    pub out: Option<PathBuf>,
-    /// Deflection construction.
-    pub tilt: Option<crate::closed_loop::TiltCentre>,
-}
+/// Command-line settings that override the task file's (those of `analyze`).
+pub type PlanOverrides = crate::commands::analyze::Overrides;
 
 /// Plans one case: locate (3.1), least maximum (3.2), the maneuver (3.3-3.4.3), its execution
 /// (3.5), the class of the actual path (Section 4), samples and limit checks.
@@ -309,36 +303,21 @@ pub fn check_limits(robot: &Robot, samples: &[TrajectorySample]) -> Vec<LimitVio
 pub fn plan(
     task_path: &Path,
     overrides: &PlanOverrides,
-    mut progress: impl FnMut(usize, usize),
+    progress: impl FnMut(usize, usize),
 ) -> Result<PlanReport, AnalyzeError> {
-    let mut task = load_task(task_path)?;
-    if let Some(o) = &overrides.out {
-        task.output = o.clone();
-    }
-    if let Some(t) = overrides.tilt {
-        task.tilt = t;
-    }
-    let model = RobotModel::load(&task.robot, task.tip.as_deref(), task.tool_length_m)?;
-    let reference = match &task.reference {
-        Some(p) => read_reference(p)?,
-        None => Vec::new(),
-    };
-    let total = task.cases.len();
-    let mut cases = Vec::with_capacity(total);
-    for (i, case) in task.cases.iter().enumerate() {
-        let outcome = plan_case(&model, &task, case);
-        let paper = row_at(&reference, case.deflection_rad.to_degrees()).cloned();
-        cases.push(PlanCaseResult {
+    let batch = Batch::load(task_path, overrides)?;
+    let cases = batch.run(
+        |case, paper| PlanCaseResult {
             case: case.clone(),
-            outcome,
+            outcome: plan_case(&batch.model, &batch.task, case),
             paper,
-        });
-        progress(i + 1, total);
-    }
+        },
+        progress,
+    );
     Ok(PlanReport {
-        task,
-        robot: model.robot.clone(),
-        model,
+        task: batch.task,
+        robot: batch.model.robot.clone(),
+        model: batch.model,
         cases,
     })
 }
