@@ -413,19 +413,11 @@ fn run_plan(
         report.cases.len() - report.failures(),
         dir.display()
     ));
-    for c in &report.cases {
-        if let Err(e) = &c.outcome {
-            note(&format!("error: case {}: {e}", c.case.name));
-        }
-    }
-    printed?;
-    let failed = report.failures();
-    if failed > 0 {
-        return Err(CommandError::CasesFailed {
-            failed,
-            total: report.cases.len(),
-        });
-    }
+    let failures = report
+        .cases
+        .iter()
+        .filter_map(|c| c.outcome.as_ref().err().map(|e| (&c.case.name, e)));
+    batch_outcome(printed, failures, report.cases.len())?;
     match report.beyond_limits() {
         0 => Ok(()),
         beyond => Err(CommandError::LimitsExceeded {
@@ -450,18 +442,29 @@ fn run_analyze(
     // The file is complete; only now the terminal.
     let printed = terminal.show(|| report.text(), || report.json());
     note(&format!("wrote {}", path.display()));
-    for c in &report.cases {
-        if let Err(e) = &c.outcome {
-            note(&format!("error: case {}: {e}", c.case.name));
-        }
+    let failures = report
+        .cases
+        .iter()
+        .filter_map(|c| c.outcome.as_ref().err().map(|e| (&c.case.name, e)));
+    batch_outcome(printed, failures, report.cases.len())
+}
+
+/// The end of a batch command, once its files are written and its table printed: each failed
+/// case named on standard error, then the printing's own failure, then
+/// [`CommandError::CasesFailed`] if any case failed.
+fn batch_outcome<'a, E: std::fmt::Display + 'a>(
+    printed: Result<(), CommandError>,
+    failures: impl Iterator<Item = (&'a String, &'a E)>,
+    total: usize,
+) -> Result<(), CommandError> {
+    let mut failed = 0;
+    for (name, e) in failures {
+        note(&format!("error: case {name}: {e}"));
+        failed += 1;
     }
     printed?;
-    let failed = report.failures();
     if failed > 0 {
-        return Err(CommandError::CasesFailed {
-            failed,
-            total: report.cases.len(),
-        });
+        return Err(CommandError::CasesFailed { failed, total });
     }
     Ok(())
 }
