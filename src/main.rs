@@ -88,6 +88,10 @@ struct BatchArgs {
     /// Print the results as JSON on standard output instead of the table.
     #[arg(long)]
     json: bool,
+    /// Report the stage times (`time_*_ms`); without it they are left empty, so that the
+    /// same inputs give byte-identical outputs.
+    #[arg(long)]
+    timings: bool,
 }
 
 impl BatchArgs {
@@ -97,6 +101,7 @@ impl BatchArgs {
         let overrides = Overrides {
             out: self.out,
             tilt: self.tilt_about.map(tilt_centre),
+            timings: self.timings,
         };
         Ok((self.task, overrides, terminal))
     }

@@ -295,3 +295,31 @@ fn inspect_shows_the_whole_loop() {
     let tilt = tool.dot(&at_zero).clamp(-1.0, 1.0).acos().to_degrees();
     assert!((tilt - 8.0).abs() < 1e-9, "{tilt}");
 }
+
+#[test]
+fn the_same_inputs_give_byte_identical_outputs_unless_timings_are_asked_for() {
+    let dir = TempDir::new().unwrap();
+    let t = task(
+        &dir,
+        "traversal_rate: 0.08\nwindow: 10\nsample_period: 0.05\ncases:\n  - {deflection: 4}\n",
+    );
+    let run = |cmd: &str, out: &str, extra: &[&str]| {
+        let out = dir.path().join(out);
+        wristcross()
+            .args([cmd, t.to_str().unwrap(), "--out", out.to_str().unwrap()])
+            .args(extra)
+            .assert()
+            .code(exit_codes::OK);
+        out
+    };
+    for (cmd, file) in [("analyze", "analysis.csv"), ("plan", "summary.csv")] {
+        let a = std::fs::read(run(cmd, "a", &[]).join(file)).unwrap();
+        let b = std::fs::read(run(cmd, "b", &[]).join(file)).unwrap();
+        assert_eq!(a, b, "{cmd}: two runs differ");
+        let (h, rows) = strict(&run(cmd, "c", &["--timings"]).join(file));
+        let t0 = h.iter().position(|x| x.starts_with("time_")).unwrap();
+        assert!(!rows[0][t0].is_empty(), "{cmd} --timings reports the times");
+        let (_, rows) = strict(&dir.path().join("a").join(file));
+        assert!(rows[0][t0].is_empty(), "{cmd}: times only with --timings");
+    }
+}

@@ -32,7 +32,7 @@ fn regenerate_docs_figures() -> Result<(), Box<dyn std::error::Error>> {
     for (task, keep, sweep) in TASKS {
         let overrides = PlanOverrides {
             out: Some(scratch.path().to_path_buf()),
-            tilt: None,
+            ..PlanOverrides::default()
         };
         let report = plan(&root.join(task), &overrides, |_, _| {})?;
         for (name, svg) in report.figures_svg()? {

@@ -67,6 +67,8 @@ pub struct AnalyzeReport {
     pub task: Task,
     /// One result per case, in task order.
     pub cases: Vec<CaseResult>,
+    /// Whether the stage times are reported ([`Overrides::timings`]).
+    pub timings: bool,
 }
 
 impl AnalyzeReport {
@@ -77,7 +79,13 @@ impl AnalyzeReport {
 
     /// The paper-sign, degree view of every case.
     pub fn views(&self) -> Vec<CaseView> {
-        self.cases.iter().map(CaseView::new).collect()
+        let mut views: Vec<CaseView> = self.cases.iter().map(CaseView::new).collect();
+        if !self.timings {
+            for v in views.iter_mut().filter_map(|v| v.values.as_mut().ok()) {
+                v.times_ms = v.times_ms.map(|_| f64::NAN);
+            }
+        }
+        views
     }
 
     /// `analysis.csv`.
@@ -132,6 +140,10 @@ pub struct Overrides {
     pub out: Option<PathBuf>,
     /// Deflection construction.
     pub tilt: Option<TiltCentre>,
+    /// Report the stage times (`time_*_ms`): wall-clock times differ from run to run, so they
+    /// are left out (empty cells, JSON `null`) unless asked for, and the outputs proper are
+    /// the same for the same inputs.
+    pub timings: bool,
 }
 
 /// A task as a batch command runs it: the task with the command line's overrides, its robot
@@ -205,5 +217,6 @@ pub fn analyze(
     Ok(AnalyzeReport {
         task: batch.task,
         cases,
+        timings: overrides.timings,
     })
 }

@@ -4,7 +4,7 @@
 //! `docs/paper-comparison.md`.
 
 use super::analyze::{analyze, AnalyzeError, AnalyzeReport, Overrides};
-use super::plan::{plan, PlanOverrides, PlanReport};
+use super::plan::{plan, PlanReport};
 use crate::closed_loop::TiltCentre;
 use crate::report::markdown::{comparison, plan_comparison, Comparison, PlanComparison};
 use std::path::PathBuf;
@@ -86,22 +86,18 @@ pub fn compare(tasks: &[PathBuf]) -> Result<CompareReport, AnalyzeError> {
         if task.reference.is_none() {
             return Err(AnalyzeError::NoReference { task: t.clone() });
         }
-        let run = |tilt| {
-            let o = Overrides {
-                out: None,
-                tilt: Some(tilt),
-            };
-            analyze(t, &o, |_, _| {})
+        let o = |tilt| Overrides {
+            tilt: Some(tilt),
+            ..Overrides::default()
         };
-        out.push([run(TiltCentre::Tcp)?, run(TiltCentre::Pivot)?]);
-        let run_plan = |tilt| {
-            let o = PlanOverrides {
-                out: None,
-                tilt: Some(tilt),
-            };
-            plan(t, &o, |_, _| {})
-        };
-        plans.push([run_plan(TiltCentre::Tcp)?, run_plan(TiltCentre::Pivot)?]);
+        out.push([
+            analyze(t, &o(TiltCentre::Tcp), |_, _| {})?,
+            analyze(t, &o(TiltCentre::Pivot), |_, _| {})?,
+        ]);
+        plans.push([
+            plan(t, &o(TiltCentre::Tcp), |_, _| {})?,
+            plan(t, &o(TiltCentre::Pivot), |_, _| {})?,
+        ]);
     }
     Ok(CompareReport { tasks: out, plans })
 }

@@ -153,6 +153,8 @@ pub struct PlanReport {
     pub model: RobotModel,
     /// One result per case, in task order.
     pub cases: Vec<PlanCaseResult>,
+    /// Whether the stage times are reported (`Overrides::timings`).
+    pub timings: bool,
 }
 
 impl PlanReport {
@@ -319,13 +321,20 @@ pub fn plan(
         robot: batch.model.robot.clone(),
         model: batch.model,
         cases,
+        timings: overrides.timings,
     })
 }
 
 impl PlanReport {
     /// The paper-sign, degree view of every case.
     pub fn views(&self) -> Vec<PlanCaseView> {
-        self.cases.iter().map(PlanCaseView::new).collect()
+        let mut views: Vec<PlanCaseView> = self.cases.iter().map(PlanCaseView::new).collect();
+        if !self.timings {
+            for v in views.iter_mut().filter_map(|v| v.values.as_mut().ok()) {
+                v.times_ms = v.times_ms.map(|_| f64::NAN);
+            }
+        }
+        views
     }
 
     /// `summary.csv`.
