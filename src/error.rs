@@ -240,6 +240,22 @@ pub enum RobotError {
         /// The value given.
         value: f64,
     },
+    /// The chain's geometry is not that of a robot: a joint axis or the TCP lies farther from
+    /// the base than any robot reaches, or is not a finite number (e.g. origins of 1e308).
+    #[error(
+        "{path}: {what} lies {distance_m:e} m from the base, beyond {limit_m} m: not the \
+         geometry of a robot (check the origins and the tool length)"
+    )]
+    Unreachable {
+        /// The URDF file.
+        path: PathBuf,
+        /// What, e.g. `the axis of joint 'joint_3_u'` or `the TCP`.
+        what: String,
+        /// Its distance from the base (m), or NaN.
+        distance_m: f64,
+        /// The limit (m).
+        limit_m: f64,
+    },
 }
 
 /// Why the 9-joint loop of a robot could not be built (Section 2; DESIGN 3.1).
@@ -462,6 +478,18 @@ pub enum SeriesError {
         /// The step length (in the path parameter).
         step: f64,
         /// Joint-9 angle (deg, paper sign).
+        theta9_deg: f64,
+    },
+    /// A step produced a value that is not a finite number: the numbers of the task or the
+    /// robot are beyond what the series can carry (the step stops where it first appears).
+    #[error(
+        "a step of {step:.3e} at θ9 = {theta9_deg:.6}° gave non-finite joint angles: the inputs \
+         (lengths, limits, ratios) are beyond what the method can carry"
+    )]
+    NonFinite {
+        /// The step length.
+        step: f64,
+        /// Joint-9 angle where it happened (deg, paper sign).
         theta9_deg: f64,
     },
     /// A move did not reach its end in the allowed number of steps.

@@ -220,6 +220,12 @@ impl<'a> Follower<'a> {
         let limit = self.settings.closure;
         for _ in 0..=10 {
             let end = expansion.angles_at(q, *h);
+            if !end.iter().all(|x| x.is_finite()) {
+                return Err(SeriesError::NonFinite {
+                    step: *h,
+                    theta9_deg: theta9_paper(q[J9]).to_degrees(),
+                });
+            }
             let closure = self.lp.closure_error(&end);
             if closure.within(limit) {
                 return Ok(Step {

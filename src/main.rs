@@ -264,6 +264,14 @@ fn run(command: Command) -> Result<(), CommandError> {
                 option: "--theta9",
                 reason,
             })?;
+            if !(ratio.abs() <= MAX_RATIO) {
+                return Err(CommandError::Option {
+                    option: "--ratio",
+                    reason: format!(
+                        "{ratio:e} is not a C4/C9 a wrist turns at (|C4/C9| ≤ {MAX_RATIO:e})"
+                    ),
+                });
+            }
             let report = trace(&TraceOptions {
                 urdf: robot.urdf,
                 tip: robot.tip,
@@ -473,6 +481,10 @@ fn batch_outcome<'a, E: std::fmt::Display + 'a>(
     }
     Ok(())
 }
+
+/// The largest |C4/C9| `trace --ratio` takes: a thousand times the paper's highest limit (48)
+/// and more than any wrist turns.
+const MAX_RATIO: f64 = 1e4;
 
 /// Parses `FROM:TO` (degrees).
 fn parse_range(s: &str) -> Result<(f64, f64), String> {

@@ -323,3 +323,48 @@ fn the_same_inputs_give_byte_identical_outputs_unless_timings_are_asked_for() {
         assert!(rows[0][t0].is_empty(), "{cmd}: times only with --timings");
     }
 }
+
+#[test]
+fn numbers_beyond_the_method_are_refused_not_carried_into_nan() {
+    // an absurd adjusted-path ratio is refused as bad input
+    let a = wristcross()
+        .args(["trace", repo_file("urdf/ma1400.urdf").to_str().unwrap()])
+        .args([
+            "--deflection",
+            "2",
+            "--path",
+            "adjusted",
+            "--ratio",
+            "1e308",
+        ])
+        .assert()
+        .code(exit_codes::BAD_INPUT);
+    let stderr = String::from_utf8_lossy(&a.get_output().stderr).into_owned();
+    assert!(stderr.contains("--ratio: 1e308"), "{stderr}");
+    // a deflection the series cannot carry: the case fails at the step where the numbers stop
+    // being finite, with that said; no NaN reaches the outputs
+    let dir = TempDir::new().unwrap();
+    let path = dir.path().join("task.yaml");
+    std::fs::write(
+        &path,
+        format!(
+            "robot: {:?}\ntilt_about: pivot\ncases:\n  - {{deflection: -80}}\n",
+            repo_file("urdf/ma1400.urdf").display().to_string()
+        ),
+    )
+    .unwrap();
+    let out = dir.path().join("out");
+    let a = wristcross()
+        .args([
+            "analyze",
+            path.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ])
+        .assert()
+        .code(exit_codes::CASES_FAILED);
+    let stderr = String::from_utf8_lossy(&a.get_output().stderr).into_owned();
+    assert!(stderr.contains("non-finite joint angles"), "{stderr}");
+    let (_, rows) = strict(&out.join("analysis.csv"));
+    assert_eq!(rows.len(), 1);
+}

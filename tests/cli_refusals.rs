@@ -698,3 +698,49 @@ fn a_root_element_other_than_robot() {
         &["the root element is <world>, not <robot>"],
     );
 }
+
+#[test]
+fn huge_numbers_are_not_the_geometry_of_a_robot() {
+    // finite but huge numbers would overflow into NaN later: refused after loading
+    refuse_edit(
+        "huge_origin.urdf",
+        |t| {
+            edit(
+                t,
+                r#"<origin xyz="0 0 0.760" rpy="0 0 0"/>"#,
+                r#"<origin xyz="0 0 1e300" rpy="0 0 0"/>"#,
+            )
+        },
+        &[
+            "the axis of joint 'joint_3_u' lies",
+            "not the geometry of a robot",
+        ],
+    );
+    refuse_edit(
+        "huge_axis.urdf",
+        |t| {
+            edit(
+                t,
+                r#"<origin xyz="0 0.150 0" rpy="0 0 0"/>
+    <parent link="link_1_s"/>
+    <child link="link_2_l"/>
+    <axis xyz="1 0 0"/>"#,
+                r#"<origin xyz="0 0.150 0" rpy="0 0 0"/>
+    <parent link="link_1_s"/>
+    <child link="link_2_l"/>
+    <axis xyz="0 1e300 1e300"/>"#,
+            )
+        },
+        &[
+            "the axis of joint 'joint_2_l'",
+            "not the geometry of a robot",
+        ],
+    );
+    let dir = TempDir::new().unwrap();
+    let path = write_urdf(&dir, "base.urdf", &base_urdf());
+    refused(
+        &path,
+        &["--tool-length", "1e308"],
+        &["the TCP lies", "not the geometry of a robot"],
+    );
+}

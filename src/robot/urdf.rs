@@ -324,6 +324,31 @@ pub fn load_robot_str(
         Translation3::from(foot.coords + u * (tip_point - foot).dot(&u) + u * tool_length),
         align * tip_at_zero.rotation,
     );
+    // sane after loading: every axis line and the TCP within reach of a robot, all finite
+    // (huge but finite numbers in a file would otherwise overflow into NaN later)
+    let far = |what: String, d: f64| {
+        (!(d <= MAX_REACH_M)).then(|| RobotError::Unreachable {
+            path: p(),
+            what,
+            distance_m: d,
+            limit_m: MAX_REACH_M,
+        })
+    };
+    for j in &joints {
+        let a = j.axis_at_zero;
+        let d = a.point_on_line().coords.norm()
+            + if a.w.iter().all(|x| x.is_finite()) {
+                0.0
+            } else {
+                f64::NAN
+            };
+        if let Some(e) = far(format!("the axis of joint '{}'", j.name), d) {
+            return Err(e);
+        }
+    }
+    if let Some(e) = far("the TCP".into(), tcp_at_zero.translation.vector.norm()) {
+        return Err(e);
+    }
     Ok(Robot {
         name: urdf.name.clone(),
         root_link: root,
@@ -335,6 +360,10 @@ pub fn load_robot_str(
         tcp_at_zero,
     })
 }
+
+/// The farthest a joint axis or the TCP may lie from the base at the zero posture (m): ten
+/// times the reach of the largest industrial arms.
+pub const MAX_REACH_M: f64 = 100.0;
 
 /// The joint-6 axis direction pointing out of the flange, towards the tool.
 ///
