@@ -264,7 +264,7 @@ fn run(command: Command) -> Result<(), CommandError> {
                 option: "--theta9",
                 reason,
             })?;
-            if !(ratio.abs() <= MAX_RATIO) {
+            if ratio.is_nan() || ratio.abs() > MAX_RATIO {
                 return Err(CommandError::Option {
                     option: "--ratio",
                     reason: format!(

@@ -327,7 +327,7 @@ pub fn load_robot_str(
     // sane after loading: every axis line and the TCP within reach of a robot, all finite
     // (huge but finite numbers in a file would otherwise overflow into NaN later)
     let far = |what: String, d: f64| {
-        (!(d <= MAX_REACH_M)).then(|| RobotError::Unreachable {
+        (d.is_nan() || d > MAX_REACH_M).then(|| RobotError::Unreachable {
             path: p(),
             what,
             distance_m: d,
