@@ -360,7 +360,7 @@ fn tool_off_the_joint_6_axis_is_refused() {
 // ---- 3. Table 3 and the CSV format ---------------------------------------------------------
 
 /// The columns of `analysis.csv`, in order: `analyze_table` in `src/commands/analyze.rs`.
-const ANALYSIS_COLUMNS: [&str; 31] = [
+const ANALYSIS_COLUMNS: [&str; 32] = [
     "case",
     "deflection_deg",
     "status",
@@ -380,6 +380,7 @@ const ANALYSIS_COLUMNS: [&str; 31] = [
     "model_dc_deg",
     "model_ds_deg",
     "model_rms_deg",
+    "model_theta4_offset_deg",
     "model_max_real_roots",
     "traced_max_branches",
     "model_agreement_fraction",

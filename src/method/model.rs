@@ -24,7 +24,9 @@ pub struct ModelFit {
     /// Offset of s (rad): the paper lets the offsets of θ9 and θ4 move too (Fig. 7(b) shifts
     /// θ9 by 6.5° and takes θ4ref = 141.5°); both are fitted here.
     pub s0: f64,
-    /// Offset of θ from θ4 − θ4ref (rad).
+    /// Offset of θ from θ4 − θ4ref (rad), in [−π/2, π/2): an offset π away is the same model
+    /// with dc and ds negated, so the offset is folded into that half-turn to make the signs
+    /// of dc and ds canonical.
     pub theta4_offset: f64,
     /// RMS residual of s (rad).
     pub rms: f64,
@@ -36,6 +38,13 @@ pub struct ModelFit {
     pub agreement: f64,
 }
 
+/// An offset of θ folded into [−π/2, π/2) (rad): θ and θ + π give the same model with dc and
+/// ds negated (Eq. (5)), so one half-turn holds every fit once.
+pub fn canonical_offset(offset: f64) -> f64 {
+    let h = std::f64::consts::FRAC_PI_2;
+    (offset + h).rem_euclid(std::f64::consts::PI) - h
+}
+
 /// Least-squares fit of Eqs. (4)-(5) and root counts of Eq. (6) (Section 4.1.1).
 pub fn fit_model(segments: &[Trace], lm: &LoopPosture, window: f64) -> Option<ModelFit> {
     let s_ref = theta9_paper(lm[J9]);
@@ -43,13 +52,14 @@ pub fn fit_model(segments: &[Trace], lm: &LoopPosture, window: f64) -> Option<Mo
     // around the best (0.5°, then 0.05°)
     let mut best: Option<(f64, Vector4<f64>, f64)> = None;
     let consider = |offset: f64, best: &mut Option<(f64, Vector4<f64>, f64)>| {
+        let offset = canonical_offset(offset);
         if let Some((x, rms)) = fit_model_at(segments, lm[J4] + offset, s_ref, window) {
             if best.as_ref().is_none_or(|b| rms < b.2) {
                 *best = Some((offset, x, rms));
             }
         }
     };
-    for k in -18..=18 {
+    for k in -18..18 {
         consider((5.0 * k as f64).to_radians(), &mut best);
     }
     for grid in [0.5f64, 0.05] {
@@ -171,6 +181,19 @@ pub fn quartic_real_roots(s: f64, d0: f64, dc: f64, ds: f64) -> usize {
 
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn offsets_fold_into_one_half_turn() {
+        use super::canonical_offset;
+        use std::f64::consts::{FRAC_PI_2, PI};
+        for x in [-3.0, -FRAC_PI_2, -0.3, 0.0, 1.2, FRAC_PI_2, 2.0, 7.5] {
+            let c = canonical_offset(x);
+            assert!((-FRAC_PI_2..FRAC_PI_2).contains(&c), "{x} -> {c}");
+            // a whole number of half-turns away
+            let k = (x - c) / PI;
+            assert!((k - k.round()).abs() < 1e-12, "{x} -> {c}");
+        }
+    }
+
     use super::quartic_real_roots;
 
     #[test]

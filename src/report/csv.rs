@@ -82,6 +82,8 @@ pub struct AnalysisRow {
     pub model_ds_deg: String,
     /// Model RMS residual (deg).
     pub model_rms_deg: String,
+    /// Model θ4 offset (deg, in [−90, 90)).
+    pub model_theta4_offset_deg: String,
     /// Largest number of real roots of Eq. (6).
     pub model_max_real_roots: String,
     /// Largest number of traced points at one θ9.
@@ -144,6 +146,7 @@ impl AnalysisRow {
                     r.model_dc_deg = num(m.dc_deg);
                     r.model_ds_deg = num(m.ds_deg);
                     r.model_rms_deg = num(m.rms_deg);
+                    r.model_theta4_offset_deg = num(m.theta4_offset_deg);
                     r.model_max_real_roots = m.max_roots.to_string();
                     r.traced_max_branches = m.max_traced.to_string();
                     r.model_agreement_fraction = num(m.agreement);
@@ -449,9 +452,9 @@ mod tests {
     #[test]
     fn analysis_header_is_the_row_type() {
         let h = AnalysisRow::header();
-        assert_eq!(h.len(), 31);
+        assert_eq!(h.len(), 32);
         assert_eq!(h[0], "case");
-        assert_eq!(h[30], "error");
+        assert_eq!(h[31], "error");
         assert!(h
             .iter()
             .filter(|c| c.starts_with("time_"))

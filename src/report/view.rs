@@ -100,6 +100,8 @@ pub struct ModelView {
     pub ds_deg: f64,
     /// RMS residual (deg).
     pub rms_deg: f64,
+    /// The offset of θ from θ4 − θ4ref (deg, in [−90, 90)).
+    pub theta4_offset_deg: f64,
     /// Largest number of real roots of Eq. (6).
     pub max_roots: usize,
     /// Largest number of traced points at one θ9.
@@ -144,6 +146,7 @@ impl CaseValues {
                 dc_deg: m.dc.to_degrees(),
                 ds_deg: m.ds.to_degrees(),
                 rms_deg: m.rms.to_degrees(),
+                theta4_offset_deg: m.theta4_offset.to_degrees(),
                 max_roots: m.max_roots,
                 max_traced: m.max_traced,
                 agreement: m.agreement,
@@ -281,6 +284,7 @@ pub(crate) mod tests {
                 dc_deg: -0.25,
                 ds_deg: 0.125,
                 rms_deg: 0.001,
+                theta4_offset_deg: -42.5,
                 max_roots: 2,
                 max_traced: 2,
                 agreement: 0.95,
