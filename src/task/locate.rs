@@ -121,6 +121,50 @@ impl Visitor<'_> for Here {
 }
 
 /// The position of the node at `segs` in `text`, if it is there.
+/// The key of serde_yaml's "duplicate field `KEY`" message.
+fn duplicate_key(message: &str) -> Option<&str> {
+    let at = message.find("duplicate field `")? + "duplicate field `".len();
+    let rest = &message[at..];
+    Some(&rest[..rest.find('`')?])
+}
+
+/// The second `key:` of the block mapping that starts at `start`: the lines from there on, at
+/// the mapping's column, until a line indented less ends it. Read again from the file, as the
+/// error does not carry the text.
+fn second_key(path: &Path, key: &str, start: Position) -> Option<Position> {
+    let text = crate::bounded::read_limited(path, super::MAX_TASK_BYTES).ok()?;
+    let col = start.column as usize;
+    let mut seen = 0;
+    for (i, line) in text
+        .lines()
+        .enumerate()
+        .skip((start.line as usize).saturating_sub(1))
+    {
+        let indent = line.len() - line.trim_start().len();
+        let body = line.trim_start();
+        if body.is_empty() || body.starts_with('#') {
+            continue;
+        }
+        // the column of the line's first key, past any `- ` of a sequence item
+        let here = body.trim_start_matches("- ");
+        let at = indent + 1 + (body.len() - here.len());
+        if at < col {
+            break;
+        }
+        if at == col
+            && here
+                .strip_prefix(key)
+                .is_some_and(|r| r.trim_start().starts_with(':'))
+        {
+            seen += 1;
+            if seen == 2 {
+                return Some(Position::new(i + 1, col));
+            }
+        }
+    }
+    None
+}
+
 pub(super) fn locate(text: &str, segs: &[Seg]) -> Option<Position> {
     match Nav(segs).deserialize(serde_yaml::Deserializer::from_str(text)) {
         Err(e) if e.to_string().contains(HERE) => e.location().map(position_of),
@@ -130,7 +174,7 @@ pub(super) fn locate(text: &str, segs: &[Seg]) -> Option<Position> {
 
 /// A serde_yaml error as a [`TaskError::Yaml`], its position moved to the front.
 fn yaml_error(path: &Path, e: &serde_yaml::Error) -> TaskError {
-    let at = e.location().map(position_of);
+    let mut at = e.location().map(position_of);
     let mut message = e.to_string();
     if let Some(l) = e.location() {
         message = message.replacen(
@@ -138,6 +182,12 @@ fn yaml_error(path: &Path, e: &serde_yaml::Error) -> TaskError {
             "",
             1,
         );
+    }
+    // serde_yaml puts a duplicate key at the start of its mapping: point at the key itself
+    if let (Some(key), Some(p)) = (duplicate_key(&message), at) {
+        if let Some(second) = second_key(path, key, p) {
+            at = Some(second);
+        }
     }
     TaskError::Yaml {
         path: path.to_path_buf(),

@@ -315,6 +315,29 @@ mod tests {
     }
 
     #[test]
+    fn a_duplicate_key_is_reported_where_it_repeats() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("t.yaml");
+        let robot = repo().join("urdf/ma1400.urdf");
+        for (text, at) in [
+            (
+                format!("robot: {robot:?}\npivot: 0.3\npivot: 0.2\ncases: [{{deflection: 1}}]\n"),
+                "t.yaml:3:1:",
+            ),
+            (
+                format!(
+                    "robot: {robot:?}\ncases:\n  - deflection: 4\n    name: a\n    deflection: 5\n"
+                ),
+                "t.yaml:5:5:",
+            ),
+        ] {
+            std::fs::write(&p, &text).unwrap();
+            let e = load_task(&p).unwrap_err().to_string();
+            assert!(e.contains(at) && e.contains("duplicate field"), "{e}");
+        }
+    }
+
+    #[test]
     fn a_byte_order_mark_is_not_content() {
         let t = parse_task(
             "\u{feff}robot: urdf/ma1400.urdf\ncases: [{deflection: 1}]\n",
