@@ -122,13 +122,9 @@ fn check_crossing(name: &str, lp: &ClosedLoop, p: &Planned, limits: &ManeuverLim
     // joint-4 rate and acceleration from the samples, inside the maneuver: a secant slope is a
     // mean of the slope (≤ the peak), a second difference a mean of the second derivative
     // (≤ the acceleration limit); what is left is rounding, about 1e-16/T² rad/s²
-    let peak = p
-        .plan
-        .halves
-        .iter()
-        .map(|h| h.profile.peak_ratio.abs())
-        .fold(0.0, f64::max);
-    assert!(peak <= limits.rate_ratio * (1.0 + 1e-12));
+    // the bound is the rate limit in force (after the halving rule), not the profile's own
+    // peak: the ratio may not exceed it anywhere on the maneuver, its ends included
+    let peak = p.plan.rate_limit;
     let amax = limits.acceleration_rad_s2 * c9 * c9;
     for w in samples.windows(3) {
         if w.iter().any(|s| s.segment != Segment::Avoid) {
@@ -138,7 +134,7 @@ fn check_crossing(name: &str, lp: &ClosedLoop, p: &Planned, limits: &ManeuverLim
             / (w[1].theta9_paper_rad() - w[0].theta9_paper_rad());
         assert!(
             slope.abs() <= peak * (1.0 + 1e-9) + 1e-9,
-            "{name}: secant |C4/C9| {slope} above the peak {peak} at t = {}",
+            "{name}: secant |C4/C9| {slope} above the rate limit {peak} at t = {}",
             w[1].time_s
         );
         let second = (w[2].joints_rad[J4] - 2.0 * w[1].joints_rad[J4] + w[0].joints_rad[J4])
@@ -210,6 +206,30 @@ fn crossings_pass_forward_kinematics_and_the_limits() {
             p.plan.start_theta9_rad().to_degrees(),
             p.plan.end_theta9_rad().to_degrees()
         );
+    }
+}
+
+#[test]
+fn a_rate_limit_below_the_actual_paths_ratio_moves_the_start_out() {
+    // a reversal: 0.5° from the turning point the actual path's C4/C9 is about 17, so a rate
+    // limit of 10 (or 4) cannot start there; the Start moves out until the actual path itself
+    // is within the limit, and no sample of the maneuver exceeds it
+    for (defl, rate) in [(4.0, 10.0), (4.0, 4.0), (8.0, 20.0)] {
+        let limits = ManeuverLimits {
+            rate_ratio: rate,
+            ..PAPER_LIMITS
+        };
+        let lp = make_loop("urdf/m710ic50e.urdf", defl, TiltCentre::Tcp);
+        let p = plan(&lp, &limits);
+        assert!(
+            p.plan.limit_active && p.plan.rate_limit == rate,
+            "δ = {defl}"
+        );
+        for h in &p.plan.halves {
+            assert!(h.profile.ratio_actual.abs() <= rate, "{:?}", h.profile);
+            assert!(h.moved_rad > 0.0);
+        }
+        check_crossing(&format!("50E {defl}° at {rate}"), &lp, &p, &limits);
     }
 }
 
@@ -354,8 +374,11 @@ fn assert_optimal(name: &str, lp: &ClosedLoop, p: &Planned, limits: &ManeuverLim
         let (qo, ro) = actual_slope(lp, &other.actual, other.actual[J9]);
         let inward = (reference.0 - half.actual[J9]).signum();
         let (q, r) = actual_slope(lp, &half.actual, half.actual[J9] + inward * step);
+        // the profile runs from the actual path's ratio to the peak: both within the limit
         let shorter = peaks.iter().find(|&&v| {
-            serves((q[J9], q[J4], r), reference, v, amax)
+            r.abs() <= limit
+                && ro.abs() <= limit
+                && serves((q[J9], q[J4], r), reference, v, amax)
                 && serves((qo[J9], qo[J4], ro), reference, v, amax)
         });
         assert!(
@@ -382,6 +405,15 @@ fn start_and_end_are_the_nearest_that_meet_both_limits() {
         // a reversal: at 5000 rad/s² its start stays 0.5° from the turning point; a gentler
         // acceleration limit makes the limits bind
         ("urdf/m710ic50e.urdf", 4.0, gentle),
+        // the rate limit binds at the actual path's own ratio
+        (
+            "urdf/m710ic50e.urdf",
+            4.0,
+            ManeuverLimits {
+                rate_ratio: 10.0,
+                ..PAPER_LIMITS
+            },
+        ),
     ] {
         let lp = make_loop(urdf, defl, TiltCentre::Tcp);
         let p = plan(&lp, &limits);

@@ -2,9 +2,9 @@
 //! and end points to the rate and acceleration limits (Section 3.4.2, Eqs. (1)-(2), Appendix B)
 //! and the matching of the before and after halves (Section 3.4.3).
 //!
-//! **Sides.** "Before" is the half the traversal meets first. θ9 runs in the loop sign inside;
-//! the paper's θ9 is its opposite ([`crate::closed_loop::paper_theta9`]), so "before" (smaller
-//! paper θ9) lies at larger loop θ9: its outward direction is `+1` in the loop sign.
+//! **Sides.** "Before" is the half the traversal meets first, at smaller θ9 in the paper's sign,
+//! which is the loop's (DESIGN 3.4, [`crate::joints::PAPER_SIGN`]): its outward direction is
+//! [`Side::outward_loop`], `−1`.
 //!
 //! **Start point (3.4.1).** On each side, the intercept of Section 3.3 (an adjusted path from the
 //! least-maximum point at a limited C4/C9 down to θ7 = 0) puts the plan on the segment of the
@@ -316,24 +316,27 @@ pub fn peak_range_at(q: &LoopPosture, rho: f64, lm: &LeastMax, limit: f64, amax:
         natural.max(-limit)
     };
     let k = |v: f64| (v - rho).powi(2) / (2.0 * delta * (v - mean));
-    let usable = ((hi - mean) * dir > 0.0 && k(hi).abs() <= amax).then(|| {
-        // |k(V)| = A: V² − 2 (ρ + A s Δ) V + ρ² + 2 A s Δ m = 0, s = sign(Δ (V − m))
-        let s = (delta * (hi - mean)).signum();
-        let b = rho + amax * s * delta;
-        let disc = (b * b - rho * rho - 2.0 * amax * s * delta * mean).max(0.0);
-        let roots = [b - disc.sqrt(), b + disc.sqrt()];
-        let lo = roots
-            .into_iter()
-            .filter(|r| (r - mean) * dir > 0.0)
-            .fold(hi, |best, r| {
-                if (r - mean).abs() < (best - mean).abs() {
-                    r
-                } else {
-                    best
-                }
-            });
-        (lo, hi)
-    });
+    // the profile runs from ρa to V: the actual path's own ratio there must be within the rate
+    // limit too (Eq. (1) takes C_V4 below C_V4max), else the point moves outward
+    let usable =
+        (rho.abs() <= limit && (hi - mean) * dir > 0.0 && k(hi).abs() <= amax).then(|| {
+            // |k(V)| = A: V² − 2 (ρ + A s Δ) V + ρ² + 2 A s Δ m = 0, s = sign(Δ (V − m))
+            let s = (delta * (hi - mean)).signum();
+            let b = rho + amax * s * delta;
+            let disc = (b * b - rho * rho - 2.0 * amax * s * delta * mean).max(0.0);
+            let roots = [b - disc.sqrt(), b + disc.sqrt()];
+            let lo = roots
+                .into_iter()
+                .filter(|r| (r - mean) * dir > 0.0)
+                .fold(hi, |best, r| {
+                    if (r - mean).abs() < (best - mean).abs() {
+                        r
+                    } else {
+                        best
+                    }
+                });
+            (lo, hi)
+        });
     PeakRange {
         mean,
         natural,
@@ -519,10 +522,12 @@ pub fn plan_maneuver(
     let mut points = [sides[0].initial, sides[1].initial];
     for (h, s) in sides.iter().enumerate() {
         if peak_range(f, &points[h], lm, lim)?.usable.is_none() {
+            // placed just inside the rate limit too, as for the acceleration
             let usable = |q: &LoopPosture, rho: f64| {
-                peak_range_at(q, rho, lm, rate_limit, amax_placed)
-                    .usable
-                    .is_some()
+                rho.abs() <= rate_limit * (1.0 - LIMIT_SLACK)
+                    && peak_range_at(q, rho, lm, rate_limit, amax_placed)
+                        .usable
+                        .is_some()
             };
             points[h] = move_until(
                 f,
@@ -587,14 +592,17 @@ pub fn plan_maneuver(
                     // it stops where the target becomes usable, or where its natural peak
                     // falls to the target (the usable band can be narrower than a step): the
                     // next pass takes the peak there
-                    let usable = |q: &LoopPosture, rho: f64| match HalfProfile::solve(
-                        (q[J9], q[J4], rho),
-                        (lm.q[J9], lm.q[J4]),
-                        target,
-                    ) {
-                        Ok(p) => p.acceleration.abs() <= amax_placed,
-                        Err(ProfileShortfall::Unreached { .. }) => true,
-                        Err(ProfileShortfall::TooSlow) => false,
+                    let usable = |q: &LoopPosture, rho: f64| {
+                        rho.abs() <= rate_limit * (1.0 - LIMIT_SLACK)
+                            && match HalfProfile::solve(
+                                (q[J9], q[J4], rho),
+                                (lm.q[J9], lm.q[J4]),
+                                target,
+                            ) {
+                                Ok(p) => p.acceleration.abs() <= amax_placed,
+                                Err(ProfileShortfall::Unreached { .. }) => true,
+                                Err(ProfileShortfall::TooSlow) => false,
+                            }
                     };
                     points[mover] = move_until(
                         f,

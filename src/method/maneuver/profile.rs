@@ -153,11 +153,12 @@ pub fn one_radian_step(c4: f64, c4_dot: f64) -> f64 {
     }
     let alpha = (c4 / c4_dot).abs();
     let g = (2.0 / c4_dot).abs();
-    let s1 = (-alpha + (alpha * alpha + g).sqrt()).abs();
+    // −α + √(α² ± g) written as ±g / (α + √(α² ± g)), which keeps its digits where g ≪ α²
+    let s1 = g / (alpha + (alpha * alpha + g).sqrt());
     if alpha * alpha < g {
         s1
     } else {
-        s1.min((-alpha + (alpha * alpha - g).sqrt()).abs())
+        s1.min(g / (alpha + (alpha * alpha - g).sqrt()))
     }
 }
 
@@ -214,6 +215,15 @@ mod tests {
         // at the natural peak itself the profile exists and accelerates all the way
         let p = HalfProfile::solve((-0.2, -1.0, 0.5), (0.0, 0.0), 9.5).unwrap();
         assert!(close(p.span_rad, 0.2, 1e-12));
+    }
+
+    #[test]
+    fn eq3_keeps_its_digits_where_the_acceleration_is_tiny() {
+        // −α + √(α² + g) would cancel to 0 here; the step is 1/|C4| to first order
+        for (c4, a) in [(30.0, 1e-15), (-48.0, 1e-13), (6.0, -1e-14)] {
+            let s = one_radian_step(c4, a);
+            assert!(close(s, 1.0 / f64::abs(c4), 1e-9), "c4 {c4} a {a}: {s}");
+        }
     }
 
     #[test]
