@@ -368,3 +368,22 @@ fn numbers_beyond_the_method_are_refused_not_carried_into_nan() {
     let (_, rows) = strict(&out.join("analysis.csv"));
     assert_eq!(rows.len(), 1);
 }
+
+#[test]
+fn a_sample_period_too_short_for_the_trajectory_is_a_clear_failure() {
+    let dir = TempDir::new().unwrap();
+    let t = task(
+        &dir,
+        "traversal_rate: 0.08\nsample_period: 1e-9\ncases:\n  - {deflection: -4}\n",
+    );
+    let out = dir.path().join("out");
+    let a = wristcross()
+        .args(["plan", t.to_str().unwrap(), "--out", out.to_str().unwrap()])
+        .assert()
+        .code(exit_codes::CASES_FAILED);
+    let stderr = String::from_utf8_lossy(&a.get_output().stderr).into_owned();
+    assert!(
+        stderr.contains("choose a longer `sample_period`"),
+        "{stderr}"
+    );
+}

@@ -63,7 +63,7 @@ fn fk_errors(lp: &ClosedLoop, s: &TrajectorySample) -> (f64, f64) {
 fn check_crossing(name: &str, lp: &ClosedLoop, p: &Planned, limits: &ManeuverLimits) -> f64 {
     let c9 = 1.0;
     let period = 1e-3;
-    let samples = sample_crossing(&p.crossing, c9, period);
+    let samples = sample_crossing(&p.crossing, c9, period).unwrap();
     assert!(samples.len() > 100, "{name}: {} samples", samples.len());
     let deviation = p.lm.q[J7].abs();
     let mut worst_tcp: f64 = 0.0;
@@ -258,8 +258,8 @@ fn halving_the_traversal_rate_doubles_the_duration_and_keeps_the_path() {
     let lp = make_loop("urdf/ma1400.urdf", -1.0, TiltCentre::Tcp);
     let p = plan(&lp, &PAPER_LIMITS);
     // the same θ9 grid: period 1 ms at 1 rad/s, 2 ms at 0.5 rad/s
-    let fast = sample_crossing(&p.crossing, 1.0, 1e-3);
-    let slow = sample_crossing(&p.crossing, 0.5, 2e-3);
+    let fast = sample_crossing(&p.crossing, 1.0, 1e-3).unwrap();
+    let slow = sample_crossing(&p.crossing, 0.5, 2e-3).unwrap();
     assert_eq!(fast.len(), slow.len());
     let (tf, ts) = (fast.last().unwrap().time_s, slow.last().unwrap().time_s);
     assert!((ts - 2.0 * tf).abs() < 1e-9, "{tf} s vs {ts} s");
@@ -307,6 +307,7 @@ fn a_lower_acceleration_limit_starts_earlier_and_a_lower_rate_limit_lowers_the_p
     let lower = plan(&lp, &slow);
     let peak = |p: &Planned| {
         sample_crossing(&p.crossing, 1.0, 1e-3)
+            .unwrap()
             .iter()
             .filter(|s| s.segment == Segment::Avoid)
             .map(|s| s.c4_per_c9.abs())

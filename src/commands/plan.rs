@@ -22,7 +22,9 @@ use crate::method::least_max::{least_max, LeastMax, STATIONARITY_TOL};
 use crate::method::locate::locate;
 use crate::method::maneuver::execute::{execute_crossing, Crossing, Segment};
 use crate::method::maneuver::plan::{plan_maneuver, ManeuverLimits, ManeuverPlan, PlanError};
-use crate::method::maneuver::sample::{sample_crossing, TrajectorySample};
+use crate::method::maneuver::sample::{
+    maneuver_step_ends, sample_crossing, TrajectorySample, MAX_SAMPLES,
+};
 use crate::method::singular::located;
 use crate::method::trace::Trace;
 use crate::reference::PaperRow;
@@ -45,6 +47,17 @@ pub enum CaseError {
     /// The maneuver could not be planned (Sections 3.3-3.4.3).
     #[error(transparent)]
     Plan(#[from] PlanError),
+    /// The sample period is too short for the trajectory's length.
+    #[error(
+        "a sample every {period_s:e} s would give the trajectory more than {limit} samples; \
+         choose a longer `sample_period`"
+    )]
+    TooManySamples {
+        /// The task's sample period (s).
+        period_s: f64,
+        /// The most samples a trajectory may have.
+        limit: usize,
+    },
 }
 
 /// A joint limit of the URDF exceeded by a trajectory sample.
@@ -207,10 +220,20 @@ pub fn plan_case(model: &RobotModel, task: &Task, case: &Case) -> Result<CasePla
         .map_err(|e| e.in_stage(Stage::ActualPath))?;
     times.classify_s = t.elapsed().as_secs_f64();
 
-    let mut samples = sample_crossing(&crossing, task.traversal_rate_rad_s, task.sample_period_s);
-    shift_wrist_rolls(&model.robot, &mut samples);
-    let violations = check_limits(&model.robot, &samples);
-    let avoid = samples.iter().filter(|s| s.segment == Segment::Avoid);
+    let c9 = task.traversal_rate_rad_s;
+    let mut samples =
+        sample_crossing(&crossing, c9, task.sample_period_s).ok_or(CaseError::TooManySamples {
+            period_s: task.sample_period_s,
+            limit: MAX_SAMPLES,
+        })?;
+    // the limits are checked at the samples and exactly at the maneuver's step ends, where the
+    // rates change course and may peak between two samples
+    let mut ends = maneuver_step_ends(&crossing, c9);
+    shift_wrist_rolls(&model.robot, &mut samples, &mut ends);
+    let mut checked: Vec<TrajectorySample> = samples.iter().chain(&ends).copied().collect();
+    checked.sort_by(|a, b| a.time_s.total_cmp(&b.time_s));
+    let violations = check_limits(&model.robot, &checked);
+    let avoid = checked.iter().filter(|s| s.segment == Segment::Avoid);
     let peak_ratio_reached = avoid.clone().map(|s| s.c4_per_c9.abs()).fold(0.0, f64::max);
     let peak_acceleration_reached = avoid
         .map(|s| s.joint4_acceleration_rad_s2.abs())
@@ -242,7 +265,11 @@ pub fn case_setup(task: &Task, case: &Case) -> LoopSetup {
 /// joint with limits cannot. Each is shifted by the whole number of turns that puts the
 /// trajectory's range best into the URDF's `[lower, upper]` (its middle nearest the middle of
 /// the range), one shift for the whole trajectory so that it stays continuous.
-pub fn shift_wrist_rolls(robot: &Robot, samples: &mut [TrajectorySample]) {
+pub fn shift_wrist_rolls(
+    robot: &Robot,
+    samples: &mut [TrajectorySample],
+    also: &mut [TrajectorySample],
+) {
     let tau = std::f64::consts::TAU;
     for j in [3, 5] {
         let l = &robot.joints[j].limits;
@@ -258,7 +285,7 @@ pub fn shift_wrist_rolls(robot: &Robot, samples: &mut [TrajectorySample]) {
             continue;
         }
         let k = ((0.5 * (lo + hi) - 0.5 * (min + max)) / tau).round();
-        for s in samples.iter_mut() {
+        for s in samples.iter_mut().chain(also.iter_mut()) {
             s.joints_rad[j] += k * tau;
         }
     }

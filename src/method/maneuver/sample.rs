@@ -37,20 +37,28 @@ impl TrajectorySample {
     }
 }
 
+/// The most samples one trajectory may have: at 1 ms, some 28 hours of motion.
+pub const MAX_SAMPLES: usize = 100_000_000;
+
 /// Samples the crossing every `period_s` seconds at traversal rate `c9` (rad/s), from its first
-/// step's start to its last step's end.
-pub fn sample_crossing(crossing: &Crossing, c9: f64, period_s: f64) -> Vec<TrajectorySample> {
-    let Some(first) = crossing.steps.first() else {
-        return Vec::new();
-    };
-    let Some(last) = crossing.steps.last() else {
-        return Vec::new();
+/// step's start to its last step's end; `None` where that would be more than [`MAX_SAMPLES`].
+pub fn sample_crossing(
+    crossing: &Crossing,
+    c9: f64,
+    period_s: f64,
+) -> Option<Vec<TrajectorySample>> {
+    let (Some(first), Some(last)) = (crossing.steps.first(), crossing.steps.last()) else {
+        return Some(Vec::new());
     };
     let sigma = crossing.traversal;
     let theta9_0 = first.entry_exit(sigma).0;
     let theta9_end = last.entry_exit(sigma).1;
     let duration = (theta9_end - theta9_0) * sigma / c9;
-    let n = (duration / period_s + 1e-9).floor() as usize;
+    let n = duration / period_s + 1e-9;
+    if n.is_nan() || n >= MAX_SAMPLES as f64 {
+        return None;
+    }
+    let n = n.floor() as usize;
     let mut out = Vec::with_capacity(n + 1);
     let mut i = 0;
     for k in 0..=n {
@@ -62,35 +70,63 @@ pub fn sample_crossing(crossing: &Crossing, c9: f64, period_s: f64) -> Vec<Traje
         {
             i += 1;
         }
-        let s = &crossing.steps[i];
-        let tau = s.parameter_at(theta9).clamp(0.0, s.step.h);
-        let e = &s.step.expansion;
-        let mut q = e.angles_at(&s.step.start, tau);
-        q[J9] = theta9;
-        let dtau_dt = sigma * c9 / s.theta9_rate;
-        let rate = |j: usize| e.rate(j, tau) * dtau_dt;
-        let mut rates = [0.0; DOF];
-        for (j, r) in rates.iter_mut().enumerate().take(5) {
-            *r = rate(j);
+        out.push(evaluate(crossing, i, theta9, t, c9));
+    }
+    Some(out)
+}
+
+/// The trajectory exactly at the ends of every maneuver step (the Start, each phase change,
+/// θ9ref, the End), where joint 4's rate and acceleration change course and a sample period
+/// can fall on either side: what the limit checks look at besides the samples.
+pub fn maneuver_step_ends(crossing: &Crossing, c9: f64) -> Vec<TrajectorySample> {
+    let sigma = crossing.traversal;
+    let Some(first) = crossing.steps.first() else {
+        return Vec::new();
+    };
+    let theta9_0 = first.entry_exit(sigma).0;
+    let mut out = Vec::new();
+    for (i, s) in crossing.steps.iter().enumerate() {
+        if s.segment != Segment::Avoid {
+            continue;
         }
-        rates[J6] = rate(J6) + rate(J8);
-        // d²θ4/dτ²: the derivative of the rate series
-        let c = &e.c[J4];
-        let mut d = 0.0;
-        for kk in (1..e.order).rev() {
-            d = d * tau + c[kk] * kk as f64;
+        for theta9 in [s.entry_exit(sigma).0, s.entry_exit(sigma).1] {
+            let t = (theta9 - theta9_0) * sigma / c9;
+            out.push(evaluate(crossing, i, theta9, t, c9));
         }
-        let r9 = e.rate(J9, tau);
-        out.push(TrajectorySample {
-            time_s: t,
-            segment: s.segment,
-            q,
-            joints_rad: physical_joints(&q),
-            rates_rad_s: rates,
-            // dθ4/dθ9 in the loop sign is C4/C9 of the step; reported with the paper's θ9
-            c4_per_c9: ratio_paper(e.rate(J4, tau) / r9),
-            joint4_acceleration_rad_s2: d * dtau_dt * dtau_dt,
-        });
     }
     out
+}
+
+/// The trajectory at θ9 = `theta9` (time `t`) from the series of step `i`.
+fn evaluate(crossing: &Crossing, i: usize, theta9: f64, t: f64, c9: f64) -> TrajectorySample {
+    let sigma = crossing.traversal;
+    let s = &crossing.steps[i];
+    let tau = s.parameter_at(theta9).clamp(0.0, s.step.h);
+    let e = &s.step.expansion;
+    let mut q = e.angles_at(&s.step.start, tau);
+    q[J9] = theta9;
+    let dtau_dt = sigma * c9 / s.theta9_rate;
+    let rate = |j: usize| e.rate(j, tau) * dtau_dt;
+    let mut rates = [0.0; DOF];
+    for (j, r) in rates.iter_mut().enumerate().take(5) {
+        *r = rate(j);
+    }
+    rates[J6] = rate(J6) + rate(J8);
+    // d²θ4/dτ²: the derivative of the rate series
+    let c = &e.c[J4];
+    let mut d = 0.0;
+    for kk in (1..e.order).rev() {
+        d = d * tau + c[kk] * kk as f64;
+    }
+    let r9 = e.rate(J9, tau);
+    TrajectorySample {
+        time_s: t,
+        segment: s.segment,
+        q,
+        joints_rad: physical_joints(&q),
+        rates_rad_s: rates,
+        // dθ4/dθ9 in the loop sign is C4/C9 of the step; reported with the paper's θ9
+        c4_per_c9: ratio_paper(e.rate(J4, tau) / r9),
+        joint4_acceleration_rad_s2: d * dtau_dt * dtau_dt,
+    }
 }
