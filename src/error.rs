@@ -143,7 +143,7 @@ pub enum RobotError {
         links: String,
     },
     /// No tip link could be chosen automatically.
-    #[error("{path}: cannot choose the tip link: {reason}; name it with --tip LINK")]
+    #[error("{path}: cannot choose the tip link: {reason}; name it with --tip LINK (in a task: `tip: LINK`)")]
     AmbiguousTip {
         /// The URDF file.
         path: PathBuf,
@@ -550,6 +550,15 @@ impl RobotError {
     /// The process exit code for this error: always bad input.
     pub fn exit_code(&self) -> i32 {
         crate::exit_codes::BAD_INPUT
+    }
+
+    /// Whether a named tip link is what the description refuses: it does not exist, or the
+    /// chain to it does not have six moving joints.
+    pub fn concerns_tip(&self) -> bool {
+        matches!(
+            self,
+            RobotError::NoSuchTip { .. } | RobotError::WrongDof { .. }
+        )
     }
 }
 

@@ -183,6 +183,35 @@ fn compare_refuses_a_task_without_the_papers_table() {
     assert!(a.get_output().stdout.is_empty());
 }
 
+/// A `tip` the URDF refuses is reported at the task's `tip` line (line 2: `task` writes
+/// `robot` on line 1), with the URDF's own reason after it; nothing is written.
+#[test]
+fn a_tip_the_urdf_refuses_names_the_tasks_line() {
+    for (tip, reason) in [
+        ("nosuch", "tip link 'nosuch' does not exist"),
+        ("link_1", "has 1 moving joints"),
+    ] {
+        for command in ["analyze", "plan"] {
+            let dir = TempDir::new().unwrap();
+            let t = task(
+                &dir,
+                &format!("tip: {tip}\noutput: out\ncases:\n  - {{deflection: -4}}\n"),
+            );
+            let a = wristcross()
+                .args([command, t.to_str().unwrap()])
+                .assert()
+                .code(exit_codes::BAD_INPUT);
+            let stderr = String::from_utf8_lossy(&a.get_output().stderr).into_owned();
+            assert!(stderr.contains("task.yaml:2:6: tip: "), "{stderr}");
+            assert!(
+                stderr.contains("m710ic50e.urdf") && stderr.contains(reason),
+                "{stderr}"
+            );
+            assert!(!dir.path().join("out").exists(), "{command} wrote output");
+        }
+    }
+}
+
 #[test]
 fn a_xacro_file_is_told_to_run_xacro_first() {
     let dir = TempDir::new().unwrap();

@@ -169,7 +169,19 @@ impl Batch {
         if let Some(t) = overrides.tilt {
             task.tilt = t;
         }
-        let model = RobotModel::load(&task.robot, task.tip.as_deref(), task.tool_length_m)?;
+        let model = match RobotModel::load(&task.robot, task.tip.as_deref(), task.tool_length_m) {
+            Ok(m) => m,
+            // a tip the URDF refuses is the task's `tip` line at fault
+            Err(LoopError::Robot(e)) if task.tip.is_some() && e.concerns_tip() => {
+                return Err(TaskError::Tip {
+                    path: task.file.clone(),
+                    at: task.tip_at,
+                    source: e,
+                }
+                .into())
+            }
+            Err(e) => return Err(e.into()),
+        };
         let reference = match &task.reference {
             Some(p) => read_reference(p)?,
             None => Vec::new(),

@@ -218,6 +218,17 @@ pub enum TaskError {
         /// `cases` list).
         first: usize,
     },
+    /// The robot description refuses the task's `tip` (no such link, or a chain from the root
+    /// that does not have six moving joints); the URDF's own message follows the task's line.
+    #[error("{}: tip: {source}", place(path, at))]
+    Tip {
+        /// The task file.
+        path: PathBuf,
+        /// Where `tip` is.
+        at: Option<Position>,
+        /// What the robot description says.
+        source: Box<crate::error::RobotError>,
+    },
 }
 
 /// `file:line:column`, or `file` without a position.

@@ -89,6 +89,9 @@ pub struct Task {
     pub robot: PathBuf,
     /// The tip link (`tip`); `None` (the default) lets the URDF loader choose, as `inspect` does.
     pub tip: Option<String>,
+    /// Where the task gives `tip` (its value's line and column), so that a tip the URDF refuses
+    /// is reported at the task's line too ([`TaskError::Tip`]).
+    pub tip_at: Option<Position>,
     /// Tool length beyond the tip link along the joint-6 axis (`tool_length`, m, ≥ 0, default 0).
     pub tool_length_m: f64,
     /// Where the deflection tilt is centred (`tilt_about: tcp | pivot`, default `tcp`).

@@ -246,6 +246,7 @@ pub(super) fn task(raw: schema::Task, text: &str, path: &Path) -> Result<Task, T
         " s",
     )?;
     let tip = raw.tip.map(|t| ck.non_empty(&k("tip"), t)).transpose()?;
+    let tip_at = tip.as_ref().and_then(|_| locate(text, &k("tip")));
     let output = ck.non_empty(
         &k("output"),
         raw.output.unwrap_or_else(|| DEFAULT_OUTPUT.into()),
@@ -381,6 +382,7 @@ pub(super) fn task(raw: schema::Task, text: &str, path: &Path) -> Result<Task, T
         file: path.to_path_buf(),
         robot,
         tip,
+        tip_at,
         tool_length_m: tool_length,
         tilt: raw.tilt_about.unwrap_or_default(),
         pivot_m: pivot,
