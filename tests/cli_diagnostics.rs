@@ -6,7 +6,7 @@
 
 mod common;
 
-use common::{base_urdf, edit, repo_file, wristcross, write_urdf};
+use common::{base_urdf, edit, repo_file, wristcross, write_task, write_urdf};
 use std::path::Path;
 use tempfile::TempDir;
 use wristcross::exit_codes;
@@ -71,13 +71,7 @@ fn strict(path: &Path) -> (Vec<String>, Vec<Vec<String>>) {
 }
 
 fn task(dir: &TempDir, body: &str) -> std::path::PathBuf {
-    let path = dir.path().join("task.yaml");
-    let text = format!(
-        "robot: {:?}\n{body}",
-        repo_file("urdf/m710ic50e.urdf").display().to_string()
-    );
-    std::fs::write(&path, text).unwrap();
-    path
+    write_task(dir, "urdf/m710ic50e.urdf", body)
 }
 
 #[test]
@@ -373,15 +367,11 @@ fn numbers_beyond_the_method_are_refused_not_carried_into_nan() {
     // a deflection the series cannot carry: the case fails at the step where the numbers stop
     // being finite, with that said; no NaN reaches the outputs
     let dir = TempDir::new().unwrap();
-    let path = dir.path().join("task.yaml");
-    std::fs::write(
-        &path,
-        format!(
-            "robot: {:?}\ntilt_about: pivot\ncases:\n  - {{deflection: -80}}\n",
-            repo_file("urdf/ma1400.urdf").display().to_string()
-        ),
-    )
-    .unwrap();
+    let path = write_task(
+        &dir,
+        "urdf/ma1400.urdf",
+        "tilt_about: pivot\ncases:\n  - {deflection: -80}\n",
+    );
     let out = dir.path().join("out");
     let a = wristcross()
         .args([

@@ -6,7 +6,7 @@
 
 mod common;
 
-use common::{loop_of, repo_file, wristcross};
+use common::{loop_of, wristcross, write_task};
 use std::collections::HashMap;
 use std::path::Path;
 use tempfile::TempDir;
@@ -42,13 +42,7 @@ impl Csv {
 }
 
 fn task(dir: &TempDir, body: &str) -> std::path::PathBuf {
-    let path = dir.path().join("task.yaml");
-    let text = format!(
-        "robot: {:?}\n{body}",
-        repo_file("urdf/ma1400.urdf").display().to_string()
-    );
-    std::fs::write(&path, text).unwrap();
-    path
+    write_task(dir, "urdf/ma1400.urdf", body)
 }
 
 #[test]

@@ -10,7 +10,7 @@ mod common;
 #[path = "common/render.rs"]
 mod render;
 
-use common::{repo_file, wristcross};
+use common::{wristcross, write_task};
 use std::collections::HashMap;
 use std::path::Path;
 use tempfile::TempDir;
@@ -142,9 +142,7 @@ fn num(row: &HashMap<String, String>, col: &str) -> f64 {
 /// limits at C9 = 1 rad/s) still plans and writes everything.
 fn plan_task(urdf: &str, body: &str, plot: bool) -> (TempDir, std::path::PathBuf) {
     let dir = TempDir::new().unwrap();
-    let task = dir.path().join("task.yaml");
-    let robot = repo_file(urdf).display().to_string();
-    std::fs::write(&task, format!("robot: {robot:?}\n{body}")).unwrap();
+    let task = write_task(&dir, urdf, body);
     let out = dir.path().join("out");
     let mut args = vec![
         "plan",

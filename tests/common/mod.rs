@@ -169,6 +169,15 @@ pub fn write_urdf(dir: &TempDir, name: &str, text: &str) -> PathBuf {
     path
 }
 
+/// Writes the task `robot: <urdf>` + `body` as `task.yaml` into `dir` and returns its path;
+/// `urdf` is a file of the repository, by its path from the crate root.
+pub fn write_task(dir: &TempDir, urdf: &str, body: &str) -> PathBuf {
+    let path = dir.path().join("task.yaml");
+    let robot = repo_file(urdf).display().to_string();
+    std::fs::write(&path, format!("robot: {robot:?}\n{body}")).expect("write the test task");
+    path
+}
+
 /// A file of the repository, by its path from the crate root.
 pub fn repo_file(relative: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join(relative)
