@@ -14,9 +14,10 @@ use std::hint::black_box;
 use std::time::Instant;
 use wristcross::closed_loop::{ClosedLoop, LoopSetup, RobotModel};
 use wristcross::follow::{FollowSettings, Follower};
+use wristcross::joints::J9;
 use wristcross::method::least_max::{least_max, STATIONARITY_TOL};
 use wristcross::method::locate::locate;
-use wristcross::method::maneuver::execute::{actual_segments, execute_maneuver};
+use wristcross::method::maneuver::execute::{actual_segments, execute_maneuver, Span};
 use wristcross::method::maneuver::plan::{plan_maneuver, ManeuverLimits};
 use wristcross::method::singular::located;
 use wristcross::task::load_task;
@@ -36,6 +37,7 @@ fn benches(c: &mut Criterion) {
                 deflection_rad: case.deflection_rad,
                 pivot_m: task.pivot_m,
                 tilt: task.tilt,
+                seam: None,
             });
             let limits = ManeuverLimits {
                 rate_ratio: case.rate_limit,
@@ -61,7 +63,15 @@ fn benches(c: &mut Criterion) {
         let t2 = Instant::now();
         let m = execute_maneuver(&near, &plan).expect("maneuver");
         let t3 = Instant::now();
-        black_box(actual_segments(&near, &plan, &m.end, window).expect("actual path"));
+        black_box(
+            actual_segments(
+                &near,
+                &plan,
+                &m.end,
+                Span::around(plan.least_max[J9], window),
+            )
+            .expect("actual path"),
+        );
         let t4 = Instant::now();
         [t1 - t0, t2 - t1, t3 - t2, t4 - t3].map(|d| d.as_secs_f64())
     };

@@ -23,6 +23,7 @@ fn ma1400(deflection_deg: f64) -> ClosedLoop {
         deflection_rad: deflection_deg.to_radians(),
         pivot_m: DEFAULT_PIVOT_M,
         tilt: TiltCentre::Tcp,
+        seam: None,
     };
     ClosedLoop::from_urdf(&path, None, 0.0, setup).expect("loop")
 }

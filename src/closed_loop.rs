@@ -57,6 +57,111 @@ pub struct LoopSetup {
     pub pivot_m: f64,
     /// The deflection construction.
     pub tilt: TiltCentre,
+    /// A seam given in the cell's coordinates instead of the deflection construction
+    /// (DESIGN 15); `None` for the paper's construction (deflection, pivot, tilt).
+    pub seam: Option<Seam>,
+}
+
+/// A seam in the root frame of the robot (DESIGN 15): joint 9 is placed in the cell instead of
+/// being constructed from a deflection. θ9 = 0 where the seam passes nearest the reference
+/// posture's TCP; θ9 grows in the seam's own sense (the arc's right-hand rotation about its
+/// pivot direction, the line's direction).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Seam {
+    /// The tool axis swinging about a pivot axis, as the paper's joint 9 (revolute; θ9 in rad).
+    Arc {
+        /// A point on the pivot axis (m, root frame).
+        pivot_point: Point3<f64>,
+        /// The pivot axis direction (unit, root frame).
+        pivot_direction: Vector3<f64>,
+        /// Radius of the TCP's circle about the pivot axis (m); `None`: the reference TCP's
+        /// distance from the axis.
+        radius_m: Option<f64>,
+    },
+    /// The TCP moving along a straight line with a constant tool direction (joint 9 prismatic;
+    /// θ9 in m).
+    Line {
+        /// A point on the line (m, root frame).
+        point: Point3<f64>,
+        /// The line's direction (unit, root frame).
+        direction: Vector3<f64>,
+        /// The tool direction along the seam (unit, root frame); `None`: the reference
+        /// posture's.
+        tool_direction: Option<Vector3<f64>>,
+    },
+}
+
+impl Seam {
+    /// Whether joint 9 is prismatic (a line: θ9 and C9 are lengths, m and m/s).
+    pub fn is_line(&self) -> bool {
+        matches!(self, Seam::Line { .. })
+    }
+
+    /// The desired tool frame at θ9 = 0 and joint 9's screw in the root frame, for a robot whose
+    /// TCP frame at the reference posture is `x_ref` (DESIGN 15.1). The joint-9 screw is that of
+    /// the seam's sense negated, so that the loop's θ9 (`D(θ9) = D0·e^{-θ9 ξ9}`) grows along it.
+    pub fn placement(&self, x_ref: &Isometry3<f64>) -> (Isometry3<f64>, Screw) {
+        let tcp = Point3::from(x_ref.translation.vector);
+        let w6 = x_ref.rotation * Vector3::z();
+        match *self {
+            Seam::Arc {
+                pivot_point,
+                pivot_direction,
+                radius_m,
+            } => {
+                let a = pivot_direction.normalize();
+                let foot = pivot_point + a * (tcp - pivot_point).dot(&a);
+                let radial = tcp - foot;
+                let r = radius_m.unwrap_or_else(|| radial.norm());
+                // the TCP nearest the reference TCP on the circle, the tool towards the axis
+                let out = radial
+                    .try_normalize(1e-12)
+                    .unwrap_or_else(|| any_normal(&a));
+                let tcp0 = foot + out * r;
+                let frame = aim(x_ref, &w6, &(-out), &tcp0);
+                (frame, Screw::line(&pivot_point, &(-a)))
+            }
+            Seam::Line {
+                point,
+                direction,
+                tool_direction,
+            } => {
+                let d = direction.normalize();
+                let tcp0 = point + d * (tcp - point).dot(&d);
+                let t = tool_direction.map_or(w6, |t| t.normalize());
+                let frame = aim(x_ref, &w6, &t, &tcp0);
+                (frame, Screw::prismatic(&(-d)))
+            }
+        }
+    }
+}
+
+/// `x_ref` turned by the least rotation that takes `from` (unit) onto `to` (unit) and moved to
+/// `origin`: the tool frame with the new direction and the roll nearest the reference's.
+fn aim(
+    x_ref: &Isometry3<f64>,
+    from: &Vector3<f64>,
+    to: &Vector3<f64>,
+    origin: &Point3<f64>,
+) -> Isometry3<f64> {
+    let turn = UnitQuaternion::rotation_between(from, to).unwrap_or_else(|| {
+        // opposite directions: half a turn about any normal
+        UnitQuaternion::from_axis_angle(
+            &Unit::new_normalize(any_normal(from)),
+            std::f64::consts::PI,
+        )
+    });
+    Isometry3::from_parts(Translation3::from(origin.coords), turn * x_ref.rotation)
+}
+
+/// A unit vector normal to `v`.
+fn any_normal(v: &Vector3<f64>) -> Vector3<f64> {
+    let t = if v.x.abs() < 0.9 {
+        Vector3::x()
+    } else {
+        Vector3::y()
+    };
+    v.cross(&t).normalize()
 }
 
 /// The loop closure error (DESIGN 3.5): TCP position (m) and rotation (rad) between the frame
@@ -182,16 +287,23 @@ impl ClosedLoop {
         let e8 = Vector3::z();
         // joint 9 at δ = 0, in the TCP frame: through (0, 0, pivot) along ω5
         let j9_ref = Screw::line(&Point3::new(0.0, 0.0, setup.pivot_m), &(to_local * w5));
-        let centre = match setup.tilt {
-            TiltCentre::Tcp => Point3::origin(),
-            TiltCentre::Pivot => Point3::new(0.0, 0.0, setup.pivot_m),
+        let (desired0, j9_local, j9) = match setup.seam {
+            None => {
+                let centre = match setup.tilt {
+                    TiltCentre::Tcp => Point3::origin(),
+                    TiltCentre::Pivot => Point3::new(0.0, 0.0, setup.pivot_m),
+                };
+                let tilt = Screw::line(&centre, &e7).exp_line(setup.deflection_rad);
+                let desired0 = x_ref * tilt;
+                // joint 9 is fixed in the frame after joint 8, which at θ9 = 0 is D0: it keeps
+                // its undeflected place in that frame and is tilted with it in the root frame
+                (desired0, j9_ref, j9_ref.transformed(&desired0))
+            }
+            Some(seam) => {
+                let (desired0, j9) = seam.placement(&x_ref);
+                (desired0, j9.transformed(&desired0.inverse()), j9)
+            }
         };
-        let tilt = Screw::line(&centre, &e7).exp_line(setup.deflection_rad);
-        let desired0 = x_ref * tilt;
-        // joint 9 is fixed in the frame after joint 8, which at θ9 = 0 is D0: it keeps its
-        // undeflected place in that frame and is tilted with it in the root frame
-        let j9_local = j9_ref;
-        let j9 = j9_local.transformed(&desired0);
         ClosedLoop {
             robot,
             reference,
@@ -206,19 +318,29 @@ impl ClosedLoop {
 
     /// The posture where the `tcp` construction closes exactly: the reference posture with
     /// θ7 = δ, θ8 = θ9 = 0 (Section 3.1). For `pivot` it is only a starting guess.
+    ///
+    /// For a seam (DESIGN 15.1), θ7 is the signed tilt about ω7 that brings the reference tool
+    /// direction nearest the seam's at θ9 = 0: exact where the seam's tool direction lies in
+    /// the plane normal to ω7 and its TCP is the reference TCP, a starting guess otherwise.
     pub fn construction_posture(&self) -> LoopPosture {
         let r = self.reference;
-        [
-            r[J1],
-            r[J2],
-            r[J3],
-            r[J4],
-            r[J5],
-            r[J6],
-            self.setup.deflection_rad,
-            0.0,
-            0.0,
-        ]
+        let theta7 = match self.setup.seam {
+            None => self.setup.deflection_rad,
+            Some(_) => {
+                let x_ref = self.robot.tcp_frame(&r);
+                let w7 = x_ref.rotation * self.e7;
+                let w6 = x_ref.rotation * Vector3::z();
+                let d = self.desired0.rotation * Vector3::z();
+                let d = d - w7 * d.dot(&w7);
+                w6.cross(&d).dot(&w7).atan2(w6.dot(&d))
+            }
+        };
+        [r[J1], r[J2], r[J3], r[J4], r[J5], r[J6], theta7, 0.0, 0.0]
+    }
+
+    /// Whether joint 9 is prismatic (a line seam: θ9 in m, C9 in m/s; DESIGN 15).
+    pub fn joint9_prismatic(&self) -> bool {
+        self.j9.is_prismatic()
     }
 
     /// The joint-9 line in the root frame (fixed to ground).
@@ -245,7 +367,7 @@ impl ClosedLoop {
 
     /// The desired tool frame carried by joint 9 at `theta9` (rad, loop sign).
     pub fn desired_frame(&self, theta9: f64) -> Isometry3<f64> {
-        self.desired0 * self.j9_local.exp_line(-theta9)
+        self.desired0 * self.j9_local.exp(-theta9)
     }
 
     /// The desired TCP position at `theta9` (rad, loop sign), m.

@@ -77,6 +77,33 @@ impl Screw {
         Isometry3::from_parts(Translation3::from(t), rotation)
     }
 
+    /// A prismatic joint's screw `(0; d)`: translation along the unit direction `d`.
+    pub fn prismatic(direction: &Vector3<f64>) -> Self {
+        Screw {
+            w: Vector3::zeros(),
+            v: direction.normalize(),
+        }
+    }
+
+    /// Whether this is a prismatic screw (`ω = 0`).
+    pub fn is_prismatic(&self) -> bool {
+        self.w == Vector3::zeros()
+    }
+
+    /// The displacement of the joint with this screw turned by `amount`: a rotation by `amount`
+    /// (rad) about the line ([`Screw::exp_line`]), or for a prismatic screw `(0; d)` a
+    /// translation by `amount·d` (m).
+    pub fn exp(&self, amount: f64) -> Isometry3<f64> {
+        if self.is_prismatic() {
+            Isometry3::from_parts(
+                Translation3::from(self.v * amount),
+                UnitQuaternion::identity(),
+            )
+        } else {
+            self.exp_line(amount)
+        }
+    }
+
     /// The six components `(ω; v)` as one column.
     pub fn to_vector(&self) -> Vector6<f64> {
         Vector6::new(self.w.x, self.w.y, self.w.z, self.v.x, self.v.y, self.v.z)

@@ -30,6 +30,7 @@ fn make_loop(m: &RobotModel, deflection: f64) -> ClosedLoop {
         deflection_rad: deflection,
         pivot_m: DEFAULT_PIVOT_M,
         tilt: TiltCentre::Tcp,
+        seam: None,
     })
 }
 

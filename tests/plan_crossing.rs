@@ -12,7 +12,7 @@ use wristcross::follow::Follower;
 use wristcross::joints::{J4, J5, J6, J7, J8, J9, ROBOT};
 use wristcross::method::least_max::{least_max, LeastMax, STATIONARITY_TOL};
 use wristcross::method::locate::locate;
-use wristcross::method::maneuver::execute::{execute_crossing, Crossing, ExecStep, Segment};
+use wristcross::method::maneuver::execute::{execute_crossing, Crossing, ExecStep, Segment, Span};
 use wristcross::method::maneuver::plan::{plan_maneuver, ManeuverLimits, ManeuverPlan};
 use wristcross::method::maneuver::sample::{sample_crossing, TrajectorySample};
 use wristcross::method::singular::located;
@@ -39,7 +39,7 @@ fn plan(lp: &ClosedLoop, limits: &ManeuverLimits) -> Planned {
     let lm = least_max(&f, &q0, STATIONARITY_TOL).unwrap();
     let near = located(&f, &lm);
     let plan = plan_maneuver(&near, &lm, limits, WINDOW).unwrap();
-    let crossing = execute_crossing(&near, &plan, WINDOW).unwrap();
+    let crossing = execute_crossing(&near, &plan, Span::around(lm.q[J9], WINDOW)).unwrap();
     Planned { lm, plan, crossing }
 }
 

@@ -116,6 +116,7 @@ pub fn analyze_case(
         deflection_rad: case.deflection_rad,
         pivot_m: task.pivot_m,
         tilt: task.tilt,
+        seam: None,
     };
     let lp = model.closed_loop(setup);
     let f = Follower {

@@ -137,6 +137,7 @@ fn virtual_loop(
         deflection_rad,
         pivot_m: opts.pivot_m,
         tilt: opts.tilt,
+        seam: None,
     };
     let lp = crate::closed_loop::ClosedLoop::at_reference(robot.clone(), reference, setup);
     let s = lp.joint_screws(&lp.construction_posture());

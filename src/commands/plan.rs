@@ -12,19 +12,21 @@
 //! `limit_c4_per_c9` is the maneuver's own peak C4/C9 in that sign, as every C4/C9 of the
 //! trajectory CSV.
 
+use crate::closed_loop::Seam;
 use crate::closed_loop::{ClosedLoop, LoopSetup, RobotModel};
 use crate::commands::analyze::{AnalyzeError, Batch};
 use crate::error::{SeriesError, Stage};
 use crate::follow::{FollowSettings, Follower};
-use crate::joints::{J4, J7};
+use crate::joints::{J4, J7, J9};
 use crate::method::classes::{actual_path_class, PathClass};
 use crate::method::least_max::{least_max, LeastMax, STATIONARITY_TOL};
 use crate::method::locate::locate;
-use crate::method::maneuver::execute::{execute_crossing, Crossing, Segment};
+use crate::method::maneuver::execute::{execute_crossing, Crossing, Segment, Span};
 use crate::method::maneuver::plan::{plan_maneuver, ManeuverLimits, ManeuverPlan, PlanError};
 use crate::method::maneuver::sample::{
     maneuver_step_ends, sample_crossing, TrajectorySample, MAX_SAMPLES,
 };
+use crate::method::seam::equivalent_deflection;
 use crate::method::singular::located;
 use crate::method::trace::Trace;
 use crate::reference::PaperRow;
@@ -34,7 +36,9 @@ use crate::report::svg::{self, FigureError};
 use crate::report::view::PlanCaseView;
 use crate::report::{text, ReportError};
 use crate::robot::{Robot, DOF};
+use crate::task::SeamSpan;
 use crate::task::{Case, Task};
+use nalgebra::Point3;
 use std::path::Path;
 use std::time::Instant;
 
@@ -47,6 +51,39 @@ pub enum CaseError {
     /// The maneuver could not be planned (Sections 3.3-3.4.3).
     #[error(transparent)]
     Plan(#[from] PlanError),
+    /// A seam whose closest approach to the singularity lies outside the part covered.
+    #[error(
+        "the seam's closest approach to the singularity (θ9ref = {theta9_ref:.6}{unit}) is not \
+         inside the part covered ({first:.6}{unit} to {last:.6}{unit}): there is no crossing to \
+         plan on it"
+    )]
+    SeamMissesSingularity {
+        /// θ9ref (deg, or mm for a line).
+        theta9_ref: f64,
+        /// The span's first θ9 (deg or mm).
+        first: f64,
+        /// Its last θ9 (deg or mm).
+        last: f64,
+        /// `°` or ` mm`.
+        unit: &'static str,
+    },
+    /// The maneuver needs more of the seam than the part covered.
+    #[error(
+        "the maneuver runs from θ9 = {start:.6}{unit} to {end:.6}{unit}, beyond the part of the \
+         seam covered ({first:.6}{unit} to {last:.6}{unit}): lengthen the seam"
+    )]
+    ManeuverBeyondSeam {
+        /// The maneuver's Start (deg or mm).
+        start: f64,
+        /// Its End (deg or mm).
+        end: f64,
+        /// The span's first θ9 (deg or mm).
+        first: f64,
+        /// Its last θ9 (deg or mm).
+        last: f64,
+        /// `°` or ` mm`.
+        unit: &'static str,
+    },
     /// The sample period is too short for the trajectory's length.
     #[error(
         "a sample every {period_s:e} s would give the trajectory more than {limit} samples; \
@@ -130,6 +167,13 @@ pub struct CasePlan {
     pub peak_acceleration_reached: f64,
     /// Stage times.
     pub times: PlanTimes,
+    /// The part of the seam covered (θ9 of the first and last sample, loop sign; rad, or m for
+    /// a line seam).
+    pub span: Span,
+    /// The equivalent deflection (rad; DESIGN 15.4): the case's deflection for the paper's
+    /// construction; for a seam the `tcp` construction's deflection with the same least-maximum
+    /// deviation, `None` where it could not be found.
+    pub equivalent_deflection_rad: Option<f64>,
 }
 
 impl CasePlan {
@@ -209,15 +253,35 @@ pub fn plan_case(model: &RobotModel, task: &Task, case: &Case) -> Result<CasePla
         acceleration_rad_s2: case.acceleration_limit_rad_s2,
     };
     let t = Instant::now();
-    let plan = plan_maneuver(&near, &lm, &limits, task.window_rad)?;
+    let span = case_span(&lp, task, case, lm.q[J9]);
+    let unit = theta9_unit(&lp);
+    let out = |x: f64| theta9_out(&lp, x);
+    let Some(window) = span.half_width_about(lm.q[J9]) else {
+        return Err(CaseError::SeamMissesSingularity {
+            theta9_ref: out(lm.q[J9]),
+            first: out(span.first),
+            last: out(span.last),
+            unit,
+        });
+    };
+    let plan = plan_maneuver(&near, &lm, &limits, window)?;
+    let (start, end) = (plan.start_theta9_rad(), plan.end_theta9_rad());
+    if !span.holds(start) || !span.holds(end) {
+        return Err(CaseError::ManeuverBeyondSeam {
+            start: out(start),
+            end: out(end),
+            first: out(span.first),
+            last: out(span.last),
+            unit,
+        });
+    }
     times.plan_s = t.elapsed().as_secs_f64();
     let t = Instant::now();
-    let crossing =
-        execute_crossing(&near, &plan, task.window_rad).map_err(|e| e.in_stage(Stage::Execute))?;
+    let crossing = execute_crossing(&near, &plan, span).map_err(|e| e.in_stage(Stage::Execute))?;
     times.execute_s = t.elapsed().as_secs_f64();
     let t = Instant::now();
-    let actual = actual_path_class(&near, &lm, task.window_rad)
-        .map_err(|e| e.in_stage(Stage::ActualPath))?;
+    let actual =
+        actual_path_class(&near, &lm, window).map_err(|e| e.in_stage(Stage::ActualPath))?;
     times.classify_s = t.elapsed().as_secs_f64();
 
     let c9 = task.traversal_rate_rad_s;
@@ -238,7 +302,14 @@ pub fn plan_case(model: &RobotModel, task: &Task, case: &Case) -> Result<CasePla
     let peak_acceleration_reached = avoid
         .map(|s| s.joint4_acceleration_rad_s2.abs())
         .fold(0.0, f64::max);
+    let equivalent_deflection_rad = match case.seam {
+        None => Some(case.deflection_rad),
+        Some(_) => equivalent_deflection(model, f.settings, task.pivot_m, lm.q[J7])
+            .map_err(|e| e.in_stage(Stage::LeastMax))?,
+    };
     Ok(CasePlan {
+        span,
+        equivalent_deflection_rad,
         least_max: lm,
         class: actual.class,
         actual_path: actual.segments,
@@ -252,12 +323,64 @@ pub fn plan_case(model: &RobotModel, task: &Task, case: &Case) -> Result<CasePla
     })
 }
 
-/// The loop setup of one case of a task: its deflection, the task's pivot and tilt centre.
+/// The loop setup of one case of a task: its deflection, the task's pivot and tilt centre, or
+/// its seam.
 pub fn case_setup(task: &Task, case: &Case) -> LoopSetup {
     LoopSetup {
         deflection_rad: case.deflection_rad,
         pivot_m: task.pivot_m,
         tilt: task.tilt,
+        seam: case.seam.map(|s| s.seam),
+    }
+}
+
+/// The part of a case's seam the crossing covers (loop sign of θ9; DESIGN 15.2): θ9ref ± the
+/// task's window for the paper's construction and an arc without `from`/`to`; the arc's
+/// `from`..`to`; the line from its start point to its end point.
+pub fn case_span(lp: &ClosedLoop, task: &Task, case: &Case, theta9_ref: f64) -> Span {
+    let Some(seam) = case.seam else {
+        return Span::around(theta9_ref, task.window_rad);
+    };
+    match seam.span {
+        SeamSpan::Window => Span::around(theta9_ref, task.window_rad),
+        SeamSpan::Angles { from_rad, to_rad } => Span {
+            first: from_rad,
+            last: to_rad,
+        },
+        SeamSpan::Points { end } => {
+            let Seam::Line {
+                point, direction, ..
+            } = seam.seam
+            else {
+                return Span::around(theta9_ref, task.window_rad);
+            };
+            // the desired TCP is tcp0 + θ9·direction (DESIGN 15.1)
+            let tcp0 = lp.desired_tcp(0.0);
+            let at = |p: Point3<f64>| (p - tcp0).dot(&direction);
+            Span {
+                first: at(point),
+                last: at(Point3::from(end)),
+            }
+        }
+    }
+}
+
+/// The unit of θ9 at the edges: `°`, or ` mm` where joint 9 is prismatic (a line seam).
+pub fn theta9_unit(lp: &ClosedLoop) -> &'static str {
+    if lp.joint9_prismatic() {
+        " mm"
+    } else {
+        "°"
+    }
+}
+
+/// θ9 (loop sign; rad, or m for a line seam) at the edges: the paper's sign, in degrees or mm.
+pub fn theta9_out(lp: &ClosedLoop, theta9: f64) -> f64 {
+    let x = crate::joints::theta9_paper(theta9);
+    if lp.joint9_prismatic() {
+        x * 1e3
+    } else {
+        x.to_degrees()
     }
 }
 

@@ -168,6 +168,7 @@ pub fn trace(opts: &TraceOptions) -> Result<TraceReport, TraceError> {
         deflection_rad: opts.deflection_rad,
         pivot_m: opts.pivot_m,
         tilt: opts.tilt,
+        seam: None,
     };
     let lp = ClosedLoop::from_urdf(&opts.urdf, opts.tip.as_deref(), opts.tool_length_m, setup)?;
     let settings = FollowSettings {

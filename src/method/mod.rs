@@ -23,5 +23,6 @@ pub mod limits;
 pub mod locate;
 pub mod maneuver;
 pub mod model;
+pub mod seam;
 pub mod singular;
 pub mod trace;

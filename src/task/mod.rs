@@ -73,6 +73,8 @@ pub const DEFAULT_OUTPUT: &str = "out";
 pub const DEFAULT_SAMPLE_PERIOD_S: f64 = 0.001;
 /// Bound on |deflection| (deg, exclusive).
 pub const MAX_DEFLECTION_DEG: f64 = 90.0;
+/// Largest |from|, |to| of an arc seam (deg).
+pub const MAX_SEAM_ANGLE_DEG: f64 = 180.0;
 /// Most cases a sweep may generate.
 pub const MAX_SWEEP_CASES: usize = 100_000;
 /// Smallest |sweep.step| (deg): derived case names carry the deflection to 9 decimals.
@@ -126,15 +128,49 @@ pub struct Task {
 #[derive(Clone, Debug, PartialEq)]
 pub struct Case {
     /// Unique (ignoring case) name, usable as a file name: `[A-Za-z0-9_.+-]`. Default
-    /// `defl_<deflection in degrees>`, e.g. `defl_-8`, `defl_0.49`.
+    /// `defl_<deflection in degrees>`, e.g. `defl_-8`, `defl_0.49`; `seam_<n>` for the n-th
+    /// case (from 1) when it is a seam.
     pub name: String,
-    /// Tool deflection δ (given in degrees, |δ| < 90; stored in rad).
+    /// Tool deflection δ (given in degrees, |δ| < 90; stored in rad); 0 for a seam.
     pub deflection_rad: f64,
+    /// The seam in the cell's coordinates (`seam: {arc: ...}` or `{line: ...}`), instead of
+    /// the deflection (DESIGN 15).
+    pub seam: Option<CaseSeam>,
     /// Limit of |C4/C9| (dimensionless, > 0): the case's `rate_limit` or the task's.
     pub rate_limit: f64,
     /// Joint-4 acceleration limit at C9 = 1 rad/s (rad/s², > 0): the case's
     /// `acceleration_limit` or the task's.
     pub acceleration_limit_rad_s2: f64,
+}
+
+/// A seam case's seam and the part of it to cover (DESIGN 15).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CaseSeam {
+    /// The seam, in the robot's root frame.
+    pub seam: crate::closed_loop::Seam,
+    /// The part of the seam the trajectory covers.
+    pub span: SeamSpan,
+}
+
+/// Which part of a seam the trajectory covers.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum SeamSpan {
+    /// θ9ref ± the task's window (an arc without `from`/`to`).
+    Window,
+    /// An arc from `from` to `to` (rad about the pivot direction, from the point nearest the
+    /// reference TCP; from < to).
+    Angles {
+        /// Start (rad).
+        from_rad: f64,
+        /// End (rad).
+        to_rad: f64,
+    },
+    /// A line from its start point to its end point (the seam's [`crate::closed_loop::Seam::Line`]
+    /// point is the start).
+    Points {
+        /// The end point (m, root frame).
+        end: [f64; 3],
+    },
 }
 
 /// Reads and validates a task file. A file larger than [`MAX_TASK_BYTES`] is refused without

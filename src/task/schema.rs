@@ -30,10 +30,40 @@ pub struct Task {
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Case {
-    pub deflection: f64,
+    pub deflection: Option<f64>,
+    #[serde(default, deserialize_with = "present")]
+    pub seam: Option<Seam>,
     pub name: Option<String>,
     pub rate_limit: Option<f64>,
     pub acceleration_limit: Option<f64>,
+}
+
+/// `seam:` holds exactly one of `arc` and `line` (checked in validation).
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Seam {
+    #[serde(default, deserialize_with = "present")]
+    pub arc: Option<Arc>,
+    #[serde(default, deserialize_with = "present")]
+    pub line: Option<Line>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Arc {
+    pub pivot_point: [f64; 3],
+    pub pivot_direction: [f64; 3],
+    pub radius: Option<f64>,
+    pub from: Option<f64>,
+    pub to: Option<f64>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Line {
+    pub start: [f64; 3],
+    pub end: [f64; 3],
+    pub tool_direction: Option<[f64; 3]>,
 }
 
 #[derive(Deserialize)]

@@ -5,7 +5,8 @@ use super::error::TaskError;
 use super::locate::{field_name, locate, Seg};
 use super::schema;
 use super::*;
-use crate::closed_loop::DEFAULT_PIVOT_M;
+use crate::closed_loop::{Seam, DEFAULT_PIVOT_M};
+use nalgebra::Vector3;
 use std::collections::HashMap;
 
 /// The checks, with what they need to name the file and locate the field.
@@ -83,6 +84,123 @@ impl Checker<'_> {
             "°",
             "|deflection| < 90°",
         )
+    }
+
+    /// A point (m) or direction of three finite numbers.
+    fn vector(&self, segs: &[Seg], v: [f64; 3]) -> Result<Vector3<f64>, TaskError> {
+        for x in v {
+            self.finite(segs, x)?;
+        }
+        Ok(Vector3::new(v[0], v[1], v[2]))
+    }
+
+    /// A direction: three finite numbers, not all zero (normalised).
+    fn direction(&self, segs: &[Seg], v: [f64; 3]) -> Result<Vector3<f64>, TaskError> {
+        let d = self.vector(segs, v)?;
+        d.try_normalize(1e-12).ok_or_else(|| {
+            self.out_of_range(
+                segs,
+                format!("{v:?}"),
+                "a direction: not all components zero",
+            )
+        })
+    }
+
+    /// The seam of case `i` (DESIGN 15): exactly one of `arc` and `line`.
+    fn seam(&self, i: usize, raw: schema::Seam) -> Result<CaseSeam, TaskError> {
+        let at = |a: &'static str, b: &'static str| {
+            vec![
+                Seg::Key("cases"),
+                Seg::Index(i),
+                Seg::Key("seam"),
+                Seg::Key(a),
+                Seg::Key(b),
+            ]
+        };
+        let whole = [Seg::Key("cases"), Seg::Index(i), Seg::Key("seam")];
+        match (raw.arc, raw.line) {
+            (Some(a), None) => {
+                let p = self.vector(&at("arc", "pivot_point"), a.pivot_point)?;
+                let d = self.direction(&at("arc", "pivot_direction"), a.pivot_direction)?;
+                let radius_m = match a.radius {
+                    Some(r) => Some(self.positive(&at("arc", "radius"), Some(r), 0.0, " m")?),
+                    None => None,
+                };
+                let span = match (a.from, a.to) {
+                    (None, None) => SeamSpan::Window,
+                    (Some(from), Some(to)) => {
+                        let ok = |v: f64| v.abs() <= MAX_SEAM_ANGLE_DEG;
+                        let expected = format!("a number with |value| ≤ {MAX_SEAM_ANGLE_DEG}°");
+                        let from =
+                            self.number(&at("arc", "from"), Some(from), 0.0, ok, "°", &expected)?;
+                        let to =
+                            self.number(&at("arc", "to"), Some(to), 0.0, ok, "°", &expected)?;
+                        if to <= from {
+                            return Err(self.out_of_range(
+                                &at("arc", "to"),
+                                format!("{to}° (from {from}°)"),
+                                "an end above `from`: the arc runs in the right-hand sense \
+                                 about `pivot_direction` (reverse the direction to run it the \
+                                 other way)",
+                            ));
+                        }
+                        SeamSpan::Angles {
+                            from_rad: from.to_radians(),
+                            to_rad: to.to_radians(),
+                        }
+                    }
+                    (Some(_), None) | (None, Some(_)) => {
+                        let key = if a.from.is_some() { "to" } else { "from" };
+                        return Err(self.out_of_range(
+                            &whole,
+                            format!("an arc without `{key}`"),
+                            "both `from` and `to` (deg) or neither (θ9ref ± `window`)",
+                        ));
+                    }
+                };
+                Ok(CaseSeam {
+                    seam: Seam::Arc {
+                        pivot_point: p.into(),
+                        pivot_direction: d,
+                        radius_m,
+                    },
+                    span,
+                })
+            }
+            (None, Some(l)) => {
+                let start = self.vector(&at("line", "start"), l.start)?;
+                let end = self.vector(&at("line", "end"), l.end)?;
+                let Some(direction) = (end - start).try_normalize(1e-9) else {
+                    return Err(self.out_of_range(
+                        &at("line", "end"),
+                        format!("{:?}", l.end),
+                        "a point at least 1e-9 m from `start`",
+                    ));
+                };
+                let tool_direction = l
+                    .tool_direction
+                    .map(|t| self.direction(&at("line", "tool_direction"), t))
+                    .transpose()?;
+                Ok(CaseSeam {
+                    seam: Seam::Line {
+                        point: start.into(),
+                        direction,
+                        tool_direction,
+                    },
+                    span: SeamSpan::Points { end: l.end },
+                })
+            }
+            (a, _) => Err(self.out_of_range(
+                &whole,
+                if a.is_some() {
+                    "both `arc` and `line`"
+                } else {
+                    "neither `arc` nor `line`"
+                }
+                .into(),
+                "exactly one of `arc` and `line`",
+            )),
+        }
     }
 
     fn non_empty(&self, segs: &[Seg], value: String) -> Result<String, TaskError> {
@@ -283,7 +401,24 @@ pub(super) fn task(raw: schema::Task, text: &str, path: &Path) -> Result<Task, T
             }
             for (i, c) in list.into_iter().enumerate() {
                 let f = |key| [Seg::Key("cases"), Seg::Index(i), Seg::Key(key)];
-                let deg = ck.deflection_deg(&f("deflection"), c.deflection)?;
+                let (deg, seam) = match (c.deflection, c.seam) {
+                    (Some(d), None) => (ck.deflection_deg(&f("deflection"), d)?, None),
+                    (None, Some(raw)) => (0.0, Some(ck.seam(i, raw)?)),
+                    (Some(_), Some(_)) => {
+                        return Err(ck.out_of_range(
+                            &f("seam"),
+                            "both `deflection` and `seam`".into(),
+                            "one of `deflection` (the paper's construction) and `seam`",
+                        ))
+                    }
+                    (None, None) => {
+                        return Err(ck.out_of_range(
+                            &[Seg::Key("cases"), Seg::Index(i)],
+                            "a case with neither `deflection` nor `seam`".into(),
+                            "one of `deflection` (deg) and `seam` (arc or line)",
+                        ))
+                    }
+                };
                 let case_rate = ck.positive(&f("rate_limit"), c.rate_limit, rate_limit, "")?;
                 let case_accel = ck.positive(
                     &f("acceleration_limit"),
@@ -294,6 +429,7 @@ pub(super) fn task(raw: schema::Task, text: &str, path: &Path) -> Result<Task, T
                 let derived = c.name.is_none();
                 let name = match c.name {
                     Some(n) => ck.name(&f("name"), n)?,
+                    None if seam.is_some() => format!("seam_{}", i + 1),
                     None => default_case_name(deg),
                 };
                 blame.push((
@@ -307,6 +443,7 @@ pub(super) fn task(raw: schema::Task, text: &str, path: &Path) -> Result<Task, T
                 cases.push(Case {
                     name,
                     deflection_rad: deg.to_radians(),
+                    seam,
                     rate_limit: case_rate,
                     acceleration_limit_rad_s2: case_accel,
                 });
@@ -355,6 +492,7 @@ pub(super) fn task(raw: schema::Task, text: &str, path: &Path) -> Result<Task, T
                 cases.push(Case {
                     name: default_case_name(deg),
                     deflection_rad: deg.to_radians(),
+                    seam: None,
                     rate_limit,
                     acceleration_limit_rad_s2: acceleration_limit,
                 });

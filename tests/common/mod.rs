@@ -41,6 +41,7 @@ pub fn loop_with_tool(
         deflection_rad: deflection_deg.to_radians(),
         pivot_m: DEFAULT_PIVOT_M,
         tilt,
+        seam: None,
     };
     ClosedLoop::from_urdf(&repo_file(urdf), None, tool_length_m, setup).expect("loop")
 }

@@ -296,32 +296,66 @@ pub fn execute_maneuver(f: &Follower, plan: &ManeuverPlan) -> Result<Maneuver, S
     })
 }
 
-/// The actual path on either side of the maneuver over θ9ref ± `window` (rad): before, from
-/// the window's start to the Start (traced outward from the Start, returned in execution
-/// order), and after, from the End to the window's end.
+/// Where the crossing begins and ends: θ9 (rad, or m for a line seam; loop sign) of its first
+/// and last sample.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Span {
+    /// θ9 where the trajectory begins (on the before side).
+    pub first: f64,
+    /// θ9 where it ends (on the after side).
+    pub last: f64,
+}
+
+impl Span {
+    /// θ9ref ± `window` (rad), the span of the paper's construction.
+    pub fn around(theta9_ref: f64, window: f64) -> Span {
+        Span {
+            first: theta9_ref + Side::Before.outward_loop() * window,
+            last: theta9_ref + Side::After.outward_loop() * window,
+        }
+    }
+
+    /// The half-width of the smallest window about `theta9_ref` that holds the span (for the
+    /// searches of Sections 3.3-3.4, which look outward from θ9ref); `None` when θ9ref is not
+    /// strictly inside the span.
+    pub fn half_width_about(&self, theta9_ref: f64) -> Option<f64> {
+        let before = (self.first - theta9_ref) * Side::Before.outward_loop();
+        let after = (self.last - theta9_ref) * Side::After.outward_loop();
+        (before > 0.0 && after > 0.0).then(|| before.max(after))
+    }
+
+    /// Whether `theta9` lies within the span (inclusive).
+    pub fn holds(&self, theta9: f64) -> bool {
+        let (lo, hi) = (self.first.min(self.last), self.first.max(self.last));
+        (lo..=hi).contains(&theta9)
+    }
+}
+
+/// The actual path on either side of the maneuver over `span`: before, from the span's first
+/// θ9 to the Start (traced outward from the Start, returned in execution order), and after,
+/// from the End to the span's last θ9.
 pub fn actual_segments(
     f: &Follower,
     plan: &ManeuverPlan,
     end: &LoopPosture,
-    window: f64,
+    span: Span,
 ) -> Result<(Vec<ExecStep>, Vec<ExecStep>), SeriesError> {
-    let theta9_ref = plan.least_max[J9];
-    let first = theta9_ref + Side::Before.outward_loop() * window;
-    let last = theta9_ref + Side::After.outward_loop() * window;
+    let Span { first, last } = span;
     let mut pre = actual_steps(f, &plan.halves[0].actual, first, Segment::Before)?;
     pre.reverse();
     Ok((pre, actual_steps(f, end, last, Segment::After)?))
 }
 
-/// Executes the planned maneuver and the actual path on either side of it over θ9ref ±
-/// `window` (rad), in execution order. `f` is the located follower.
+/// Executes the planned maneuver and the actual path on either side of it over `span` (for
+/// the paper's construction θ9ref ± the window, [`Span::around`]), in execution order. `f` is
+/// the located follower.
 pub fn execute_crossing(
     f: &Follower,
     plan: &ManeuverPlan,
-    window: f64,
+    span: Span,
 ) -> Result<Crossing, SeriesError> {
     let m = execute_maneuver(f, plan)?;
-    let (pre, post) = actual_segments(f, plan, &m.end, window)?;
+    let (pre, post) = actual_segments(f, plan, &m.end, span)?;
     Ok(Crossing::assemble(plan, pre, m, post))
 }
 
