@@ -338,6 +338,14 @@ impl ClosedLoop {
         [r[J1], r[J2], r[J3], r[J4], r[J5], r[J6], theta7, 0.0, 0.0]
     }
 
+    /// The TCP's travel along the desired path per unit of θ9 (m/rad, or 1 for a line seam):
+    /// the speed of the desired TCP point `p` under joint 9's twist, |v + ω × p|, the same at
+    /// every θ9 (a circle about joint 9 or a straight line).
+    pub fn tcp_travel_per_theta9(&self) -> f64 {
+        let p = self.desired_tcp(0.0).coords;
+        (self.j9.v + self.j9.w.cross(&p)).norm()
+    }
+
     /// Whether joint 9 is prismatic (a line seam: θ9 in m, C9 in m/s; DESIGN 15).
     pub fn joint9_prismatic(&self) -> bool {
         self.j9.is_prismatic()

@@ -88,3 +88,128 @@ fn the_paper_construction_as_an_arc_reproduces_the_deflection_case() {
         }
     }
 }
+
+/// A straight line through the reference TCP along the paper arc's tangent there, the tool
+/// held at the reference direction tilted by `deg` about ω7 (the `tcp` construction's tool at
+/// θ9 = 0), `half` m either side.
+fn line_near(model: &RobotModel, deg: f64, half: f64) -> (Point3<f64>, Point3<f64>, Vector3<f64>) {
+    let x = model.robot.tcp_frame(&model.reference);
+    let w6 = x.rotation * Vector3::z();
+    let w5 = model.robot.joint_screws(&model.reference)[J5].w;
+    let w7 = Unit::new_normalize(w6.cross(&w5));
+    let tilt = UnitQuaternion::from_axis_angle(&w7, deg.to_radians());
+    let tool = tilt * w6;
+    let along = (tilt * w5).cross(&tool).normalize();
+    let tcp = Point3::from(x.translation.vector);
+    (tcp - along * half, tcp + along * half, tool)
+}
+
+/// Straight lines on both robots whose equivalent deflection is within 1°, 0.1° and 0.01° of
+/// the singularity, on both sides: every case planned; at every sample, by forward kinematics of
+/// the robot model from the sampled joint angles alone, the TCP on the line (within its ends)
+/// to 1e-6 m and the tool within |θ7| of the line's tool direction; joint 4's rate and
+/// acceleration from finite differences of the samples within the limits.
+#[test]
+fn straight_lines_near_the_singularity_are_planned_and_checked_by_forward_kinematics() {
+    let (rate_limit, accel_limit, c9) = (48.0, 5000.0, 0.25);
+    for urdf in ROBOTS {
+        let model = RobotModel::load(&repo_file(urdf), None, 0.0).unwrap();
+        let mut cases = format!(
+            "traversal_rate: {c9}\nrate_limit: {rate_limit}\nacceleration_limit: {accel_limit}\ncases:\n"
+        );
+        let targets = [-1.0, -0.1, -0.01, 0.01, 0.1, 1.0];
+        let mut lines = Vec::new();
+        for deg in targets {
+            // the tilt a little inside the target: the equivalent deflection differs from it by
+            // under 0.1 % on these robots
+            let (s, e, t) = line_near(&model, 0.98 * deg, 0.15);
+            cases += &format!(
+                "  - name: l{deg}\n    seam: {{line: {{start: {}, end: {}, tool_direction: {}}}}}\n",
+                v3(&s.coords),
+                v3(&e.coords),
+                v3(&t)
+            );
+            lines.push((s, e, t));
+        }
+        let plans = plan_all(urdf, &cases);
+        for ((name, p), (deg, (s, e, t))) in plans.iter().zip(targets.iter().zip(&lines)) {
+            let eq = p
+                .equivalent_deflection_rad
+                .expect("equivalent deflection")
+                .to_degrees();
+            assert!(
+                eq.abs() <= deg.abs() && eq.abs() >= 0.9 * deg.abs() && eq * deg > 0.0,
+                "{urdf} {name}: equivalent deflection {eq}° for a target of {deg}°"
+            );
+            let len = (e - s).norm();
+            let u = (e - s) / len;
+            let (mut off_line, mut beyond, mut tilt_excess, mut peak_tilt) =
+                (0.0f64, 0.0f64, 0.0f64, 0.0f64);
+            for x in &p.samples {
+                let frame = model.robot.tcp_frame(&x.joints_rad);
+                let tcp = Point3::from(frame.translation.vector);
+                let along = (tcp - s).dot(&u);
+                off_line = off_line.max(((tcp - s) - u * along).norm());
+                beyond = beyond.max(-along).max(along - len);
+                let tool = frame.rotation * Vector3::z();
+                let angle = tool.cross(t).norm().atan2(tool.dot(t));
+                tilt_excess = tilt_excess.max(angle - x.q[wristcross::joints::J7].abs());
+                peak_tilt = peak_tilt.max(angle);
+            }
+            assert!(
+                off_line < 1e-6,
+                "{urdf} {name}: TCP {off_line:e} m off the line"
+            );
+            assert!(
+                beyond < 1e-9,
+                "{urdf} {name}: TCP {beyond:e} m beyond the line's ends"
+            );
+            assert!(
+                tilt_excess < 1e-9,
+                "{urdf} {name}: tool {tilt_excess:e} rad beyond |θ7|"
+            );
+            // the reported peak tilt bounds the tool's, and it is the least maximum θ7* to
+            // within 0.1 % (a seam's maneuver may pass a little above it: DESIGN 15.5)
+            let peak = p.peak_deviation_reached;
+            assert!(
+                peak_tilt <= peak + 1e-9,
+                "{urdf} {name}: tilt {peak_tilt} above the reported {peak}"
+            );
+            assert!(
+                (peak - p.deviation().abs()).abs() <= 1e-3 * p.deviation().abs() + 1e-12,
+                "{urdf} {name}: peak tilt {peak} vs θ7* {}",
+                p.deviation()
+            );
+            // finite differences: a secant never exceeds the peak rate, a second difference
+            // never exceeds the peak acceleration (both are averages of them)
+            let (mut rate, mut accel) = (0.0f64, 0.0f64);
+            for w in p.samples.windows(3) {
+                let h = w[1].time_s - w[0].time_s;
+                let d1 = (w[1].joints_rad[3] - w[0].joints_rad[3]) / h;
+                rate = rate.max(d1.abs());
+                if w.iter()
+                    .all(|x| x.segment == wristcross::method::maneuver::execute::Segment::Avoid)
+                {
+                    let d2 = (w[2].joints_rad[3] - 2.0 * w[1].joints_rad[3] + w[0].joints_rad[3])
+                        / (h * h);
+                    accel = accel.max(d2.abs());
+                }
+            }
+            assert!(
+                rate <= rate_limit * c9 * (1.0 + 1e-9),
+                "{urdf} {name}: joint-4 rate {rate}"
+            );
+            assert!(
+                accel <= accel_limit * c9 * c9 * (1.0 + 1e-6),
+                "{urdf} {name}: joint-4 acceleration {accel}"
+            );
+            eprintln!(
+                "{urdf} {name}: equivalent {eq:.6}°, deviation {:.6}°, peak tilt {:.6}°, {:?}, {} samples, TCP off the line {off_line:.1e} m, joint 4 ≤ {rate:.3} rad/s, ≤ {accel:.1} rad/s²",
+                p.deviation().to_degrees(),
+                peak_tilt.to_degrees(),
+                p.class,
+                p.samples.len()
+            );
+        }
+    }
+}

@@ -6,7 +6,7 @@
 //! exits with [`crate::exit_codes::CASES_FAILED`]. With a `reference` table in the task (the
 //! paper's Table 2 or 3 as CSV), the paper's values are printed beside ours, row by row.
 
-use crate::closed_loop::{LoopSetup, RobotModel, TiltCentre};
+use crate::closed_loop::{RobotModel, TiltCentre};
 use crate::error::{LoopError, SeriesError};
 use crate::follow::{FollowSettings, Follower};
 use crate::method::case::{analyze_loop, AnalysisSettings, CaseAnalysis};
@@ -112,13 +112,10 @@ pub fn analyze_case(
     task: &Task,
     case: &Case,
 ) -> Result<CaseAnalysis, SeriesError> {
-    let setup = LoopSetup {
-        deflection_rad: case.deflection_rad,
-        pivot_m: task.pivot_m,
-        tilt: task.tilt,
-        seam: None,
-    };
-    let lp = model.closed_loop(setup);
+    let lp = model.closed_loop(crate::commands::plan::case_setup(task, case));
+    // a seam is analysed over its own span about θ9 = 0 where it gives one (DESIGN 15.2)
+    let span = crate::commands::plan::case_span(&lp, task, case, 0.0);
+    let window_rad = span.first.abs().max(span.last.abs());
     let f = Follower {
         lp: &lp,
         settings: FollowSettings {
@@ -126,12 +123,7 @@ pub fn analyze_case(
             ..FollowSettings::default()
         },
     };
-    analyze_loop(
-        &f,
-        &AnalysisSettings {
-            window_rad: task.window_rad,
-        },
-    )
+    analyze_loop(&f, &AnalysisSettings { window_rad })
 }
 
 /// Command-line settings that override the task file's.
@@ -204,7 +196,11 @@ impl Batch {
         let total = self.task.cases.len();
         let mut out = Vec::with_capacity(total);
         for (i, case) in self.task.cases.iter().enumerate() {
-            let paper = row_at(&self.reference, case.deflection_rad.to_degrees()).cloned();
+            // a seam has no deflection, and no row of the paper's tables
+            let paper = match case.seam {
+                None => row_at(&self.reference, case.deflection_rad.to_degrees()).cloned(),
+                Some(_) => None,
+            };
             out.push(f(case, paper));
             progress(i + 1, total);
         }

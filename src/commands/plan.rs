@@ -165,6 +165,10 @@ pub struct CasePlan {
     pub peak_ratio_reached: f64,
     /// Largest |joint-4 acceleration| of the maneuver's samples (rad/s², at the traversal rate).
     pub peak_acceleration_reached: f64,
+    /// Largest tool tilt |θ7| of the trajectory's samples and maneuver step ends (rad): the
+    /// least maximum θ7* on the paper's construction, which a seam's maneuver may exceed a
+    /// little (DESIGN 15.5).
+    pub peak_deviation_reached: f64,
     /// Stage times.
     pub times: PlanTimes,
     /// The part of the seam covered (θ9 of the first and last sample, loop sign; rad, or m for
@@ -174,6 +178,11 @@ pub struct CasePlan {
     /// construction; for a seam the `tcp` construction's deflection with the same least-maximum
     /// deviation, `None` where it could not be found.
     pub equivalent_deflection_rad: Option<f64>,
+    /// The TCP's travel along the seam per unit of θ9 (m/rad; 1 for a line seam, where θ9 is
+    /// itself a length).
+    pub travel_per_theta9_m: f64,
+    /// Whether the seam is a line (joint 9 prismatic: θ9 in m, C9 in m/s, C4/C9 in rad/m).
+    pub line: bool,
 }
 
 impl CasePlan {
@@ -299,6 +308,7 @@ pub fn plan_case(model: &RobotModel, task: &Task, case: &Case) -> Result<CasePla
     let violations = check_limits(&model.robot, &checked);
     let avoid = checked.iter().filter(|s| s.segment == Segment::Avoid);
     let peak_ratio_reached = avoid.clone().map(|s| s.c4_per_c9.abs()).fold(0.0, f64::max);
+    let peak_deviation_reached = checked.iter().map(|s| s.q[J7].abs()).fold(0.0, f64::max);
     let peak_acceleration_reached = avoid
         .map(|s| s.joint4_acceleration_rad_s2.abs())
         .fold(0.0, f64::max);
@@ -308,6 +318,8 @@ pub fn plan_case(model: &RobotModel, task: &Task, case: &Case) -> Result<CasePla
             .map_err(|e| e.in_stage(Stage::LeastMax))?,
     };
     Ok(CasePlan {
+        travel_per_theta9_m: lp.tcp_travel_per_theta9(),
+        line: lp.joint9_prismatic(),
         span,
         equivalent_deflection_rad,
         least_max: lm,
@@ -319,6 +331,7 @@ pub fn plan_case(model: &RobotModel, task: &Task, case: &Case) -> Result<CasePla
         violations,
         peak_ratio_reached,
         peak_acceleration_reached,
+        peak_deviation_reached,
         times,
     })
 }
@@ -497,8 +510,8 @@ impl PlanReport {
     pub fn trajectory_csv(&self, p: &CasePlan) -> Result<String, ReportError> {
         let names = self.robot.joint_names();
         to_csv(
-            &TrajectoryRow::header(&names),
-            &TrajectoryRow::rows(&self.robot, &p.samples),
+            &TrajectoryRow::header(&names, p.line),
+            &TrajectoryRow::rows(&self.robot, &p.samples, p.line),
         )
     }
 

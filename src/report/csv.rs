@@ -237,8 +237,12 @@ impl TraceRow {
 pub struct SummaryRow {
     /// Case name.
     pub case: String,
-    /// Tool deflection (deg).
+    /// Tool deflection (deg); empty for a seam.
     pub deflection_deg: String,
+    /// `deflection`, `arc` or `line` (DESIGN 15).
+    pub seam: String,
+    /// The equivalent deflection (deg; DESIGN 15.4).
+    pub equivalent_deflection_deg: String,
     /// `ok`, `limits` or `failed`.
     pub status: String,
     /// Least-maximum deviation (deg).
@@ -265,6 +269,8 @@ pub struct SummaryRow {
     pub peak_c4_per_c9_reached: String,
     /// Largest |joint-4 acceleration| of the maneuver's samples (rad/s²).
     pub peak_joint4_acceleration_rad_s2: String,
+    /// Largest tool tilt |θ7| of the trajectory (deg).
+    pub peak_deviation_reached_deg: String,
     /// θ9ref (deg).
     pub theta9_ref_deg: String,
     /// θ4ref (deg).
@@ -273,6 +279,12 @@ pub struct SummaryRow {
     pub theta9_sing_before_deg: String,
     /// θ9sing after (deg).
     pub theta9_sing_after_deg: String,
+    /// TCP travel along the seam from θ9 = 0 to the Start (mm).
+    pub start_travel_mm: String,
+    /// TCP travel along the seam from θ9 = 0 to θ9ref (mm).
+    pub theta9_ref_travel_mm: String,
+    /// TCP travel along the seam from θ9 = 0 to the End (mm).
+    pub end_travel_mm: String,
     /// Steps of the maneuver.
     pub maneuver_steps: String,
     /// Samples of the trajectory.
@@ -318,6 +330,7 @@ impl SummaryRow {
         let mut r = SummaryRow {
             case: c.name.clone(),
             deflection_deg: num(c.deflection_deg),
+            seam: c.seam.to_string(),
             status: c.status.to_string(),
             ..SummaryRow::default()
         };
@@ -343,10 +356,13 @@ impl SummaryRow {
                 r.limit_active = v.limit_active.to_string();
                 r.peak_c4_per_c9_reached = num(v.peak_c4_per_c9_reached);
                 r.peak_joint4_acceleration_rad_s2 = num(v.peak_joint4_acceleration_rad_s2);
+                r.peak_deviation_reached_deg = num(v.peak_deviation_reached_deg);
                 r.theta9_ref_deg = num(v.theta9_ref_deg);
                 r.theta4_ref_deg = num(v.theta4_ref_deg);
                 r.theta9_sing_before_deg = num(v.theta9_sing_deg[0]);
                 r.theta9_sing_after_deg = num(v.theta9_sing_deg[1]);
+                r.equivalent_deflection_deg = num(v.equivalent_deflection_deg);
+                [r.start_travel_mm, r.theta9_ref_travel_mm, r.end_travel_mm] = v.travel_mm.map(num);
                 r.maneuver_steps = v.maneuver_steps.to_string();
                 r.samples = v.samples.to_string();
                 r.duration_s = num(v.duration_s);
@@ -393,17 +409,26 @@ pub struct TrajectoryRow {
 
 impl TrajectoryRow {
     /// The header, the joint columns named `<URDF joint>_deg` and `<URDF joint>_rate_rad_s`.
-    pub fn header(joint_names: &[&str; 6]) -> Vec<String> {
-        let mut h = vec!["time_s".into(), "segment".into(), "theta9_deg".into()];
+    ///
+    /// For a line seam (`line`), θ9 is the TCP's travel along the line and C4/C9 joint 4's
+    /// turn per metre of it: the columns `theta9_mm` and `c4_per_c9_rad_per_m` (DESIGN 15.3).
+    pub fn header(joint_names: &[&str; 6], line: bool) -> Vec<String> {
+        let theta9 = if line { "theta9_mm" } else { "theta9_deg" };
+        let mut h = vec!["time_s".into(), "segment".into(), theta9.into()];
         h.extend(joint_names.iter().map(|n| format!("{n}_deg")));
-        h.extend(["theta7_deg", "c4_per_c9", "joint4_acceleration_rad_s2"].map(String::from));
+        let ratio = if line {
+            "c4_per_c9_rad_per_m"
+        } else {
+            "c4_per_c9"
+        };
+        h.extend(["theta7_deg", ratio, "joint4_acceleration_rad_s2"].map(String::from));
         h.extend(joint_names.iter().map(|n| format!("{n}_rate_rad_s")));
         h.extend(["tcp_x_m", "tcp_y_m", "tcp_z_m"].map(String::from));
         h
     }
 
     /// The rows of a trajectory of `robot`.
-    pub fn rows(robot: &Robot, samples: &[TrajectorySample]) -> Vec<TrajectoryRow> {
+    pub fn rows(robot: &Robot, samples: &[TrajectorySample], line: bool) -> Vec<TrajectoryRow> {
         samples
             .iter()
             .map(|s| {
@@ -411,7 +436,11 @@ impl TrajectoryRow {
                 TrajectoryRow {
                     time_s: num(s.time_s),
                     segment: s.segment.name(),
-                    theta9_deg: num(s.theta9_paper_rad().to_degrees()),
+                    theta9_deg: num(if line {
+                        s.theta9_paper_rad() * 1e3
+                    } else {
+                        s.theta9_paper_rad().to_degrees()
+                    }),
                     joints_deg: s.joints_rad.map(|x| num(x.to_degrees())),
                     theta7_deg: num(s.q[J7].to_degrees()),
                     c4_per_c9: num(s.c4_per_c9),

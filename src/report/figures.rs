@@ -362,9 +362,16 @@ impl SweepFigure {
         let mut points: Vec<SweepPoint> = views
             .iter()
             .filter_map(|v| {
-                v.values.as_ref().ok().map(|x| SweepPoint {
+                // a seam is drawn at its equivalent deflection (DESIGN 15.4)
+                let x = v.values.as_ref().ok()?;
+                let deflection_deg = if v.deflection_deg.is_finite() {
+                    v.deflection_deg
+                } else {
+                    x.equivalent_deflection_deg
+                };
+                deflection_deg.is_finite().then(|| SweepPoint {
                     case: v.name.clone(),
-                    deflection_deg: v.deflection_deg,
+                    deflection_deg,
                     deviation_deg: x.deviation_deg,
                     limit_c4_per_c9: x.limit_c4_per_c9,
                     class: x.class,

@@ -140,16 +140,29 @@ pub fn plan_table(cases: &[PlanCaseView]) -> String {
         };
         match &c.values {
             Ok(v) => {
+                // a seam has no deflection: its equivalent one, marked `~`; a line's Start and
+                // End are TCP travel in mm (DESIGN 15)
+                let defl = if c.deflection_deg.is_finite() {
+                    fixed(c.deflection_deg, 3)
+                } else {
+                    format!("~{}", fixed(v.equivalent_deflection_deg, 3))
+                };
+                let (start, end) = if c.seam == "line" {
+                    let mm = |x: f64| format!("{}mm", fixed(x, 1));
+                    (mm(v.travel_mm[0]), mm(v.travel_mm[2]))
+                } else {
+                    (fixed(v.start_theta9_deg, 3), fixed(v.end_theta9_deg, 3))
+                };
                 let _ = writeln!(
                     s,
                     "{:<12} {:>8} {:>9} {:<11} {:>8} {:>8} {:>8} {:>10.2e} {:>10.2e}  {:<7}{paper}",
                     c.name,
-                    fixed(c.deflection_deg, 3),
+                    defl,
                     fixed(v.deviation_deg, 4),
                     v.class.to_string(),
                     fixed(v.limit_c4_per_c9, 3),
-                    fixed(v.start_theta9_deg, 3),
-                    fixed(v.end_theta9_deg, 3),
+                    start,
+                    end,
                     v.closure_position_um,
                     v.closure_angle_udeg,
                     c.status,

@@ -2,7 +2,7 @@
 //! the paper's sign ([`crate::joints::theta9_paper`]), angles in degrees, times in ms, the
 //! paper's row beside ours where the task has a reference.
 
-use crate::closed_loop::physical_joints;
+use crate::closed_loop::{physical_joints, Seam};
 use crate::commands::analyze::CaseResult;
 use crate::commands::plan::{CasePlan, PlanCaseResult};
 use crate::joints::{ratio_paper, theta9_paper, J7, J9};
@@ -329,8 +329,10 @@ pub(crate) mod tests {
 pub struct PlanCaseView {
     /// Case name.
     pub name: String,
-    /// Tool deflection (deg).
+    /// Tool deflection (deg); NaN for a seam.
     pub deflection_deg: f64,
+    /// `deflection` (the paper's construction), `arc` or `line` (DESIGN 15).
+    pub seam: &'static str,
     /// `ok`, `limits` (planned, but beyond a URDF joint limit) or `failed`.
     pub status: &'static str,
     /// The values, or why the case failed.
@@ -365,12 +367,20 @@ pub struct PlanValues {
     pub peak_c4_per_c9_reached: f64,
     /// Largest |joint-4 acceleration| of the maneuver's samples (rad/s²).
     pub peak_joint4_acceleration_rad_s2: f64,
+    /// Largest tool tilt |θ7| of the trajectory (deg).
+    pub peak_deviation_reached_deg: f64,
     /// θ9ref (deg).
     pub theta9_ref_deg: f64,
     /// θ4ref (deg).
     pub theta4_ref_deg: f64,
     /// θ9sing before and after (deg).
     pub theta9_sing_deg: [f64; 2],
+    /// The equivalent deflection (deg; DESIGN 15.4): the deflection itself for the paper's
+    /// construction.
+    pub equivalent_deflection_deg: f64,
+    /// The TCP's travel along the seam from θ9 = 0 to the Start, θ9ref and the End (mm): arc
+    /// length for an arc, distance for a line (where the θ9 columns in degrees are empty).
+    pub travel_mm: [f64; 3],
     /// Steps of the maneuver.
     pub maneuver_steps: usize,
     /// Samples of the trajectory.
@@ -389,23 +399,35 @@ impl PlanValues {
         let m = &p.plan;
         let cl = p.crossing.maneuver_closure;
         let t = p.times;
+        // a line's θ9 is a length: its degree columns are empty, its travel columns filled
+        let deg = |x: f64| {
+            if p.line {
+                f64::NAN
+            } else {
+                theta9_paper(x).to_degrees()
+            }
+        };
+        let mm = |x: f64| theta9_paper(x) * p.travel_per_theta9_m * 1e3;
         PlanValues {
+            equivalent_deflection_deg: p
+                .equivalent_deflection_rad
+                .map_or(f64::NAN, f64::to_degrees),
+            travel_mm: [m.start_theta9_rad(), p.least_max.q[J9], m.end_theta9_rad()].map(mm),
             deviation_deg: p.deviation().to_degrees(),
             class: p.class,
             limit_c4_per_c9: ratio_paper(m.peak_ratio()),
-            start_theta9_deg: theta9_paper(m.start_theta9_rad()).to_degrees(),
-            end_theta9_deg: theta9_paper(m.end_theta9_rad()).to_degrees(),
+            start_theta9_deg: deg(m.start_theta9_rad()),
+            end_theta9_deg: deg(m.end_theta9_rad()),
             closure_position_um: cl.position_m * 1e6,
             closure_angle_udeg: cl.angle_rad.to_degrees() * 1e6,
             rate_limit_used: m.rate_limit,
             limit_active: m.limit_active,
             peak_c4_per_c9_reached: p.peak_ratio_reached,
             peak_joint4_acceleration_rad_s2: p.peak_acceleration_reached,
-            theta9_ref_deg: theta9_paper(p.least_max.q[J9]).to_degrees(),
+            peak_deviation_reached_deg: p.peak_deviation_reached.to_degrees(),
+            theta9_ref_deg: deg(p.least_max.q[J9]),
             theta4_ref_deg: p.theta4_ref().to_degrees(),
-            theta9_sing_deg: m
-                .halves
-                .map(|h| theta9_paper(h.start.theta9_sing_rad).to_degrees()),
+            theta9_sing_deg: m.halves.map(|h| deg(h.start.theta9_sing_rad)),
             maneuver_steps: p.crossing.maneuver_steps,
             samples: p.samples.len(),
             duration_s: p.samples.last().map_or(0.0, |s| s.time_s),
@@ -420,7 +442,15 @@ impl PlanCaseView {
     pub fn new(c: &PlanCaseResult) -> Self {
         PlanCaseView {
             name: c.case.name.clone(),
-            deflection_deg: c.case.deflection_rad.to_degrees(),
+            deflection_deg: match c.case.seam {
+                None => c.case.deflection_rad.to_degrees(),
+                Some(_) => f64::NAN,
+            },
+            seam: match c.case.seam.map(|s| s.seam) {
+                None => "deflection",
+                Some(Seam::Arc { .. }) => "arc",
+                Some(Seam::Line { .. }) => "line",
+            },
             status: c.status(),
             values: c
                 .outcome
