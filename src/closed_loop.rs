@@ -68,14 +68,16 @@ pub struct LoopSetup {
 /// pivot direction, the line's direction).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Seam {
-    /// The tool axis swinging about a pivot axis, as the paper's joint 9 (revolute; θ9 in rad).
+    /// The tool axis swinging about a pivot axis, as the paper's joint 9 (revolute; θ9 in rad):
+    /// the TCP on a circle about the pivot point in the plane normal to the axis, the tool
+    /// pointing at the pivot point.
     Arc {
-        /// A point on the pivot axis (m, root frame).
+        /// The pivot: the circle's centre, on the pivot axis (m, root frame).
         pivot_point: Point3<f64>,
         /// The pivot axis direction (unit, root frame).
         pivot_direction: Vector3<f64>,
-        /// Radius of the TCP's circle about the pivot axis (m); `None`: the reference TCP's
-        /// distance from the axis.
+        /// Radius of the TCP's circle (m); `None`: the distance from the pivot point to the
+        /// reference TCP in the circle's plane.
         radius_m: Option<f64>,
     },
     /// The TCP moving along a straight line with a constant tool direction (joint 9 prismatic;
@@ -109,15 +111,16 @@ impl Seam {
                 pivot_direction,
                 radius_m,
             } => {
+                // the circle about the pivot point in the plane normal to the pivot axis; θ9 = 0
+                // at its point nearest the reference TCP, the tool pointing at the pivot
                 let a = pivot_direction.normalize();
-                let foot = pivot_point + a * (tcp - pivot_point).dot(&a);
-                let radial = tcp - foot;
+                let to_tcp = tcp - pivot_point;
+                let radial = to_tcp - a * to_tcp.dot(&a);
                 let r = radius_m.unwrap_or_else(|| radial.norm());
-                // the TCP nearest the reference TCP on the circle, the tool towards the axis
                 let out = radial
                     .try_normalize(1e-12)
                     .unwrap_or_else(|| any_normal(&a));
-                let tcp0 = foot + out * r;
+                let tcp0 = pivot_point + out * r;
                 let frame = aim(x_ref, &w6, &(-out), &tcp0);
                 (frame, Screw::line(&pivot_point, &(-a)))
             }

@@ -134,3 +134,36 @@ mod tests {
         }
     }
 }
+
+/// A θ9 value at the edges with its unit: degrees, or millimetres where joint 9 is prismatic (a
+/// line seam, θ9 a length in m inside; DESIGN 15.3). Printed with 3 decimals and the unit.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Theta9Display {
+    /// The value (deg or mm).
+    pub value: f64,
+    /// `°` or ` mm`.
+    pub unit: &'static str,
+}
+
+impl Theta9Display {
+    /// `theta9` (rad, or m where `prismatic`) in degrees or mm; signs are the caller's.
+    pub fn new(prismatic: bool, theta9: f64) -> Self {
+        if prismatic {
+            Theta9Display {
+                value: theta9 * 1e3,
+                unit: " mm",
+            }
+        } else {
+            Theta9Display {
+                value: theta9.to_degrees(),
+                unit: "°",
+            }
+        }
+    }
+}
+
+impl std::fmt::Display for Theta9Display {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{:.3}{}", self.value, self.unit)
+    }
+}

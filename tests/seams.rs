@@ -213,3 +213,181 @@ fn straight_lines_near_the_singularity_are_planned_and_checked_by_forward_kinema
         }
     }
 }
+
+/// The `pivot` construction (the tilt about the pivot: the TCP circle moves) as an arc of radius
+/// `pivot` about the tilted ω5 through the pivot point, which the tilt leaves in place.
+#[test]
+fn the_pivot_construction_as_an_arc_with_its_radius_reproduces_the_deflection_case() {
+    for urdf in ROBOTS {
+        let model = RobotModel::load(&repo_file(urdf), None, 0.0).unwrap();
+        let x = model.robot.tcp_frame(&model.reference);
+        let w6 = x.rotation * Vector3::z();
+        let w5 = model.robot.joint_screws(&model.reference)[J5].w;
+        let w7 = Unit::new_normalize(w6.cross(&w5));
+        let pivot = Point3::from(x.translation.vector) + w6 * 0.3;
+        let mut cases = String::from("tilt_about: pivot\ncases:\n");
+        for deg in [-4.0, 2.0] {
+            let a = -(UnitQuaternion::from_axis_angle(&w7, f64::to_radians(deg)) * w5);
+            cases += &format!(
+                "  - {{name: d{deg}, deflection: {deg}}}\n  - name: a{deg}\n    seam: {{arc: \
+                 {{pivot_point: {}, pivot_direction: {}, radius: 0.3}}}}\n",
+                v3(&pivot.coords),
+                v3(&a)
+            );
+        }
+        for pair in plan_all(urdf, &cases).chunks(2) {
+            let ((dn, d), (an, a)) = (&pair[0], &pair[1]);
+            assert_eq!(d.samples.len(), a.samples.len(), "{urdf} {dn} vs {an}");
+            let worst = d
+                .samples
+                .iter()
+                .zip(&a.samples)
+                .flat_map(|(x, y)| (0..9).map(move |j| (x.q[j] - y.q[j]).abs()))
+                .fold(0.0f64, f64::max);
+            assert!(worst < 1e-9, "{urdf} {dn} vs {an}: {worst:e}");
+        }
+    }
+}
+
+/// An arc with `from` and `to` is covered from `from` to `to` exactly: the first sample at
+/// `from`, the last within one sample period of `to`, θ9 rising; the TCP, by forward
+/// kinematics, on the arc's circle about the pivot axis.
+#[test]
+fn an_arc_with_from_and_to_covers_exactly_that_part() {
+    let urdf = ROBOTS[1];
+    let model = RobotModel::load(&repo_file(urdf), None, 0.0).unwrap();
+    let (p, a) = paper_arc(&model, 3.0, 0.3);
+    let cases = format!(
+        "cases:\n  - name: part\n    seam: {{arc: {{pivot_point: {}, pivot_direction: {}, from: \
+         -12, to: 20}}}}\n",
+        v3(&p.coords),
+        v3(&a)
+    );
+    let plans = plan_all(urdf, &cases);
+    let s = &plans[0].1.samples;
+    let first = s[0].theta9_paper_rad().to_degrees();
+    let last = s[s.len() - 1].theta9_paper_rad().to_degrees();
+    // C9 = 1 rad/s and 1 ms samples: 0.0573° of θ9 per sample
+    assert!((first + 12.0).abs() < 1e-9, "first sample at {first}°");
+    assert!(
+        last <= 20.0 + 1e-9 && last > 20.0 - 0.06,
+        "last sample at {last}°"
+    );
+    assert!(s.windows(2).all(|w| w[1].q[8] > w[0].q[8]), "θ9 rises");
+    let u = a.normalize();
+    let radius = |q: &[f64; 6]| {
+        let t = model.robot.tcp_point(q) - p;
+        (t - u * t.dot(&u)).norm()
+    };
+    let r0 = radius(&model.reference);
+    let worst = s
+        .iter()
+        .map(|x| (radius(&x.joints_rad) - r0).abs())
+        .fold(0.0f64, f64::max);
+    assert!((r0 - 0.3).abs() < 1e-12, "{r0}");
+    assert!(worst < 1e-6, "TCP {worst:e} m off the circle");
+}
+
+/// A seam that does not contain its closest approach to the singularity, or is too short for
+/// the maneuver, is a clear case error naming both spans; the other cases are still planned.
+#[test]
+fn seams_too_short_or_beside_the_singularity_fail_their_case_clearly() {
+    let urdf = ROBOTS[1];
+    let model = RobotModel::load(&repo_file(urdf), None, 0.0).unwrap();
+    let (p, a) = paper_arc(&model, -2.0, 0.3);
+    let (s, e, t) = line_near(&model, -2.0, 0.003);
+    let cases = format!(
+        "cases:\n  - name: beside\n    seam: {{arc: {{pivot_point: {}, pivot_direction: {}, \
+         from: 10, to: 30}}}}\n  - name: short\n    seam: {{line: {{start: {}, end: {}, \
+         tool_direction: {}}}}}\n  - {{name: fine, deflection: -2}}\n",
+        v3(&p.coords),
+        v3(&a),
+        v3(&s.coords),
+        v3(&e.coords),
+        v3(&t)
+    );
+    let dir = tempfile::tempdir().unwrap();
+    let path = write_task(&dir, urdf, &cases);
+    let text = std::fs::read_to_string(&path).unwrap();
+    let task = parse_task(&text, &path).unwrap();
+    let out: Vec<_> = task
+        .cases
+        .iter()
+        .map(|c| plan_case(&model, &task, c))
+        .collect();
+    let beside = out[0]
+        .as_ref()
+        .expect_err("beside the singularity")
+        .to_string();
+    assert!(
+        beside.contains("closest approach") && beside.contains("10.000° to 30.000°"),
+        "{beside}"
+    );
+    let short = out[1].as_ref().expect_err("too short").to_string();
+    assert!(
+        short.contains("beyond the part of the seam covered") && short.contains(" mm"),
+        "{short}"
+    );
+    assert!(out[2].is_ok());
+}
+
+/// Seam keys are checked with the file, line and field named.
+#[test]
+fn bad_seams_are_refused_with_file_line_and_field() {
+    let dir = tempfile::tempdir().unwrap();
+    let arc = "pivot_point: [0, 0, 1], pivot_direction: [0, 1, 0]";
+    for (body, parts) in [
+        (
+            format!("cases:\n  - deflection: 1\n    seam: {{arc: {{{arc}}}}}\n"),
+            vec!["task.yaml:3:5:", "cases[0]", "both `deflection` and `seam`"],
+        ),
+        (
+            "cases:\n  - name: x\n    seam: {}\n".to_string(),
+            vec![
+                "task.yaml:4:11:",
+                "cases[0].seam",
+                "neither `arc` nor `line`",
+            ],
+        ),
+        (
+            "cases:\n  - seam: {arc: {pivot_point: [0, 0, 1], pivot_direction: [0, 0, 0]}}\n"
+                .to_string(),
+            vec![
+                "task.yaml:3:59:",
+                "cases[0].seam.arc.pivot_direction",
+                "not all components zero",
+            ],
+        ),
+        (
+            format!("cases:\n  - seam: {{arc: {{{arc}, from: 5, to: -5}}}}\n"),
+            vec!["cases[0].seam.arc.to", "an end above `from`"],
+        ),
+        (
+            format!("cases:\n  - seam: {{arc: {{{arc}, from: 5}}}}\n"),
+            vec!["cases[0].seam", "both `from` and `to`"],
+        ),
+        (
+            "cases:\n  - seam: {line: {start: [1, 0, 1], end: [1, 0, 1]}}\n".to_string(),
+            vec!["cases[0].seam.line.end", "at least 1e-9 m from `start`"],
+        ),
+        (
+            "cases:\n  - seam: {line: {start: [1, 0, .nan], end: [1, 0, 1]}}\n".to_string(),
+            vec!["cases[0].seam.line.start"],
+        ),
+        (
+            format!("cases:\n  - seam: {{arc: {{{arc}, radius: -1}}}}\n"),
+            vec!["cases[0].seam.arc.radius", "> 0 m"],
+        ),
+        (
+            format!("cases:\n  - seam: {{arc: {{{arc}, angle: 3}}}}\n"),
+            vec!["unknown field `angle`"],
+        ),
+    ] {
+        let path = write_task(&dir, ROBOTS[0], &body);
+        let text = std::fs::read_to_string(&path).unwrap();
+        let e = parse_task(&text, &path).expect_err(&body).to_string();
+        for part in parts {
+            assert!(e.contains(part), "{part:?} missing from: {e}");
+        }
+    }
+}

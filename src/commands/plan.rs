@@ -17,7 +17,7 @@ use crate::closed_loop::{ClosedLoop, LoopSetup, RobotModel};
 use crate::commands::analyze::{AnalyzeError, Batch};
 use crate::error::{SeriesError, Stage};
 use crate::follow::{FollowSettings, Follower};
-use crate::joints::{J4, J7, J9};
+use crate::joints::{theta9_paper, Theta9Display, J4, J7, J9};
 use crate::method::classes::{actual_path_class, PathClass};
 use crate::method::least_max::{least_max, LeastMax, STATIONARITY_TOL};
 use crate::method::locate::locate;
@@ -53,36 +53,31 @@ pub enum CaseError {
     Plan(#[from] PlanError),
     /// A seam whose closest approach to the singularity lies outside the part covered.
     #[error(
-        "the seam's closest approach to the singularity (θ9ref = {theta9_ref:.6}{unit}) is not \
-         inside the part covered ({first:.6}{unit} to {last:.6}{unit}): there is no crossing to \
-         plan on it"
+        "the seam's closest approach to the singularity (θ9ref = {theta9_ref}) is not inside \
+         the part covered ({first} to {last}): there is no crossing to plan on it"
     )]
     SeamMissesSingularity {
         /// θ9ref (deg, or mm for a line).
-        theta9_ref: f64,
-        /// The span's first θ9 (deg or mm).
-        first: f64,
-        /// Its last θ9 (deg or mm).
-        last: f64,
-        /// `°` or ` mm`.
-        unit: &'static str,
+        theta9_ref: Theta9Display,
+        /// The span's first θ9.
+        first: Theta9Display,
+        /// Its last θ9.
+        last: Theta9Display,
     },
     /// The maneuver needs more of the seam than the part covered.
     #[error(
-        "the maneuver runs from θ9 = {start:.6}{unit} to {end:.6}{unit}, beyond the part of the \
-         seam covered ({first:.6}{unit} to {last:.6}{unit}): lengthen the seam"
+        "the maneuver runs from θ9 = {start} to {end}, beyond the part of the seam covered \
+         ({first} to {last}): lengthen the seam"
     )]
     ManeuverBeyondSeam {
-        /// The maneuver's Start (deg or mm).
-        start: f64,
-        /// Its End (deg or mm).
-        end: f64,
-        /// The span's first θ9 (deg or mm).
-        first: f64,
-        /// Its last θ9 (deg or mm).
-        last: f64,
-        /// `°` or ` mm`.
-        unit: &'static str,
+        /// The maneuver's Start (deg, or mm for a line).
+        start: Theta9Display,
+        /// Its End.
+        end: Theta9Display,
+        /// The span's first θ9.
+        first: Theta9Display,
+        /// Its last θ9.
+        last: Theta9Display,
     },
     /// The sample period is too short for the trajectory's length.
     #[error(
@@ -263,16 +258,16 @@ pub fn plan_case(model: &RobotModel, task: &Task, case: &Case) -> Result<CasePla
     };
     let t = Instant::now();
     let span = case_span(&lp, task, case, lm.q[J9]);
-    let unit = theta9_unit(&lp);
-    let out = |x: f64| theta9_out(&lp, x);
-    let Some(window) = span.half_width_about(lm.q[J9]) else {
+    let out = |x: f64| Theta9Display::new(lp.joint9_prismatic(), theta9_paper(x));
+    let Some(half) = span.half_width_about(lm.q[J9]) else {
         return Err(CaseError::SeamMissesSingularity {
             theta9_ref: out(lm.q[J9]),
             first: out(span.first),
             last: out(span.last),
-            unit,
         });
     };
+    // the searches look at least as far as the paper's window would (DESIGN 15.2)
+    let window = half.max(task.window_rad * task.pivot_m / lp.tcp_travel_per_theta9());
     let plan = plan_maneuver(&near, &lm, &limits, window)?;
     let (start, end) = (plan.start_theta9_rad(), plan.end_theta9_rad());
     if !span.holds(start) || !span.holds(end) {
@@ -281,7 +276,6 @@ pub fn plan_case(model: &RobotModel, task: &Task, case: &Case) -> Result<CasePla
             end: out(end),
             first: out(span.first),
             last: out(span.last),
-            unit,
         });
     }
     times.plan_s = t.elapsed().as_secs_f64();
@@ -289,8 +283,7 @@ pub fn plan_case(model: &RobotModel, task: &Task, case: &Case) -> Result<CasePla
     let crossing = execute_crossing(&near, &plan, span).map_err(|e| e.in_stage(Stage::Execute))?;
     times.execute_s = t.elapsed().as_secs_f64();
     let t = Instant::now();
-    let actual =
-        actual_path_class(&near, &lm, window).map_err(|e| e.in_stage(Stage::ActualPath))?;
+    let actual = actual_path_class(&near, &lm, half).map_err(|e| e.in_stage(Stage::ActualPath))?;
     times.classify_s = t.elapsed().as_secs_f64();
 
     let c9 = task.traversal_rate_rad_s;
@@ -375,25 +368,6 @@ pub fn case_span(lp: &ClosedLoop, task: &Task, case: &Case, theta9_ref: f64) -> 
                 last: at(Point3::from(end)),
             }
         }
-    }
-}
-
-/// The unit of θ9 at the edges: `°`, or ` mm` where joint 9 is prismatic (a line seam).
-pub fn theta9_unit(lp: &ClosedLoop) -> &'static str {
-    if lp.joint9_prismatic() {
-        " mm"
-    } else {
-        "°"
-    }
-}
-
-/// θ9 (loop sign; rad, or m for a line seam) at the edges: the paper's sign, in degrees or mm.
-pub fn theta9_out(lp: &ClosedLoop, theta9: f64) -> f64 {
-    let x = crate::joints::theta9_paper(theta9);
-    if lp.joint9_prismatic() {
-        x * 1e3
-    } else {
-        x.to_degrees()
     }
 }
 

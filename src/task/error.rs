@@ -106,6 +106,24 @@ pub enum TaskError {
         /// The accepted range, with its unit.
         expected: String,
     },
+    /// A case or seam gives none, or more than one, of the keys of which it needs exactly one
+    /// (`deflection` or `seam`; `arc` or `line`).
+    #[error(
+        "{}: {field}: {found}; give exactly one of {expected}",
+        place(path, at)
+    )]
+    OneOf {
+        /// The task file.
+        path: PathBuf,
+        /// Where the case or seam is.
+        at: Option<Position>,
+        /// The case or seam, e.g. `cases[2].seam`.
+        field: String,
+        /// What was found, e.g. "neither `arc` nor `line`".
+        found: String,
+        /// The keys, with their meaning.
+        expected: String,
+    },
     /// A string field is empty.
     #[error("{}: {field}: must not be empty", place(path, at))]
     Empty {

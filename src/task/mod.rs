@@ -288,6 +288,7 @@ mod tests {
             vec![Case {
                 name: "defl_-8".into(),
                 deflection_rad: (-8f64).to_radians(),
+                seam: None,
                 rate_limit: 48.0,
                 acceleration_limit_rad_s2: 5000.0,
             }]

@@ -86,6 +86,16 @@ impl Checker<'_> {
         )
     }
 
+    fn one_of(&self, segs: &[Seg], found: &str, expected: &str) -> TaskError {
+        TaskError::OneOf {
+            path: self.path.to_path_buf(),
+            at: self.at(segs),
+            field: field_name(segs),
+            found: found.to_string(),
+            expected: expected.to_string(),
+        }
+    }
+
     /// A point (m) or direction of three finite numbers.
     fn vector(&self, segs: &[Seg], v: [f64; 3]) -> Result<Vector3<f64>, TaskError> {
         for x in v {
@@ -190,15 +200,14 @@ impl Checker<'_> {
                     span: SeamSpan::Points { end: l.end },
                 })
             }
-            (a, _) => Err(self.out_of_range(
+            (a, _) => Err(self.one_of(
                 &whole,
                 if a.is_some() {
-                    "both `arc` and `line`"
+                    "both `arc` and `line` are given"
                 } else {
-                    "neither `arc` nor `line`"
-                }
-                .into(),
-                "exactly one of `arc` and `line`",
+                    "neither `arc` nor `line` is given"
+                },
+                "`arc` and `line`",
             )),
         }
     }
@@ -404,19 +413,18 @@ pub(super) fn task(raw: schema::Task, text: &str, path: &Path) -> Result<Task, T
                 let (deg, seam) = match (c.deflection, c.seam) {
                     (Some(d), None) => (ck.deflection_deg(&f("deflection"), d)?, None),
                     (None, Some(raw)) => (0.0, Some(ck.seam(i, raw)?)),
-                    (Some(_), Some(_)) => {
-                        return Err(ck.out_of_range(
-                            &f("seam"),
-                            "both `deflection` and `seam`".into(),
-                            "one of `deflection` (the paper's construction) and `seam`",
-                        ))
-                    }
-                    (None, None) => {
-                        return Err(ck.out_of_range(
+                    (d, _) => {
+                        let found = if d.is_some() {
+                            "both `deflection` and `seam` are given"
+                        } else {
+                            "missing field `deflection` (or `seam`)"
+                        };
+                        return Err(ck.one_of(
                             &[Seg::Key("cases"), Seg::Index(i)],
-                            "a case with neither `deflection` nor `seam`".into(),
-                            "one of `deflection` (deg) and `seam` (arc or line)",
-                        ))
+                            found,
+                            "`deflection` (deg, the paper's construction) and `seam` (an arc or \
+                             a line in the robot's base frame)",
+                        ));
                     }
                 };
                 let case_rate = ck.positive(&f("rate_limit"), c.rate_limit, rate_limit, "")?;

@@ -35,6 +35,7 @@ use super::profile::{HalfProfile, ProfileShortfall};
 use crate::closed_loop::LoopPosture;
 use crate::error::SeriesError;
 use crate::follow::{FollowSettings, Follower, SingularPoint};
+use crate::joints::Theta9Display;
 use crate::joints::{angle_diff, ADJUSTED, J4, J7, J9, ROBOT};
 use crate::method::least_max::LeastMax;
 use crate::method::limits::halving_limit;
@@ -73,19 +74,19 @@ pub enum PlanError {
     Series(#[from] SeriesError),
     /// No adjusted path from the least-maximum point reached a usable actual-path segment.
     #[error(
-        "no intercept of the actual path {side} the singularity within ±{window_deg:.3}° of \
+        "no intercept of the actual path {side} the singularity within ±{window} of \
          θ9ref (C4/C9 tried from ±6 down to ±0.1, Section 4.1)"
     )]
     NoIntercept {
         /// `before` or `after`.
         side: &'static str,
-        /// The window searched (deg).
-        window_deg: f64,
+        /// The window searched (deg, or mm on a line seam).
+        window: Theta9Display,
     },
     /// No actual-path point within the window meets the limits.
     #[error(
         "no start {side} the singularity meets |C4/C9| ≤ {peak:.4} and joint-4 acceleration ≤ \
-         {acceleration:.4e} rad/s² within {travel_deg:.3}° of θ9 (Section 3.4.2)"
+         {acceleration:.4e} rad/s² within {travel} of θ9 (Section 3.4.2)"
     )]
     NoFeasibleStart {
         /// `before` or `after`.
@@ -94,8 +95,8 @@ pub enum PlanError {
         peak: f64,
         /// The acceleration limit (rad/s² at C9 = 1 rad/s).
         acceleration: f64,
-        /// How far the point was moved (deg of θ9).
-        travel_deg: f64,
+        /// How far the point was moved (deg, or mm on a line seam).
+        travel: Theta9Display,
     },
     /// The halves share no peak ratio (Section 3.4.3).
     #[error(
@@ -232,7 +233,7 @@ pub fn locate_side(
     }
     let s = side_singularity(f, &lm.q, side, window)?.ok_or(PlanError::NoIntercept {
         side: side_name(side),
-        window_deg: window.to_degrees(),
+        window: Theta9Display::new(f.lp.joint9_prismatic(), window),
     })?;
     let (sing, peak) = match s.event {
         Some(e) if e.kind == EventKind::Turning => (e.q[J9], f64::INFINITY),
@@ -542,7 +543,7 @@ pub fn plan_maneuver(
                 side: side_name(s.side),
                 peak: rate_limit,
                 acceleration: amax,
-                travel_deg: window.to_degrees(),
+                travel: Theta9Display::new(f.lp.joint9_prismatic(), window),
             })?;
         }
     }
