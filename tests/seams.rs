@@ -391,3 +391,60 @@ fn bad_seams_are_refused_with_file_line_and_field() {
         }
     }
 }
+
+/// The shipped seam task through the CLI: every case planned, each row says its seam kind and
+/// equivalent deflection (near the tilt of its tool for the lines), the line trajectories carry
+/// θ9 as TCP travel in mm, and their TCP columns (the CSV's own forward kinematics) lie on the
+/// line with the travel column equal to the distance along it from the θ9 = 0 point.
+#[test]
+fn the_shipped_seam_task_plans_every_case_and_says_what_each_column_holds() {
+    let out = tempfile::tempdir().unwrap();
+    common::wristcross()
+        .args(["plan", "tasks/seams_ma1400.yaml", "--out"])
+        .arg(out.path())
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .assert()
+        .success();
+    let mut r = csv::Reader::from_path(out.path().join("summary.csv")).unwrap();
+    let h = r.headers().unwrap().clone();
+    let col = |row: &csv::StringRecord, name: &str| {
+        row[h.iter().position(|x| x == name).unwrap()].to_string()
+    };
+    let rows: Vec<_> = r.records().map(Result::unwrap).collect();
+    assert_eq!(rows.len(), 4);
+    for row in &rows {
+        assert_eq!(col(row, "status"), "ok");
+        assert_eq!(col(row, "deflection_deg"), "");
+        let eq: f64 = col(row, "equivalent_deflection_deg").parse().unwrap();
+        let name = col(row, "case");
+        let (kind, near) = match name.as_str() {
+            "arc_2deg" => ("arc", 2.0),
+            "weld_up_1" => ("line", 0.0175f64.atan().to_degrees()),
+            "weld_up_0.1" => ("line", 0.00175f64.atan().to_degrees()),
+            _ => ("line", -0.0175f64.atan().to_degrees()),
+        };
+        assert_eq!(col(row, "seam"), kind, "{name}");
+        // the MA1400's equivalent deflection differs from the tilt by its offset δ0 (< 0.01°)
+        assert!((eq - near).abs() < 0.01, "{name}: {eq} vs {near}");
+        if kind == "line" {
+            assert_eq!(col(row, "start_theta9_deg"), "", "{name}");
+            let traj = out.path().join(format!("{name}.csv"));
+            let mut t = csv::Reader::from_path(traj).unwrap();
+            let th = t.headers().unwrap().clone();
+            assert_eq!(&th[2], "theta9_mm");
+            assert!(th.iter().any(|c| c == "c4_per_c9_rad_per_m"));
+            let at = |n: &str| th.iter().position(|x| x == n).unwrap();
+            let (x, y, z, s9) = (at("tcp_x_m"), at("tcp_y_m"), at("tcp_z_m"), at("theta9_mm"));
+            for rec in t.records().map(Result::unwrap) {
+                let v = |i: usize| rec[i].parse::<f64>().unwrap();
+                // the line runs along −x through (·, 1.57, 0.98); θ9 = 0 at x = −0.045
+                let off = ((v(y) - 1.57).powi(2) + (v(z) - 0.98).powi(2)).sqrt();
+                assert!(off < 1e-6, "{name}: TCP {off:e} m off the line");
+                assert!(
+                    (-(v(x) + 0.045) * 1e3 - v(s9)).abs() < 1e-6,
+                    "{name}: travel"
+                );
+            }
+        }
+    }
+}
