@@ -221,15 +221,24 @@ impl ClosureError {
     }
 }
 
-/// The physical joint-6 angle from a loop posture: θ6W = θ6 + θ8 under the conjugate condition
-/// θ6T = −θ8 (Section 2).
-pub fn physical_theta6(q: &LoopPosture) -> f64 {
-    q[J6] + q[J8]
+/// The physical joint-6 angle from a loop posture: θ6W = θ6 + σ·θ8 under the conjugate
+/// condition θ6T = −σ·θ8 (Section 2), σ the loop's [`ClosedLoop::roll_sign`]: joint 8 turns
+/// about the tool direction, joint 6 about its URDF axis, which points along the tool (σ = +1,
+/// the shipped models) or against it (σ = −1, e.g. the ROS-Industrial FANUC files).
+pub fn physical_theta6(q: &LoopPosture, roll_sign: f64) -> f64 {
+    q[J6] + roll_sign * q[J8]
 }
 
 /// The six physical joint angles of a loop posture (rad), joint 6 by [`physical_theta6`].
-pub fn physical_joints(q: &LoopPosture) -> [f64; DOF] {
-    [q[J1], q[J2], q[J3], q[J4], q[J5], physical_theta6(q)]
+pub fn physical_joints(q: &LoopPosture, roll_sign: f64) -> [f64; DOF] {
+    [
+        q[J1],
+        q[J2],
+        q[J3],
+        q[J4],
+        q[J5],
+        physical_theta6(q, roll_sign),
+    ]
 }
 
 /// The 9-joint loop of one robot and one tool-motion set-up.
@@ -251,6 +260,8 @@ pub struct ClosedLoop {
     desired0: Isometry3<f64>,
     /// Joint-9 line in the root frame (fixed).
     j9: Screw,
+    /// +1 where the URDF's joint-6 axis points along the tool direction, −1 against it.
+    roll_sign: f64,
 }
 
 fn rotation_about(axis: &Vector3<f64>, angle: f64) -> UnitQuaternion<f64> {
@@ -307,7 +318,13 @@ impl ClosedLoop {
                 (desired0, j9.transformed(&desired0.inverse()), j9)
             }
         };
+        let roll_sign = if robot.joint_screws(&reference)[J6].w.dot(&w6) >= 0.0 {
+            1.0
+        } else {
+            -1.0
+        };
         ClosedLoop {
+            roll_sign,
             robot,
             reference,
             setup,
@@ -347,6 +364,18 @@ impl ClosedLoop {
     pub fn tcp_travel_per_theta9(&self) -> f64 {
         let p = self.desired_tcp(0.0).coords;
         (self.j9.v + self.j9.w.cross(&p)).norm()
+    }
+
+    /// +1 where the URDF's joint-6 axis points along the tool direction (joint 8, about the
+    /// tool direction, then turns the flange as joint 6 does), −1 where it points against it:
+    /// the physical θ6W = θ6 + σ·θ8 ([`physical_theta6`]).
+    pub fn roll_sign(&self) -> f64 {
+        self.roll_sign
+    }
+
+    /// The six physical joint angles of a loop posture of this loop (rad).
+    pub fn physical_joints(&self, q: &LoopPosture) -> [f64; DOF] {
+        physical_joints(q, self.roll_sign)
     }
 
     /// Whether joint 9 is prismatic (a line seam: θ9 in m, C9 in m/s; DESIGN 15).

@@ -8,9 +8,7 @@
 
 mod common;
 
-use wristcross::closed_loop::{
-    physical_joints, ClosedLoop, LoopSetup, RobotModel, TiltCentre, DEFAULT_PIVOT_M,
-};
+use wristcross::closed_loop::{ClosedLoop, LoopSetup, RobotModel, TiltCentre, DEFAULT_PIVOT_M};
 use wristcross::commands::analyze::{analyze, Overrides};
 use wristcross::follow::Follower;
 use wristcross::joints::{angle_diff, J7};
@@ -125,7 +123,9 @@ fn m710ic50e_bifurcations_and_their_postures() {
     let f = Follower::new(&lp);
     let lm = least_max_of(&f, Saddle::Reference).unwrap();
     let path = actual_path_class(&f, &lm, WINDOW_DEG.to_radians()).unwrap();
-    let q = physical_joints(&path.closest_to_singular).map(f64::to_degrees);
+    let q = lp
+        .physical_joints(&path.closest_to_singular)
+        .map(f64::to_degrees);
     eprintln!(
         "50E upper bifurcation at {:.6}°: σ_min {:.2e}, posture {q:?}",
         b[0].deflection.to_degrees(),

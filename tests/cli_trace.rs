@@ -209,3 +209,56 @@ fn unwritable_output_fails_with_code_3_and_leaves_nothing() {
     assert!(!out.exists());
     assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 0);
 }
+
+/// The ROS-Industrial M-710iC/50 (joint-6 axis into the flange) at 2° over −5..5°: each branch
+/// of the actual path is reported once, both running −5 → 5°, their wrists flipped
+/// (θ4 half a turn apart, θ5 opposite) — not four segments of which two repeat the others
+/// backwards with joint 6 rolled by a constant. By forward kinematics of the URDF model, every
+/// sample's tool frame is the desired one, roll included.
+#[test]
+fn vendor_m710ic50_trace_reports_each_branch_once_with_its_roll() {
+    let urdf = repo("tests/data/fanuc_m710ic50.urdf");
+    let (csv, _) = run_trace(&[
+        urdf.to_str().unwrap(),
+        "--tool-length",
+        "0.375",
+        "--deflection",
+        "2",
+        "--theta9",
+        "-5:5",
+    ]);
+    let segs = csv.segments();
+    assert_eq!(segs.len(), 2, "one segment per branch");
+    let (t9, j4, j5) = (
+        csv.col("theta9_deg"),
+        csv.col("joint_4"),
+        csv.col("joint_5"),
+    );
+    for s in &segs {
+        assert!((s[0][t9] + 5.0).abs() < 1e-9 && (s[s.len() - 1][t9] - 5.0).abs() < 1e-9);
+    }
+    let d4 = (segs[0][0][j4] - segs[1][0][j4]).rem_euclid(360.0);
+    assert!((d4 - 180.0).abs() < 1e-6, "θ4 apart by {d4}°");
+    assert!((segs[0][0][j5] + segs[1][0][j5]).abs() < 1e-6);
+    // the whole tool frame from the joint columns, against the loop's desired frame
+    let lp = common::loop_with_tool(
+        "tests/data/fanuc_m710ic50.urdf",
+        0.375,
+        2.0,
+        TiltCentre::Tcp,
+    );
+    let j1 = csv.col("joint_1");
+    for r in &csv.rows {
+        let q: [f64; 6] = std::array::from_fn(|i| r[j1 + i].to_radians());
+        let x = lp.robot.tcp_frame(&q);
+        let d = lp.desired_frame(r[t9].to_radians());
+        let e = x.inverse() * d;
+        assert!(
+            e.rotation.angle() < 1e-8,
+            "{:e} rad at θ9 = {}",
+            e.rotation.angle(),
+            r[t9]
+        );
+        assert!(e.translation.vector.norm() < 1e-8);
+    }
+}

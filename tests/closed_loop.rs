@@ -129,3 +129,42 @@ fn loop_screws_keep_closure_to_first_order() {
         }
     }
 }
+
+/// The physical joint angles of a closed loop posture put the robot's tool frame, roll about the
+/// tool axis included, where the loop's chain frame is (forward kinematics of the URDF model
+/// against the loop's frame): joint 8 adds to joint 6 with the sign of the URDF's joint-6 axis
+/// along the tool (+1 on the shipped models, −1 on the ROS-Industrial FANUC file, whose
+/// joint-6 axis points into the flange).
+#[test]
+fn physical_joints_reproduce_the_tool_frame_roll_included() {
+    use wristcross::follow::Follower;
+    use wristcross::joints::J8;
+    use wristcross::method::trace::actual_path_segments;
+    for (urdf, tool, sign) in [
+        ("urdf/ma1400.urdf", 0.0, 1.0),
+        ("urdf/m710ic50e.urdf", 0.0, 1.0),
+        ("tests/data/fanuc_m710ic50.urdf", 0.375, -1.0),
+    ] {
+        let lp = common::loop_with_tool(urdf, tool, 2.0, TiltCentre::Tcp);
+        assert_eq!(lp.roll_sign(), sign, "{urdf}");
+        let f = Follower::new(&lp);
+        let mut rolled = 0.0f64;
+        let (a, b) = (-5f64.to_radians(), 5f64.to_radians());
+        for trace in actual_path_segments(&f, a, b, 4).unwrap() {
+            for q in trace.samples.iter().map(|s| s.q) {
+                rolled = rolled.max(q[J8].abs());
+                let x = lp.robot.tcp_frame(&lp.physical_joints(&q));
+                let w = lp.chain_frame(&q);
+                let r = x.inverse() * w;
+                assert!(
+                    r.rotation.angle() < 1e-12,
+                    "{urdf}: {:e} rad",
+                    r.rotation.angle()
+                );
+                assert!(r.translation.vector.norm() < 1e-12, "{urdf}");
+            }
+        }
+        // the check has teeth: joint 8 is far from zero at these postures
+        assert!(rolled > 1e-3, "{urdf}: θ8 only {rolled}");
+    }
+}

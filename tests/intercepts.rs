@@ -73,7 +73,7 @@ fn usable_and_wrong_segment_are_the_two_branches_of_a_through_path() {
             let (q, v) = at(&near, &lm, side, ratio).expect("an intercept");
             // follow this branch through the singular region to the other intercept's θ9
             let there = follow_to(&near, &q, across.q[J9]);
-            let same_branch = same_robot_posture(&there, &across.q);
+            let same_branch = same_robot_posture(&there, &across.q, near.lp.roll_sign());
             println!(
                 "{urdf} {defl}° ratio {ratio}: {v:?}, on the other side's branch: {same_branch}"
             );

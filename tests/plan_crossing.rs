@@ -108,7 +108,7 @@ fn check_crossing(name: &str, lp: &ClosedLoop, p: &Planned, limits: &ManeuverLim
         .find(|s| s.segment == Segment::Avoid && s.step.end[J9] == p.lm.q[J9])
         .expect("a maneuver step ends at θ9ref");
     let q = at_ref.step.end;
-    let joints = wristcross::closed_loop::physical_joints(&q);
+    let joints = lp.physical_joints(&q);
     let x = lp.robot.tcp_frame(&joints);
     let d = lp.desired_frame(q[J9]);
     let z = nalgebra::Vector3::z();

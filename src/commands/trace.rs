@@ -208,7 +208,7 @@ impl TraceReport {
     /// The paper-sign, degree view of the segments.
     pub fn view(&self) -> TraceView {
         let traces: Vec<Trace> = self.segments.iter().map(|s| s.trace.clone()).collect();
-        TraceView::new(self.lp.robot.joint_names(), &traces)
+        TraceView::new(self.lp.robot.joint_names(), &traces, self.lp.roll_sign())
     }
 
     /// The samples as CSV (θ9 in the paper's sign).

@@ -460,10 +460,11 @@ pub fn trace_adjusted(
 }
 
 /// Whether two actual-path postures are the same robot posture (physical joints, θ4 and θ6
-/// modulo a turn) at the same θ9.
-pub fn same_robot_posture(a: &LoopPosture, b: &LoopPosture) -> bool {
-    let pa = physical_joints(a);
-    let pb = physical_joints(b);
+/// modulo a turn) at the same θ9, joint 6 by the loop's `roll_sign`
+/// ([`crate::closed_loop::physical_theta6`]).
+pub fn same_robot_posture(a: &LoopPosture, b: &LoopPosture, roll_sign: f64) -> bool {
+    let pa = physical_joints(a, roll_sign);
+    let pb = physical_joints(b, roll_sign);
     (0..6).all(|j| angle_diff(pa[j], pb[j]).abs() < 1e-6) && (a[J9] - b[J9]).abs() < 1e-9
 }
 
@@ -493,7 +494,7 @@ pub fn actual_path_segments(
             // the trace ended at one of the two ends: mark the branch point it ended on
             let at = usize::from((end[J9] - first).abs() > (end[J9] - second).abs());
             for (k, p) in ends[at].iter().enumerate() {
-                if same_robot_posture(p, &end) {
+                if same_robot_posture(p, &end, f.lp.roll_sign()) {
                     covered[at][k] = true;
                 }
             }

@@ -226,7 +226,8 @@ pub struct SampleView {
 
 impl TraceView {
     /// The view of traced segments of a robot with joints `joint_names`.
-    pub fn new(joint_names: [&str; 6], segments: &[Trace]) -> Self {
+    /// `roll_sign` is the loop's ([`crate::closed_loop::ClosedLoop::roll_sign`]).
+    pub fn new(joint_names: [&str; 6], segments: &[Trace], roll_sign: f64) -> Self {
         TraceView {
             joint_names: joint_names.map(String::from),
             segments: segments
@@ -240,7 +241,7 @@ impl TraceView {
                         .map(|s| SampleView {
                             step_end: s.step_end,
                             theta9_deg: theta9_paper(s.q[J9]).to_degrees(),
-                            joints_deg: physical_joints(&s.q).map(f64::to_degrees),
+                            joints_deg: physical_joints(&s.q, roll_sign).map(f64::to_degrees),
                             theta7_deg: s.q[J7].to_degrees(),
                             c4_per_c9: ratio_paper(s.c4_per_c9),
                             closure_position_m: s.closure.position_m,

@@ -103,6 +103,8 @@ pub struct Crossing {
     pub end_join_rad: f64,
     /// Number of maneuver steps.
     pub maneuver_steps: usize,
+    /// The loop's [`crate::closed_loop::ClosedLoop::roll_sign`]: how joint 8 adds to joint 6.
+    pub roll_sign: f64,
 }
 
 /// Runs one phase of a half: joint 4 on `profile` from the current θ9 to `theta9_to` (rad,
@@ -356,7 +358,7 @@ pub fn execute_crossing(
 ) -> Result<Crossing, SeriesError> {
     let m = execute_maneuver(f, plan)?;
     let (pre, post) = actual_segments(f, plan, &m.end, span)?;
-    Ok(Crossing::assemble(plan, pre, m, post))
+    Ok(Crossing::assemble(plan, pre, m, post, f.lp.roll_sign()))
 }
 
 impl Crossing {
@@ -366,6 +368,7 @@ impl Crossing {
         pre: Vec<ExecStep>,
         m: Maneuver,
         post: Vec<ExecStep>,
+        roll_sign: f64,
     ) -> Crossing {
         let zero = ClosureError {
             position_m: 0.0,
@@ -377,7 +380,7 @@ impl Crossing {
             .chain(&post)
             .fold(maneuver_closure, |a, s| worst(a, s.step.closure));
         let lm = plan.least_max;
-        let phys = crate::closed_loop::physical_joints;
+        let phys = |q| crate::closed_loop::physical_joints(q, roll_sign);
         let (pa, pl) = (phys(&m.at_ref), phys(&lm));
         let ref_mismatch_rad = (0..6)
             .map(|j| angle_diff(pa[j], pl[j]).abs())
@@ -396,6 +399,7 @@ impl Crossing {
             end_deviation_rad: m.end_deviation_rad,
             end_join_rad: m.end_join_rad,
             maneuver_steps,
+            roll_sign,
         }
     }
 }

@@ -111,7 +111,7 @@ fn evaluate(crossing: &Crossing, i: usize, theta9: f64, t: f64, c9: f64) -> Traj
     for (j, r) in rates.iter_mut().enumerate().take(5) {
         *r = rate(j);
     }
-    rates[J6] = rate(J6) + rate(J8);
+    rates[J6] = rate(J6) + crossing.roll_sign * rate(J8);
     // d²θ4/dτ²: the derivative of the rate series
     let c = &e.c[J4];
     let mut d = 0.0;
@@ -123,7 +123,7 @@ fn evaluate(crossing: &Crossing, i: usize, theta9: f64, t: f64, c9: f64) -> Traj
         time_s: t,
         segment: s.segment,
         q,
-        joints_rad: physical_joints(&q),
+        joints_rad: physical_joints(&q, crossing.roll_sign),
         rates_rad_s: rates,
         // dθ4/dθ9 in the loop sign is C4/C9 of the step; reported with the paper's θ9
         c4_per_c9: ratio_paper(e.rate(J4, tau) / r9),
