@@ -17,6 +17,7 @@
 
 robot: ../tests/data/fanuc_m710ic50.urdf
 tool_length: 0.375
+traversal_rate: 0.08   # rad/s, as Table 3: joint 4 within its velocity limit at C4/C9 = 48
 rate_limit: 48
 acceleration_limit: 5000
 output: out/spherical_m710ic50

@@ -465,3 +465,45 @@ fn where_neither_rate_limit_is_active_the_accelerations_are_adjusted() {
         check_crossing(&format!("MA1400 {defl}°"), &lp, &p, &PAPER_LIMITS);
     }
 }
+
+/// The ROS-Industrial M-710iC/50 (spherical wrist, joint-6 axis into the flange; tool 0.375 m):
+/// every case plans; the actual path is listed once per branch; by forward kinematics of the
+/// sampled joint angles, the tool frame on the actual path is the desired frame, roll included,
+/// and on the maneuver the TCP is the desired TCP and the tool is |θ7| from the desired
+/// direction; the deviation is the deflection (Section 3.2: a spherical wrist's least maximum
+/// is at the true singular posture).
+#[test]
+fn vendor_m710ic50_plans_with_its_roll_and_each_branch_once() {
+    let urdf = "tests/data/fanuc_m710ic50.urdf";
+    let body = "tool_length: 0.375\ntraversal_rate: 0.08\ncases:\n  - deflection: 2\n  - deflection: -8\n  - deflection: 12\n";
+    let lps: Vec<_> = [2.0, -8.0, 12.0]
+        .map(|d| common::loop_with_tool(urdf, 0.375, d, TiltCentre::Tcp))
+        .into();
+    for ((name, p), lp) in common::plan_task_cases(urdf, body).iter().zip(&lps) {
+        assert_eq!(p.actual_path.len(), 2, "{name}: one segment per branch");
+        let defl = lp.setup.deflection_rad;
+        assert!(
+            (p.deviation() - defl).abs() < 1e-9,
+            "{name}: {} vs {defl}",
+            p.deviation()
+        );
+        let (mut frame_err, mut tcp_err, mut tilt_err) = (0.0f64, 0.0f64, 0.0f64);
+        for s in &p.samples {
+            let x = lp.robot.tcp_frame(&s.joints_rad);
+            let d = lp.desired_frame(s.q[J9]);
+            tcp_err = tcp_err.max((x.translation.vector - d.translation.vector).norm());
+            let z = nalgebra::Vector3::z();
+            tilt_err =
+                tilt_err.max((angle(&(x.rotation * z), &(d.rotation * z)) - s.q[J7].abs()).abs());
+            if s.segment != Segment::Avoid {
+                frame_err = frame_err.max((x.inverse() * d).rotation.angle());
+            }
+        }
+        assert!(tcp_err < 1e-9, "{name}: TCP {tcp_err:e} m");
+        assert!(tilt_err < 1e-9, "{name}: tilt {tilt_err:e} rad from |θ7|");
+        assert!(
+            frame_err < 1e-9,
+            "{name}: roll {frame_err:e} rad on the actual path"
+        );
+    }
+}

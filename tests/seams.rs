@@ -5,10 +5,10 @@
 
 mod common;
 
-use common::{repo_file, write_task};
+use common::{plan_task_cases as plan_all, repo_file, write_task};
 use nalgebra::{Point3, Unit, UnitQuaternion, Vector3};
 use wristcross::closed_loop::RobotModel;
-use wristcross::commands::plan::{plan_case, CasePlan};
+use wristcross::commands::plan::plan_case;
 use wristcross::joints::J5;
 use wristcross::task::parse_task;
 
@@ -27,22 +27,6 @@ fn paper_arc(model: &RobotModel, deg: f64, pivot: f64) -> (Point3<f64>, Vector3<
     let tilt = UnitQuaternion::from_axis_angle(&w7, deg.to_radians());
     let tcp = Point3::from(x.translation.vector);
     (tcp + tilt * w6 * pivot, -(tilt * w5))
-}
-
-fn plan_all(urdf: &str, cases: &str) -> Vec<(String, CasePlan)> {
-    let dir = tempfile::tempdir().unwrap();
-    let path = write_task(&dir, urdf, cases);
-    let text = std::fs::read_to_string(&path).unwrap();
-    let task = parse_task(&text, &path).unwrap();
-    let model = RobotModel::load(&task.robot, task.tip.as_deref(), task.tool_length_m).unwrap();
-    task.cases
-        .iter()
-        .map(|c| {
-            let p =
-                plan_case(&model, &task, c).unwrap_or_else(|e| panic!("{urdf} {}: {e}", c.name));
-            (c.name.clone(), p)
-        })
-        .collect()
 }
 
 fn v3(v: &Vector3<f64>) -> String {

@@ -183,3 +183,29 @@ pub fn write_task(dir: &TempDir, urdf: &str, body: &str) -> PathBuf {
 pub fn repo_file(relative: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join(relative)
 }
+
+/// Plans every case of the task `robot: <urdf>` + `body` (written into a temporary directory)
+/// with the library, panicking on a case that fails: (case name, plan).
+pub fn plan_task_cases(
+    urdf: &str,
+    body: &str,
+) -> Vec<(String, wristcross::commands::plan::CasePlan)> {
+    let dir = tempfile::tempdir().expect("a temporary directory");
+    let path = write_task(&dir, urdf, body);
+    let text = std::fs::read_to_string(&path).expect("the task just written");
+    let task = wristcross::task::parse_task(&text, &path).expect("a valid task");
+    let model = wristcross::closed_loop::RobotModel::load(
+        &task.robot,
+        task.tip.as_deref(),
+        task.tool_length_m,
+    )
+    .expect("the robot loads");
+    task.cases
+        .iter()
+        .map(|c| {
+            let p = wristcross::commands::plan::plan_case(&model, &task, c)
+                .unwrap_or_else(|e| panic!("{urdf} {}: {e}", c.name));
+            (c.name.clone(), p)
+        })
+        .collect()
+}

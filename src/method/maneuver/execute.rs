@@ -178,7 +178,8 @@ fn run_phase(
 }
 
 /// On the actual path (θ7 = 0) joints 6 and 8 share one axis line, so the combined θ6 and θ8
-/// can trade any angle without moving the robot (θ6W = θ6 + θ8 stays). This turns the virtual
+/// can trade any angle without moving the robot (θ6W = θ6 + σθ8 stays, σ the loop's
+/// [`ClosedLoop::roll_sign`]: joint 8 takes −σφ where joint 6 takes φ). This turns the virtual
 /// wrist so that joint 7 is again normal to joints 5 and 6, `ω7 ∥ ω6 × ω5` as at the reference
 /// posture (Section 3: joints 5, 7, 8 "nearly separated by 90°"), before the maneuver lets θ7
 /// grow. Along the actual path θ6 follows joint 4 round; without this, joint 7 could start the
@@ -196,7 +197,7 @@ pub fn align_virtual_wrist(lp: &ClosedLoop, q: &LoopPosture) -> LoopPosture {
     let phi = w7.cross(&target).dot(&a6).atan2(w7.dot(&target));
     let mut out = *q;
     out[J6] += phi;
-    out[J8] -= phi;
+    out[J8] -= lp.roll_sign() * phi;
     out
 }
 
