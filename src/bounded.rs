@@ -594,8 +594,8 @@ mod tests {
                 if p.extension().is_some_and(|e| e == "yaml") {
                     let text = std::fs::read_to_string(&p).unwrap();
                     let d = yaml_depth(&text, MAX_YAML_DEPTH).unwrap();
-                    // (bad_syntax.yaml leaves a flow mapping open, so counts 5)
-                    assert!((1..=5).contains(&d), "{}: depth {d}", p.display());
+                    // (a seam's points nest 6; bad_syntax.yaml leaves a flow mapping open)
+                    assert!((1..=6).contains(&d), "{}: depth {d}", p.display());
                 }
             }
         }

@@ -416,7 +416,11 @@ fn run_plan(
     // The files are complete; only now the terminal.
     let printed = terminal.show(|| report.text(), || report.json());
     let figures_note = if plot {
-        format!(" and {} figures", figures.len())
+        let lines = match report.undrawn_lines() {
+            0 => String::new(),
+            n => format!(" ({n} line seams not drawn: the case figures' θ9 axis is an angle)"),
+        };
+        format!(" and {} figures{lines}", figures.len())
     } else {
         String::new()
     };

@@ -500,12 +500,13 @@ impl PlanReport {
         text::plan_table(&self.views())
     }
 
-    /// The figures of every planned case (`plan --plot`): (case name, figure).
+    /// The figures of every planned case (`plan --plot`): (case name, figure). Line seams are
+    /// not drawn: the figures' θ9 axes are angles ([`PlanReport::undrawn_lines`]).
     pub fn case_figures(&self) -> Vec<(&str, CaseFigure)> {
         self.cases
             .iter()
             .filter_map(|c| {
-                let p = c.outcome.as_ref().ok()?;
+                let p = c.outcome.as_ref().ok().filter(|p| !p.line)?;
                 let lp = self.case_loop(&c.case);
                 Some((
                     c.case.name.as_str(),
@@ -513,6 +514,14 @@ impl PlanReport {
                 ))
             })
             .collect()
+    }
+
+    /// Planned line seams, which `--plot` does not draw as cases (DESIGN 15.3).
+    pub fn undrawn_lines(&self) -> usize {
+        self.cases
+            .iter()
+            .filter(|c| c.outcome.as_ref().is_ok_and(|p| p.line))
+            .count()
     }
 
     /// The figure of the whole task: deviation, class and Limit against deflection.

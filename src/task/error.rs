@@ -53,7 +53,7 @@ pub enum TaskError {
     /// The YAML nests deeper than [`crate::bounded::MAX_YAML_DEPTH`] (checked before parsing,
     /// which takes time quadratic in the depth).
     #[error(
-        "{}: the YAML is nested {depth} levels deep; the limit is {limit} (a task nests about 3)",
+        "{}: the YAML is nested {depth} levels deep; the limit is {limit} (a task nests 3 to 6)",
         place(path, at)
     )]
     TooDeep {
