@@ -253,6 +253,20 @@ impl ClosedLoop {
         Point3::from(self.desired_frame(theta9).translation.vector)
     }
 
+    /// The TCP's travel per unit of θ9 (m per rad of a revolute joint 9, m per m of a prismatic
+    /// one) at `theta9` (rad, loop sign): |dTCP/dθ9| = |v + ω × p| of joint 9's screw
+    /// ξ9 = (ω, v) in the root frame ([`ClosedLoop::joint9_line`]) at the desired TCP `p`
+    /// ([`ClosedLoop::desired_tcp`]). The desired frame is carried by joint 9
+    /// (`D(θ9) = e^{-θ9 ξ9} D0` in the root frame), so its TCP moves at `−(v + ω × p)` per unit
+    /// θ9: constant along an arc about joint 9 (the distance of the TCP from the axis) and
+    /// along a line (ω = 0). The time base of a TCP speed follows: C9 = speed / travel
+    /// (DESIGN 14.1).
+    pub fn tcp_travel_per_theta9(&self, theta9: f64) -> f64 {
+        self.joint9_line()
+            .point_velocity(&self.desired_tcp(theta9))
+            .norm()
+    }
+
     /// The displacement from the chain frame to the desired frame, `W⁻¹ D` (identity when
     /// closed).
     pub fn residual(&self, q: &LoopPosture) -> Isometry3<f64> {

@@ -24,6 +24,7 @@ use wristcross::commands::trace::{trace, PathKind, TraceOptions};
 use wristcross::commands::CommandError;
 use wristcross::exit_codes;
 use wristcross::output::{write_atomic, OutputError};
+use wristcross::report::trajectory::ExportFormat;
 use wristcross::series::DEFAULT_ORDER;
 use wristcross::sink::{stdout_open, write_stderr, write_stdout};
 
@@ -41,6 +42,14 @@ enum Tilt {
     Tcp,
     /// Tilt it about a line ∥ ω7 through the joint-9 pivot.
     Pivot,
+}
+
+#[derive(Clone, Copy, Debug, ValueEnum)]
+enum ExportArg {
+    /// JSON.
+    Json,
+    /// YAML.
+    Yaml,
 }
 
 #[derive(Clone, Copy, Debug, ValueEnum)]
@@ -102,6 +111,7 @@ impl BatchArgs {
             out: self.out,
             tilt: self.tilt_about.map(tilt_centre),
             timings: self.timings,
+            export: None,
         };
         Ok((self.task, overrides, terminal))
     }
@@ -146,6 +156,11 @@ enum Command {
         /// `sweep.svg` (deviation, class and Limit against deflection, Tables 2-3).
         #[arg(long)]
         plot: bool,
+        /// Also write each case's trajectory as a ROS 2 `trajectory_msgs/JointTrajectory`
+        /// (`<case>.trajectory_urdf.json`, or `…_controller.json` with the task's `controller`
+        /// conventions), overriding the task's `export`.
+        #[arg(long, value_enum, value_name = "FORMAT")]
+        export: Option<ExportArg>,
     },
     /// Compare the analysis of tasks carrying a `reference` (the paper's Tables 2/3) with the
     /// paper, row by row, under both deflection constructions; prints Markdown.
@@ -237,8 +252,16 @@ fn run(command: Command) -> Result<(), CommandError> {
             let (task, overrides, terminal) = batch.split()?;
             run_analyze(&task, &overrides, &terminal)
         }
-        Command::Plan { batch, plot } => {
-            let (task, overrides, terminal) = batch.split()?;
+        Command::Plan {
+            batch,
+            plot,
+            export,
+        } => {
+            let (task, mut overrides, terminal) = batch.split()?;
+            overrides.export = export.map(|e| match e {
+                ExportArg::Json => ExportFormat::Json,
+                ExportArg::Yaml => ExportFormat::Yaml,
+            });
             run_plan(&task, &overrides, &terminal, plot)
         }
         Command::Compare { tasks } => {
@@ -403,6 +426,10 @@ fn run_plan(
             write_atomic(&path, report.trajectory_csv(p)?.as_bytes())?;
         }
     }
+    let exports = report.exports()?;
+    for (name, text) in &exports {
+        write_atomic(&dir.join(name), text.as_bytes())?;
+    }
     let path = terminal.csv_path(dir, "summary.csv")?;
     write_atomic(&path, report.summary_csv()?.as_bytes())?;
     let figures = if plot {
@@ -415,11 +442,14 @@ fn run_plan(
     }
     // The files are complete; only now the terminal.
     let printed = terminal.show(|| report.text(), || report.json());
-    let figures_note = if plot {
+    let mut figures_note = if plot {
         format!(" and {} figures", figures.len())
     } else {
         String::new()
     };
+    if !exports.is_empty() {
+        figures_note = format!("{figures_note}, {} trajectory exports", exports.len());
+    }
     note(&format!(
         "wrote {} and {} trajectories{figures_note} in {}",
         path.display(),

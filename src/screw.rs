@@ -44,6 +44,13 @@ impl Screw {
         }
     }
 
+    /// The velocity of the point at `p` (m) under this screw taken as a twist: `v + ω × p` (m/s
+    /// per unit of the twist's rate). For a unit joint line it is the point's velocity per
+    /// radian of the joint; for a prismatic joint (`ω = 0`, `v` the unit direction) per metre.
+    pub fn point_velocity(&self, p: &Point3<f64>) -> Vector3<f64> {
+        self.v + self.w.cross(&p.coords)
+    }
+
     /// The point of a line closest to the origin, `ω × v / |ω|²` (m).
     pub fn point_on_line(&self) -> Point3<f64> {
         Point3::from(self.w.cross(&self.v) / self.w.norm_squared())

@@ -144,6 +144,8 @@ pub struct Overrides {
     /// are left out (empty cells, JSON `null`) unless asked for, and the outputs proper are
     /// the same for the same inputs.
     pub timings: bool,
+    /// The trajectory export of `plan` (`plan --export`), overriding the task's `export`.
+    pub export: Option<crate::report::trajectory::ExportFormat>,
 }
 
 /// A task as a batch command runs it: the task with the command line's overrides, its robot
@@ -182,6 +184,9 @@ impl Batch {
             }
             Err(e) => return Err(e.into()),
         };
+        // a `controller` entry naming a joint the robot does not have is refused here, by every
+        // command, not only where the export uses it
+        task.joint_map(&model.robot.joint_names())?;
         let reference = match &task.reference {
             Some(p) => read_reference(p)?,
             None => Vec::new(),

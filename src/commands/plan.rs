@@ -16,14 +16,15 @@ use crate::closed_loop::{ClosedLoop, LoopSetup, RobotModel};
 use crate::commands::analyze::{AnalyzeError, Batch};
 use crate::error::{SeriesError, Stage};
 use crate::follow::{FollowSettings, Follower};
-use crate::joints::{J4, J7};
+use crate::joints::{J4, J7, J9};
 use crate::method::classes::{actual_path_class, PathClass};
 use crate::method::least_max::{least_max, LeastMax, STATIONARITY_TOL};
 use crate::method::locate::locate;
 use crate::method::maneuver::execute::{execute_crossing, Crossing, Segment};
 use crate::method::maneuver::plan::{plan_maneuver, ManeuverLimits, ManeuverPlan, PlanError};
 use crate::method::maneuver::sample::{
-    maneuver_step_ends, sample_crossing, TrajectorySample, MAX_SAMPLES,
+    maneuver_step_ends, peak_rates_per_theta9, sample_crossing, PeakRate, TrajectorySample,
+    MAX_SAMPLES,
 };
 use crate::method::singular::located;
 use crate::method::trace::Trace;
@@ -31,6 +32,7 @@ use crate::reference::PaperRow;
 use crate::report::csv::{to_csv, SummaryRow, TrajectoryRow};
 use crate::report::figures::{CaseFigure, SweepFigure};
 use crate::report::svg::{self, FigureError};
+use crate::report::trajectory::{self, ExportFormat, JointMap, JointTrajectory};
 use crate::report::view::PlanCaseView;
 use crate::report::{text, ReportError};
 use crate::robot::{Robot, DOF};
@@ -58,6 +60,67 @@ pub enum CaseError {
         /// The most samples a trajectory may have.
         limit: usize,
     },
+    /// The task gives a TCP `speed`, but the TCP does not move with joint 9 (it lies on
+    /// joint 9's axis), so no traversal rate gives that speed.
+    #[error(
+        "the TCP moves {travel_m:e} m per radian of θ9 (it is on joint 9's axis): no traversal \
+         rate gives the task's `speed`; give `traversal_rate` instead"
+    )]
+    NoTcpTravel {
+        /// |dTCP/dθ9| (m/rad).
+        travel_m: f64,
+    },
+}
+
+/// The highest TCP speed at which every joint stays within its URDF velocity limit through the
+/// whole crossing (DESIGN 14.2).
+#[derive(Clone, Debug, PartialEq)]
+pub struct SafeSpeed {
+    /// The speed (m/s), rounded down by a part in 10⁹ and then to the CSV's ten decimals, so
+    /// that the value as printed is safe.
+    pub speed_m_s: f64,
+    /// The URDF name of the joint that binds: at a higher speed it is the first beyond its
+    /// velocity limit.
+    pub joint: String,
+    /// Its peak |dθj/dθ9| over the crossing.
+    pub peak: PeakRate,
+}
+
+/// The relative margin by which [`SafeSpeed::speed_m_s`] is rounded down before it is rounded
+/// to the CSV's decimals: the rates of the samples are computed in floating point from the
+/// same series, and where the binding joint's peak is a plateau (joint 4 at a constant C4/C9)
+/// many samples reach it exactly.
+pub const SAFE_SPEED_MARGIN: f64 = 1e-9;
+
+/// The highest safe TCP speed of a crossing (m/s) from the joints' peak |dθj/dθ9| and the TCP's
+/// travel per radian of θ9 (`travel_m`): joint j's rate is |dθj/dθ9| · C9 and C9 = speed /
+/// travel, so it stays within its limit vⱼ up to speed vⱼ · travel / peakⱼ. `None` where no
+/// joint with a velocity limit moves.
+pub fn highest_safe_speed(
+    robot: &Robot,
+    peaks: &[PeakRate; DOF],
+    travel_m: f64,
+) -> Option<SafeSpeed> {
+    let mut best: Option<(f64, usize)> = None;
+    for (j, p) in peaks.iter().enumerate() {
+        let Some(v) = robot.joints[j].limits.velocity else {
+            continue;
+        };
+        if p.per_theta9.is_nan() || p.per_theta9 <= 0.0 {
+            continue;
+        }
+        let s = v * travel_m / p.per_theta9;
+        if best.is_none_or(|(b, _)| s < b) {
+            best = Some((s, j));
+        }
+    }
+    let (s, j) = best?;
+    let digits = 10f64.powi(crate::report::DECIMALS as i32);
+    Some(SafeSpeed {
+        speed_m_s: (s * (1.0 - SAFE_SPEED_MARGIN) * digits).floor() / digits,
+        joint: robot.joints[j].name.clone(),
+        peak: peaks[j],
+    })
 }
 
 /// A joint limit of the URDF exceeded by a trajectory sample.
@@ -130,6 +193,15 @@ pub struct CasePlan {
     pub peak_acceleration_reached: f64,
     /// Stage times.
     pub times: PlanTimes,
+    /// The traversal rate C9 the trajectory is sampled at (rad/s): the task's
+    /// `traversal_rate`, or its `speed` over the TCP's travel per radian of θ9 (DESIGN 14.1).
+    pub traversal_rate_rad_s: f64,
+    /// The TCP's travel per radian of θ9 (m/rad), |dTCP/dθ9| of the loop.
+    pub tcp_travel_m_per_rad: f64,
+    /// The peak |dθj/dθ9| of each joint over the crossing (DESIGN 14.2).
+    pub peak_rates: [PeakRate; DOF],
+    /// The highest safe TCP speed, where some moving joint has a velocity limit.
+    pub highest_safe: Option<SafeSpeed>,
 }
 
 impl CasePlan {
@@ -140,6 +212,10 @@ impl CasePlan {
     /// θ4ref (rad).
     pub fn theta4_ref(&self) -> f64 {
         self.least_max.q[J4]
+    }
+    /// The TCP speed along the path (m/s): C9 times the travel per radian of θ9.
+    pub fn tcp_speed_m_s(&self) -> f64 {
+        self.traversal_rate_rad_s * self.tcp_travel_m_per_rad
     }
 }
 
@@ -168,6 +244,10 @@ pub struct PlanReport {
     pub cases: Vec<PlanCaseResult>,
     /// Whether the stage times are reported (`Overrides::timings`).
     pub timings: bool,
+    /// The trajectory export asked for (`plan --export`, else the task's `export`).
+    pub export: Option<ExportFormat>,
+    /// The controller conventions of the export (the task's `controller`).
+    pub joint_map: JointMap,
 }
 
 impl PlanReport {
@@ -220,7 +300,15 @@ pub fn plan_case(model: &RobotModel, task: &Task, case: &Case) -> Result<CasePla
         .map_err(|e| e.in_stage(Stage::ActualPath))?;
     times.classify_s = t.elapsed().as_secs_f64();
 
-    let c9 = task.traversal_rate_rad_s;
+    let travel = lp.tcp_travel_per_theta9(lm.q[J9]);
+    let c9 = match task.speed_m_s {
+        None => task.traversal_rate_rad_s,
+        // below a micrometre per radian the TCP is on joint 9's axis (to rounding)
+        Some(_) if travel.is_nan() || travel <= 1e-6 => {
+            return Err(CaseError::NoTcpTravel { travel_m: travel })
+        }
+        Some(v) => v / travel,
+    };
     let mut samples =
         sample_crossing(&crossing, c9, task.sample_period_s).ok_or(CaseError::TooManySamples {
             period_s: task.sample_period_s,
@@ -238,6 +326,8 @@ pub fn plan_case(model: &RobotModel, task: &Task, case: &Case) -> Result<CasePla
     let peak_acceleration_reached = avoid
         .map(|s| s.joint4_acceleration_rad_s2.abs())
         .fold(0.0, f64::max);
+    let peak_rates = peak_rates_per_theta9(&crossing);
+    let highest_safe = highest_safe_speed(&model.robot, &peak_rates, travel);
     Ok(CasePlan {
         least_max: lm,
         class: actual.class,
@@ -249,6 +339,10 @@ pub fn plan_case(model: &RobotModel, task: &Task, case: &Case) -> Result<CasePla
         peak_ratio_reached,
         peak_acceleration_reached,
         times,
+        traversal_rate_rad_s: c9,
+        tcp_travel_m_per_rad: travel,
+        peak_rates,
+        highest_safe,
     })
 }
 
@@ -335,6 +429,8 @@ pub fn plan(
     progress: impl FnMut(usize, usize),
 ) -> Result<PlanReport, AnalyzeError> {
     let batch = Batch::load(task_path, overrides)?;
+    let joint_map = batch.task.joint_map(&batch.model.robot.joint_names())?;
+    let export = overrides.export.or(batch.task.export);
     let cases = batch.run(
         |case, paper| PlanCaseResult {
             case: case.clone(),
@@ -349,6 +445,8 @@ pub fn plan(
         model: batch.model,
         cases,
         timings: overrides.timings,
+        export,
+        joint_map,
     })
 }
 
@@ -388,6 +486,31 @@ impl PlanReport {
     /// The table printed on the terminal.
     pub fn text(&self) -> String {
         text::plan_table(&self.views())
+    }
+
+    /// The trajectory of one planned case as a ROS 2 `JointTrajectory`, in the controller
+    /// conventions of the task (DESIGN 14.3, 14.4).
+    pub fn joint_trajectory(&self, p: &CasePlan) -> JointTrajectory {
+        JointTrajectory::new(&self.robot.joint_names(), &p.samples, &self.joint_map)
+    }
+
+    /// The trajectory exports of every planned case as (file name, text), when an export is
+    /// asked for: `<case>.trajectory_urdf.<ext>`, or `…_controller.<ext>` with a `controller`
+    /// map.
+    pub fn exports(&self) -> Result<Vec<(String, String)>, ReportError> {
+        let Some(format) = self.export else {
+            return Ok(Vec::new());
+        };
+        let mut out = Vec::new();
+        for c in &self.cases {
+            if let Ok(p) = &c.outcome {
+                out.push((
+                    trajectory::file_name(&c.case.name, &self.joint_map, format),
+                    self.joint_trajectory(p).render(format)?,
+                ));
+            }
+        }
+        Ok(out)
     }
 
     /// The figures of every planned case (`plan --plot`): (case name, figure).

@@ -279,6 +279,14 @@ pub struct SummaryRow {
     pub samples: String,
     /// Duration of the trajectory (s).
     pub duration_s: String,
+    /// The traversal rate C9 of the trajectory (rad/s).
+    pub traversal_rate_rad_s: String,
+    /// The TCP speed along the path (m/s).
+    pub tcp_speed_m_s: String,
+    /// The highest TCP speed within every joint's URDF velocity limit (m/s).
+    pub highest_safe_speed_m_s: String,
+    /// The joint whose velocity limit sets it (URDF name).
+    pub binding_joint: String,
     /// The paper's deviation (deg).
     pub paper_deviation_deg: String,
     /// The paper's class.
@@ -350,6 +358,10 @@ impl SummaryRow {
                 r.maneuver_steps = v.maneuver_steps.to_string();
                 r.samples = v.samples.to_string();
                 r.duration_s = num(v.duration_s);
+                r.traversal_rate_rad_s = num(v.traversal_rate_rad_s);
+                r.tcp_speed_m_s = num(v.tcp_speed_m_s);
+                r.highest_safe_speed_m_s = num(v.highest_safe_speed_m_s);
+                r.binding_joint = v.binding_joint.clone();
                 let [a, b, c2, d] = v.times_ms.map(num);
                 (
                     r.time_locate_ms,

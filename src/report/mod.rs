@@ -13,6 +13,7 @@ pub mod json;
 pub mod markdown;
 pub mod svg;
 pub mod text;
+pub mod trajectory;
 pub mod view;
 
 /// Why an output could not be rendered.
@@ -28,6 +29,9 @@ pub enum ReportError {
     /// The JSON serializer failed.
     #[error("cannot write JSON: {0}")]
     Json(#[from] serde_json::Error),
+    /// The YAML serializer failed.
+    #[error("cannot write YAML: {0}")]
+    Yaml(#[from] serde_yaml::Error),
 }
 
 impl ReportError {

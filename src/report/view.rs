@@ -377,6 +377,15 @@ pub struct PlanValues {
     pub samples: usize,
     /// Duration of the trajectory (s).
     pub duration_s: f64,
+    /// The traversal rate C9 of the trajectory (rad/s; DESIGN 14.1).
+    pub traversal_rate_rad_s: f64,
+    /// The TCP speed along the path (m/s).
+    pub tcp_speed_m_s: f64,
+    /// The highest TCP speed within every joint's URDF velocity limit (m/s; DESIGN 14.2); NaN
+    /// where no joint with a velocity limit moves.
+    pub highest_safe_speed_m_s: f64,
+    /// The joint that binds at that speed (URDF name; empty where none does).
+    pub binding_joint: String,
     /// Stage times: locate, plan, execute, classify (ms).
     pub times_ms: [f64; 4],
     /// The URDF limits exceeded, one sentence each.
@@ -409,6 +418,13 @@ impl PlanValues {
             maneuver_steps: p.crossing.maneuver_steps,
             samples: p.samples.len(),
             duration_s: p.samples.last().map_or(0.0, |s| s.time_s),
+            traversal_rate_rad_s: p.traversal_rate_rad_s,
+            tcp_speed_m_s: p.tcp_speed_m_s(),
+            highest_safe_speed_m_s: p.highest_safe.as_ref().map_or(f64::NAN, |h| h.speed_m_s),
+            binding_joint: p
+                .highest_safe
+                .as_ref()
+                .map_or(String::new(), |h| h.joint.clone()),
             times_ms: [t.locate_s, t.plan_s, t.execute_s, t.classify_s].map(|x| x * 1e3),
             violations: p.violations.iter().map(|v| v.to_string()).collect(),
         }

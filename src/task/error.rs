@@ -218,6 +218,34 @@ pub enum TaskError {
         /// `cases` list).
         first: usize,
     },
+    /// Two fields that exclude each other are both given (`traversal_rate` and `speed`).
+    #[error(
+        "{}: {second}: the task gives both `{first}` and `{second}`; give at most one of the two",
+        place(path, at)
+    )]
+    Exclusive {
+        /// The task file.
+        path: PathBuf,
+        /// Where the second field is.
+        at: Option<Position>,
+        /// The first field.
+        first: &'static str,
+        /// The second field, the one located.
+        second: &'static str,
+    },
+    /// An entry of `controller` is refused: a joint the URDF does not have, a joint named
+    /// twice, a sign other than ±1 (DESIGN 14.4).
+    #[error("{}: {field}: {reason}", place(path, at))]
+    BadController {
+        /// The task file.
+        path: PathBuf,
+        /// Where the entry is.
+        at: Option<Position>,
+        /// The field, e.g. `controller.joint_4_r.sign`.
+        field: String,
+        /// What is wrong.
+        reason: String,
+    },
     /// The robot description refuses the task's `tip` (no such link, or a chain from the root
     /// that does not have six moving joints); the URDF's own message follows the task's line.
     #[error("{}: tip: {source}", place(path, at))]

@@ -37,6 +37,9 @@ pub(super) fn parse_yaml(text: &str, path: &Path) -> Result<schema::Task, TaskEr
 pub(super) enum Seg {
     Key(&'static str),
     Index(usize),
+    /// The value of the n-th key of a mapping (keys chosen by the user, e.g. `controller`'s
+    /// joint names).
+    Entry(usize),
 }
 
 /// `cases[3].deflection`.
@@ -51,6 +54,7 @@ pub(super) fn field_name(segs: &[Seg]) -> String {
                 s.push_str(k);
             }
             Seg::Index(i) => s.push_str(&format!("[{i}]")),
+            Seg::Entry(i) => s.push_str(&format!(".<entry {i}>")),
         }
     }
     s
@@ -67,7 +71,7 @@ impl<'de> DeserializeSeed<'de> for Nav<'_> {
     fn deserialize<D: de::Deserializer<'de>>(self, d: D) -> Result<(), D::Error> {
         match self.0.first() {
             None => d.deserialize_any(Here),
-            Some(Seg::Key(_)) => d.deserialize_map(self),
+            Some(Seg::Key(_) | Seg::Entry(_)) => d.deserialize_map(self),
             Some(Seg::Index(_)) => d.deserialize_seq(self),
         }
     }
@@ -79,11 +83,29 @@ impl<'de> Visitor<'de> for Nav<'_> {
         f.write_str("a mapping or sequence")
     }
     fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<(), A::Error> {
-        let (Some(Seg::Key(key)), rest) = (self.0.first(), &self.0[1..]) else {
+        let (Some(seg), rest) = (self.0.first(), &self.0[1..]) else {
             return Ok(());
         };
+        if let (Seg::Entry(n), true) = (seg, rest.is_empty()) {
+            // the entry's key itself
+            for _ in 0..*n {
+                if map.next_key::<IgnoredAny>()?.is_none() {
+                    return Ok(());
+                }
+                map.next_value::<IgnoredAny>()?;
+            }
+            map.next_key_seed(Nav(&[]))?;
+            return Ok(());
+        }
+        let mut i = 0;
         while let Some(k) = map.next_key::<String>()? {
-            if k == *key {
+            let here = match seg {
+                Seg::Key(key) => k == *key,
+                Seg::Entry(n) => i == *n,
+                Seg::Index(_) => false,
+            };
+            i += 1;
+            if here {
                 map.next_value_seed(Nav(rest))?;
             } else {
                 map.next_value::<IgnoredAny>()?;

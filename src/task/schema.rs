@@ -21,6 +21,11 @@ pub struct Task {
     pub output: Option<String>,
     pub sample_period: Option<f64>,
     pub reference: Option<String>,
+    // speed, export and controller conventions (DESIGN 14)
+    pub speed: Option<f64>,
+    pub export: Option<crate::report::trajectory::ExportFormat>,
+    #[serde(default, deserialize_with = "present")]
+    pub controller: Option<ControllerMap>,
     #[serde(default, deserialize_with = "present_list")]
     pub cases: Option<Vec<Case>>,
     #[serde(default, deserialize_with = "present")]
@@ -34,6 +39,14 @@ pub struct Case {
     pub name: Option<String>,
     pub rate_limit: Option<f64>,
     pub acceleration_limit: Option<f64>,
+}
+
+/// `controller.<URDF joint>`: controller angle = sign · URDF angle + offset (deg).
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ControllerJoint {
+    pub sign: Option<f64>,
+    pub offset: Option<f64>,
 }
 
 #[derive(Deserialize)]
@@ -56,4 +69,28 @@ fn present<'de, D: de::Deserializer<'de>, T: Deserialize<'de>>(
     d: D,
 ) -> Result<Option<T>, D::Error> {
     T::deserialize(d).map(Some)
+}
+
+/// `controller:`, a mapping from URDF joint names, kept in file order (for the positions of its
+/// entries in messages) and with repeated names kept (refused in validation).
+pub struct ControllerMap(pub Vec<(String, ControllerJoint)>);
+
+impl<'de> Deserialize<'de> for ControllerMap {
+    fn deserialize<D: de::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct V;
+        impl<'de> de::Visitor<'de> for V {
+            type Value = ControllerMap;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str("a mapping from URDF joint names to {sign, offset}")
+            }
+            fn visit_map<A: de::MapAccess<'de>>(self, mut m: A) -> Result<ControllerMap, A::Error> {
+                let mut out = Vec::new();
+                while let Some((k, v)) = m.next_entry::<String, ControllerJoint>()? {
+                    out.push((k, v));
+                }
+                Ok(ControllerMap(out))
+            }
+        }
+        d.deserialize_map(V)
+    }
 }

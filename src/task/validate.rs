@@ -216,6 +216,69 @@ pub(super) fn task(raw: schema::Task, text: &str, path: &Path) -> Result<Task, T
         DEFAULT_TRAVERSAL_RATE,
         " rad/s",
     )?;
+    // speed, export and controller conventions (DESIGN 14)
+    let speed = ck.positive(&k("speed"), raw.speed, 1.0, " m/s")?;
+    let speed = raw.speed.map(|_| speed);
+    if raw.traversal_rate.is_some() && speed.is_some() {
+        return Err(TaskError::Exclusive {
+            path: path.to_path_buf(),
+            at: ck.at(&k("speed")),
+            first: "traversal_rate",
+            second: "speed",
+        });
+    }
+    let mut controller: Vec<ControllerJoint> = Vec::new();
+    for (i, (name, c)) in raw
+        .controller
+        .map(|m| m.0)
+        .unwrap_or_default()
+        .into_iter()
+        .enumerate()
+    {
+        let entry = [Seg::Key("controller"), Seg::Entry(i)];
+        let sub = |key| [Seg::Key("controller"), Seg::Entry(i), Seg::Key(key)];
+        let bad = |segs: &[Seg], field: String, reason: String| TaskError::BadController {
+            path: path.to_path_buf(),
+            at: ck.at(segs),
+            field,
+            reason,
+        };
+        if controller.iter().any(|c| c.name == name) {
+            return Err(bad(
+                &entry,
+                format!("controller.{name}"),
+                format!("joint '{name}' is given twice"),
+            ));
+        }
+        let sign = match c.sign {
+            None => 1.0,
+            Some(s) if s == 1.0 || s == -1.0 => s,
+            Some(s) => {
+                return Err(bad(
+                    &sub("sign"),
+                    format!("controller.{name}.sign"),
+                    format!("{s} is not a sign: expected 1 or -1"),
+                ))
+            }
+        };
+        let offset_deg = match c.offset {
+            None => 0.0,
+            Some(o) if o.is_finite() => o,
+            Some(o) => {
+                return Err(bad(
+                    &sub("offset"),
+                    format!("controller.{name}.offset"),
+                    format!("{o} is not a finite number (degrees)"),
+                ))
+            }
+        };
+        controller.push(ControllerJoint {
+            name,
+            sign,
+            offset_rad: offset_deg.to_radians(),
+            at: ck.at(&entry),
+        });
+    }
     let rate_limit = ck.positive(&k("rate_limit"), raw.rate_limit, DEFAULT_RATE_LIMIT, "")?;
     let acceleration_limit = ck.positive(
         &k("acceleration_limit"),
@@ -395,5 +458,8 @@ pub(super) fn task(raw: schema::Task, text: &str, path: &Path) -> Result<Task, T
         sample_period_s: sample_period,
         reference,
         cases,
+        speed_m_s: speed,
+        export: raw.export,
+        controller,
     })
 }

@@ -130,3 +130,107 @@ fn evaluate(crossing: &Crossing, i: usize, theta9: f64, t: f64, c9: f64) -> Traj
         joint4_acceleration_rad_s2: d * dtau_dt * dtau_dt,
     }
 }
+
+/// Points per step at which [`peak_rates_per_theta9`] evaluates the rate series before refining
+/// the largest.
+pub const PEAK_SCAN_POINTS: usize = 64;
+
+/// The largest |dθj/dθ9| of a physical joint over the crossing.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PeakRate {
+    /// The peak |dθj/dθ9| (rad per rad of θ9, dimensionless; joint 6 the physical angle).
+    pub per_theta9: f64,
+    /// θ9 where it is reached (rad, paper sign).
+    pub theta9_paper_rad: f64,
+}
+
+/// The largest |dθj/dθ9| of each physical joint over the whole crossing, from the series of
+/// every step (DESIGN 14.2): a joint's rate is `|dθj/dθ9|·C9`, so these are the joint rates per
+/// unit traversal rate, independent of the time base. Each step's rate series is evaluated at
+/// [`PEAK_SCAN_POINTS`] + 1 evenly spaced parameters and the largest is refined by golden-section
+/// search between its neighbours, so that the peak does not depend on where a sample period
+/// happens to fall.
+pub fn peak_rates_per_theta9(crossing: &Crossing) -> [PeakRate; DOF] {
+    let mut out = [PeakRate {
+        per_theta9: 0.0,
+        theta9_paper_rad: f64::NAN,
+    }; DOF];
+    for s in &crossing.steps {
+        let e = &s.step.expansion;
+        let h = s.step.h;
+        if h.is_nan() || h <= 0.0 {
+            continue;
+        }
+        // joint 9 turns at ±1 per unit τ, so |dθj/dτ| is |dθj/dθ9|
+        let per = |j: usize, tau: f64| -> f64 {
+            if j == J6 {
+                (e.rate(J6, tau) + e.rate(J8, tau)).abs()
+            } else {
+                e.rate(j, tau).abs()
+            }
+        };
+        let n = PEAK_SCAN_POINTS;
+        for (j, best) in out.iter_mut().enumerate() {
+            let at = |k: usize| h * k as f64 / n as f64;
+            let (mut kmax, mut vmax) = (0, per(j, 0.0));
+            for k in 1..=n {
+                let v = per(j, at(k));
+                if v > vmax {
+                    (kmax, vmax) = (k, v);
+                }
+            }
+            let (lo, hi) = (at(kmax.saturating_sub(1)), at((kmax + 1).min(n)));
+            let (tau, v) = golden_max(|t| per(j, t), lo, hi);
+            let (tau, v) = if v > vmax { (tau, v) } else { (at(kmax), vmax) };
+            if v > best.per_theta9 {
+                *best = PeakRate {
+                    per_theta9: v,
+                    theta9_paper_rad: theta9_paper(s.step.start[J9] + s.theta9_rate * tau),
+                };
+            }
+        }
+    }
+    out
+}
+
+/// The maximum of `f` on `[a, b]` by golden-section search (to 1e-13 of the interval), with
+/// where it is: `f` is taken to be unimodal there (a neighbourhood of the scan's largest value).
+fn golden_max(f: impl Fn(f64) -> f64, mut a: f64, mut b: f64) -> (f64, f64) {
+    let g = 0.5 * (5f64.sqrt() - 1.0);
+    let tol = 1e-13 * (b - a).abs().max(f64::MIN_POSITIVE);
+    let mut c = b - g * (b - a);
+    let mut d = a + g * (b - a);
+    let (mut fc, mut fd) = (f(c), f(d));
+    for _ in 0..200 {
+        if (b - a).abs() <= tol {
+            break;
+        }
+        if fc >= fd {
+            b = d;
+            (d, fd) = (c, fc);
+            c = b - g * (b - a);
+            fc = f(c);
+        } else {
+            a = c;
+            (c, fc) = (d, fd);
+            d = a + g * (b - a);
+            fd = f(d);
+        }
+    }
+    if fc >= fd {
+        (c, fc)
+    } else {
+        (d, fd)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::golden_max;
+
+    #[test]
+    fn golden_section_finds_an_interior_maximum() {
+        let (x, v) = golden_max(|t| 1.0 - (t - 0.3).powi(2), 0.0, 1.0);
+        assert!((x - 0.3).abs() < 1e-6 && (v - 1.0).abs() < 1e-12, "{x} {v}");
+    }
+}
