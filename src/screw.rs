@@ -219,6 +219,28 @@ mod tests {
     }
 
     #[test]
+    fn point_velocity_of_a_rotation_and_of_a_translation() {
+        // a rotation: the derivative of exp(t·line)·p at t = 0, by central differences
+        let mut seed = 5;
+        for _ in 0..10 {
+            let axis = random_line(&mut seed);
+            let p = Point3::new(pseudo(&mut seed), pseudo(&mut seed), pseudo(&mut seed));
+            let h = 1e-6;
+            let fd = (axis.exp_line(h) * p - axis.exp_line(-h) * p) / (2.0 * h);
+            assert!((fd - axis.point_velocity(&p)).norm() < 1e-9);
+            // its magnitude is the distance from the axis
+            let r = p - axis.point_on_line();
+            let dist = (r - axis.w * r.dot(&axis.w)).norm();
+            assert!((axis.point_velocity(&p).norm() - dist).abs() < 1e-12);
+        }
+        // a prismatic screw (ω = 0, v the unit direction): every point moves along v
+        let slide = Screw::new(Vector3::zeros(), Vector3::new(0.6, 0.0, 0.8));
+        for p in [Point3::origin(), Point3::new(3.0, -2.0, 5.0)] {
+            assert_eq!(slide.point_velocity(&p), Vector3::new(0.6, 0.0, 0.8));
+        }
+    }
+
+    #[test]
     fn exp_line_keeps_its_axis_fixed() {
         let mut seed = 11;
         for _ in 0..10 {

@@ -27,6 +27,14 @@
 #   sample_period       optional, s, > 0, default 0.001: sampling of the trajectory CSV (`plan`).
 #   reference           optional: a CSV of the paper's rows (columns deflection_deg, ...) that
 #                       the results are compared with, matched by deflection; default none.
+#   speed               optional, the TCP speed along the path in m/s, > 0, instead of
+#                       `traversal_rate` (not both): C9 = speed / the TCP's travel per radian
+#                       of θ9 (docs/DESIGN.md 14.1).
+#   export              optional: `json` or `yaml`: `plan` also writes each trajectory as a
+#                       ROS 2 trajectory_msgs/JointTrajectory (as `plan --export`; DESIGN 14.3).
+#   controller          optional, by URDF joint name: {sign: 1 | -1, offset: degrees}, the
+#                       controller's angle = sign · URDF angle + offset, for the export only
+#                       (its file is then <case>.trajectory_controller.*; DESIGN 14.4).
 #   cases               a list of cases, each with
 #     deflection          required, the tool deflection δ in degrees, |δ| < 90;
 #     name                optional, default "defl_<δ>" (e.g. defl_-8, defl_0.49); letters,

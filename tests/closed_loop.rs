@@ -129,3 +129,29 @@ fn loop_screws_keep_closure_to_first_order() {
         }
     }
 }
+
+/// |dTCP/dθ9| of the loop (the time base of a TCP speed, DESIGN 14.1) against central
+/// differences of the desired TCP, and the circle's radius: under `tcp` the TCP is the pivot
+/// distance from joint 9 (it lies on the tool axis, joint 9 crosses it at the pivot at right
+/// angles), under `pivot` too, the tilt being about a line through the pivot.
+#[test]
+fn tcp_travel_per_theta9_is_the_rate_of_the_desired_tcp() {
+    for (urdf, _) in MODELS {
+        for tilt in [TiltCentre::Tcp, TiltCentre::Pivot] {
+            for deflection in [0.0, 4.0, -8.0] {
+                let lp = common::loop_of(urdf, deflection, tilt);
+                for theta9 in [-0.4, 0.0, 0.3] {
+                    let travel = lp.tcp_travel_per_theta9(theta9);
+                    let h = 1e-6;
+                    let fd = (lp.desired_tcp(theta9 + h) - lp.desired_tcp(theta9 - h)).norm()
+                        / (2.0 * h);
+                    assert!(
+                        (travel - fd).abs() < 1e-8,
+                        "{urdf} {deflection}: {travel} {fd}"
+                    );
+                    assert!((travel - 0.3).abs() < 1e-12, "{urdf} {tilt:?}: {travel}");
+                }
+            }
+        }
+    }
+}

@@ -20,6 +20,10 @@
 //! output: out                  # output directory, default "out"
 //! sample_period: 0.001         # s, > 0, default 0.001 (trajectory CSV of `plan`)
 //! reference: ../tests/data/table2_ma1400.csv   # optional: the paper's rows to compare with
+//! speed: 0.25                 # TCP speed, m/s, > 0, instead of traversal_rate (DESIGN 14.1)
+//! export: json                 # json | yaml: plan also writes ROS 2 JointTrajectory files
+//! controller:                  # by URDF joint name: controller = sign · URDF + offset (deg)
+//!   joint_4_r: {sign: -1, offset: 90}
 //! cases:                       # either `cases` ...
 //!   - deflection: -8           # deg, |δ| < 90, required
 //!     name: t2_r01             # optional, default "defl_-8"; [A-Za-z0-9_.+-], unique
@@ -372,6 +376,102 @@ mod tests {
         .unwrap();
         assert_eq!(t.robot, Path::new("urdf/ma1400.urdf"));
         assert_eq!(t.output, Path::new("out"));
+    }
+
+    #[test]
+    fn speed_export_and_controller() {
+        let t = parse(&one_case("")).unwrap();
+        assert_eq!((t.speed_m_s, t.export, t.controller.len()), (None, None, 0));
+        let t = parse(&one_case(
+            "speed: 0.25\nexport: yaml\ncontroller:\n  joint_4_r: {sign: -1, offset: 90}\n  \
+             joint_1_s:\n    offset: -12.5\n",
+        ))
+        .unwrap();
+        assert_eq!(t.speed_m_s, Some(0.25));
+        assert_eq!(
+            t.export,
+            Some(crate::report::trajectory::ExportFormat::Yaml)
+        );
+        assert_eq!(t.controller.len(), 2);
+        let (a, b) = (&t.controller[0], &t.controller[1]);
+        assert_eq!(
+            (a.name.as_str(), a.sign, a.offset_rad),
+            ("joint_4_r", -1.0, 90f64.to_radians())
+        );
+        assert_eq!(a.at, Some(Position::new(5, 3)));
+        assert_eq!((b.name.as_str(), b.sign), ("joint_1_s", 1.0));
+        assert_eq!(b.offset_rad, (-12.5f64).to_radians());
+        // by URDF joint name, onto the chain's order; a joint not named keeps the identity
+        let names = [
+            "joint_1_s",
+            "joint_2_l",
+            "joint_3_u",
+            "joint_4_r",
+            "joint_5_b",
+            "joint_6_t",
+        ];
+        let m = t.joint_map(&names).unwrap();
+        assert_eq!(m.sign, [1.0, 1.0, 1.0, -1.0, 1.0, 1.0]);
+        assert_eq!(m.offset_rad[0], (-12.5f64).to_radians());
+        assert_eq!(m.offset_rad[3], 90f64.to_radians());
+        assert!(m.given);
+        let e = t
+            .joint_map(&["a", "b", "c", "d", "e", "joint_4_r"])
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("test.yaml:6:3:") && e.contains("controller.joint_1_s"),
+            "{e}"
+        );
+        // the traversal rate alone is as before
+        let t = parse(&one_case("traversal_rate: 0.1\n")).unwrap();
+        assert_eq!((t.traversal_rate_rad_s, t.speed_m_s), (0.1, None));
+    }
+
+    #[test]
+    fn bad_speed_export_and_controller() {
+        let e = refusal(
+            &one_case("speed: 0.25\ntraversal_rate: 0.1\n"),
+            &["test.yaml:2:8:", "traversal_rate", "speed", "at most one"],
+        );
+        assert!(matches!(e, TaskError::Exclusive { .. }), "{e:?}");
+        refusal(
+            &one_case("speed: 0\n"),
+            &["test.yaml:2:8:", "speed", "0 m/s", "> 0 m/s"],
+        );
+        refusal(
+            &one_case("speed: fast\n"),
+            &["test.yaml:2:", "speed", "invalid type"],
+        );
+        refusal(
+            &one_case("export: csv\n"),
+            &["test.yaml:2:9:", "export", "`json`"],
+        );
+        refusal(
+            &one_case("controller: 3\n"),
+            &["test.yaml:2:", "controller"],
+        );
+        let e = refusal(
+            &one_case("controller:\n  joint_4_r: {sign: 0.5}\n"),
+            &[
+                "test.yaml:3:21:",
+                "controller.joint_4_r.sign",
+                "0.5 is not a sign",
+            ],
+        );
+        assert!(matches!(e, TaskError::BadController { .. }), "{e:?}");
+        refusal(
+            &one_case("controller:\n  joint_4_r: {offset: .nan}\n"),
+            &[
+                "test.yaml:3:23:",
+                "controller.joint_4_r.offset",
+                "not a finite",
+            ],
+        );
+        refusal(
+            &one_case("controller:\n  j: {sign: 1}\n  j: {sign: -1}\n"),
+            &["test.yaml:4:3:", "controller.j", "given twice"],
+        );
     }
 
     #[test]
