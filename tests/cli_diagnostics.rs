@@ -12,7 +12,7 @@ use tempfile::TempDir;
 use wristcross::exit_codes;
 
 /// Columns that hold text, not numbers.
-const TEXT_COLUMNS: [&str; 12] = [
+const TEXT_COLUMNS: [&str; 13] = [
     "case",
     "status",
     "actual_path",
@@ -25,6 +25,7 @@ const TEXT_COLUMNS: [&str; 12] = [
     "reason",
     "limit_active",
     "step_end",
+    "binding_joint",
 ];
 
 /// Every cell of every non-text column of the CSV at `path` parses as a finite number or is

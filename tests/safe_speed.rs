@@ -27,20 +27,20 @@ fn sampled_rates(p: &CasePlan, period_s: f64) -> ([f64; DOF], [f64; DOF], [f64; 
     let mut fd = [0.0_f64; DOF];
     let mut step = [0.0_f64; DOF];
     for s in &p.samples {
-        for j in 0..DOF {
-            rate[j] = rate[j].max(s.rates_rad_s[j].abs());
+        for (r, x) in rate.iter_mut().zip(s.rates_rad_s) {
+            *r = r.max(x.abs());
         }
     }
     for w in p.samples.windows(2) {
-        for j in 0..DOF {
-            step[j] = step[j].max((w[1].rates_rad_s[j].abs() - w[0].rates_rad_s[j].abs()).abs());
+        for (j, d) in step.iter_mut().enumerate() {
+            *d = d.max((w[1].rates_rad_s[j].abs() - w[0].rates_rad_s[j].abs()).abs());
         }
     }
     for w in p.samples.windows(3) {
         let dt = w[2].time_s - w[0].time_s;
         assert!((dt - 2.0 * period_s).abs() < 1e-9, "samples not uniform");
-        for j in 0..DOF {
-            fd[j] = fd[j].max(((w[2].joints_rad[j] - w[0].joints_rad[j]) / dt).abs());
+        for (j, d) in fd.iter_mut().enumerate() {
+            *d = d.max(((w[2].joints_rad[j] - w[0].joints_rad[j]) / dt).abs());
         }
     }
     (rate, fd, step)

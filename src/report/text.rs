@@ -111,7 +111,7 @@ pub fn plan_table(cases: &[PlanCaseView]) -> String {
     };
     let _ = writeln!(
         s,
-        "{:<12} {:>8} {:>9} {:<11} {:>8} {:>8} {:>8} {:>10} {:>10}  {:<7}{paper_head}",
+        "{:<12} {:>8} {:>9} {:<11} {:>8} {:>8} {:>8} {:>10} {:>10} {:>8} {:<10} {:<7}{paper_head}",
         "case",
         "defl°",
         "deviat°",
@@ -121,6 +121,8 @@ pub fn plan_table(cases: &[PlanCaseView]) -> String {
         "end°",
         "pos 1e-6m",
         "ang 1e-6°",
+        "safe m/s",
+        "binds",
         "status"
     );
     for c in cases {
@@ -142,7 +144,7 @@ pub fn plan_table(cases: &[PlanCaseView]) -> String {
             Ok(v) => {
                 let _ = writeln!(
                     s,
-                    "{:<12} {:>8} {:>9} {:<11} {:>8} {:>8} {:>8} {:>10.2e} {:>10.2e}  {:<7}{paper}",
+                    "{:<12} {:>8} {:>9} {:<11} {:>8} {:>8} {:>8} {:>10.2e} {:>10.2e} {:>8} {:<10} {:<7}{paper}",
                     c.name,
                     fixed(c.deflection_deg, 3),
                     fixed(v.deviation_deg, 4),
@@ -152,6 +154,13 @@ pub fn plan_table(cases: &[PlanCaseView]) -> String {
                     fixed(v.end_theta9_deg, 3),
                     v.closure_position_um,
                     v.closure_angle_udeg,
+                    // rounded down: a speed printed here is within the limits too (DESIGN 14.2)
+                    if v.highest_safe_speed_m_s.is_finite() {
+                        format!("{:.4}", (v.highest_safe_speed_m_s * 1e4).floor() / 1e4)
+                    } else {
+                        "-".to_string()
+                    },
+                    v.binding_joint,
                     c.status,
                 );
                 for x in &v.violations {
