@@ -18,7 +18,7 @@ use serde::{Deserialize, Serialize};
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum ExportFormat {
-    /// JSON (`serde_json`, pretty-printed).
+    /// JSON (`serde_json`, compact, one line).
     Json,
     /// YAML (the form `ros2 topic pub` takes).
     Yaml,
@@ -153,7 +153,8 @@ impl JointTrajectory {
     /// The message as text in `format`.
     pub fn render(&self, format: ExportFormat) -> Result<String, super::ReportError> {
         Ok(match format {
-            ExportFormat::Json => serde_json::to_string_pretty(self)? + "\n",
+            // compact: a trajectory has some 12 numbers per millisecond of motion
+            ExportFormat::Json => serde_json::to_string(self)? + "\n",
             ExportFormat::Yaml => serde_yaml::to_string(self)?,
         })
     }
