@@ -358,14 +358,6 @@ impl ClosedLoop {
         [r[J1], r[J2], r[J3], r[J4], r[J5], r[J6], theta7, 0.0, 0.0]
     }
 
-    /// The TCP's travel along the desired path per unit of θ9 (m/rad, or 1 for a line seam):
-    /// the speed of the desired TCP point `p` under joint 9's twist, |v + ω × p|, the same at
-    /// every θ9 (a circle about joint 9 or a straight line).
-    pub fn tcp_travel_per_theta9(&self) -> f64 {
-        let p = self.desired_tcp(0.0).coords;
-        (self.j9.v + self.j9.w.cross(&p)).norm()
-    }
-
     /// +1 where the URDF's joint-6 axis points along the tool direction (joint 8, about the
     /// tool direction, then turns the flange as joint 6 does), −1 where it points against it:
     /// the physical θ6W = θ6 + σ·θ8 ([`physical_theta6`]).
@@ -413,6 +405,20 @@ impl ClosedLoop {
     /// The desired TCP position at `theta9` (rad, loop sign), m.
     pub fn desired_tcp(&self, theta9: f64) -> Point3<f64> {
         Point3::from(self.desired_frame(theta9).translation.vector)
+    }
+
+    /// The TCP's travel per unit of θ9 (m per rad of a revolute joint 9, m per m of a prismatic
+    /// one) at `theta9` (rad, loop sign): |dTCP/dθ9| = |v + ω × p| of joint 9's screw
+    /// ξ9 = (ω, v) in the root frame ([`ClosedLoop::joint9_line`]) at the desired TCP `p`
+    /// ([`ClosedLoop::desired_tcp`]). The desired frame is carried by joint 9
+    /// (`D(θ9) = e^{-θ9 ξ9} D0` in the root frame), so its TCP moves at `−(v + ω × p)` per unit
+    /// θ9: constant along an arc about joint 9 (the distance of the TCP from the axis) and
+    /// along a line (ω = 0). The time base of a TCP speed follows: C9 = speed / travel
+    /// (DESIGN 14.1).
+    pub fn tcp_travel_per_theta9(&self, theta9: f64) -> f64 {
+        self.joint9_line()
+            .point_velocity(&self.desired_tcp(theta9))
+            .norm()
     }
 
     /// The displacement from the chain frame to the desired frame, `W⁻¹ D` (identity when

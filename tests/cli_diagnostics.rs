@@ -12,7 +12,8 @@ use tempfile::TempDir;
 use wristcross::exit_codes;
 
 /// Columns that hold text, not numbers.
-const TEXT_COLUMNS: [&str; 12] = [
+const TEXT_COLUMNS: [&str; 14] = [
+    "seam",
     "case",
     "status",
     "actual_path",
@@ -25,6 +26,7 @@ const TEXT_COLUMNS: [&str; 12] = [
     "reason",
     "limit_active",
     "step_end",
+    "binding_joint",
 ];
 
 /// Every cell of every non-text column of the CSV at `path` parses as a finite number or is
