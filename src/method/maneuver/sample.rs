@@ -164,7 +164,7 @@ pub fn peak_rates_per_theta9(crossing: &Crossing) -> [PeakRate; DOF] {
         // joint 9 turns at ±1 per unit τ, so |dθj/dτ| is |dθj/dθ9|
         let per = |j: usize, tau: f64| -> f64 {
             if j == J6 {
-                (e.rate(J6, tau) + e.rate(J8, tau)).abs()
+                (e.rate(J6, tau) + crossing.roll_sign * e.rate(J8, tau)).abs()
             } else {
                 e.rate(j, tau).abs()
             }
