@@ -23,7 +23,7 @@
 
 use crate::error::{LoopError, RobotError};
 use crate::joints::{J1, J2, J3, J4, J5, J6, J7, J8, J9, LOOP_JOINTS};
-use crate::robot::{urdf::load_robot, Robot, DOF};
+use crate::robot::{urdf::load_robot_rooted, Robot, DOF};
 use crate::screw::Screw;
 use crate::wrist::{detect, Tolerance, WristGeometry};
 use nalgebra::{Isometry3, Point3, Translation3, Unit, UnitQuaternion, Vector3};
@@ -324,7 +324,17 @@ impl RobotModel {
     /// joint-6 axis) and classifies its wrist with the default tolerances. Refuses a wrist with
     /// no posture where ω4 ∥ ω6, which the method needs (Section 3.1).
     pub fn load(urdf: &Path, tip: Option<&str>, tool_length_m: f64) -> Result<Self, LoopError> {
-        let robot = load_robot(urdf, tip, tool_length_m).map_err(LoopError::from)?;
+        Self::load_rooted(urdf, None, tip, tool_length_m)
+    }
+
+    /// As [`RobotModel::load`], the chain starting at link `root` when given (DESIGN 13.4).
+    pub fn load_rooted(
+        urdf: &Path,
+        root: Option<&str>,
+        tip: Option<&str>,
+        tool_length_m: f64,
+    ) -> Result<Self, LoopError> {
+        let robot = load_robot_rooted(urdf, root, tip, tool_length_m).map_err(LoopError::from)?;
         let wrist = detect(&robot, Tolerance::default());
         let Some(reference) = wrist.reference_posture() else {
             return Err(LoopError::NoParallelPostureIn {
@@ -356,6 +366,16 @@ impl RobotModel {
     /// The 9-joint loop of this robot with `setup`.
     pub fn closed_loop(&self, setup: LoopSetup) -> ClosedLoop {
         ClosedLoop::at_reference(self.robot.clone(), self.reference, setup)
+    }
+
+    /// The loop with `setup` built at `reference` (rad, ω4 ∥ ω6; DESIGN 13), or at the model's
+    /// own reference posture where `None`.
+    pub fn loop_at(&self, reference: Option<&[f64; DOF]>, setup: LoopSetup) -> ClosedLoop {
+        ClosedLoop::at_reference(
+            self.robot.clone(),
+            *reference.unwrap_or(&self.reference),
+            setup,
+        )
     }
 }
 

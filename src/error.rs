@@ -92,7 +92,7 @@ pub enum RobotError {
     /// A joint of a kind the method cannot handle lies on the chain.
     #[error(
         "{path}: joint '{joint}' is {kind}: the robot chain may hold only revolute, continuous \
-         and fixed joints"
+         and fixed joints{hint}"
     )]
     UnsupportedJoint {
         /// The URDF file.
@@ -101,6 +101,33 @@ pub enum RobotError {
         joint: String,
         /// Its URDF type.
         kind: String,
+        /// What to do about it (empty, or a sentence led by "; ").
+        hint: String,
+    },
+    /// The requested root link does not exist.
+    #[error("{path}: root link '{root}' does not exist (links: {links})")]
+    NoSuchRoot {
+        /// The URDF file.
+        path: PathBuf,
+        /// The requested link.
+        root: String,
+        /// The links the file has.
+        links: String,
+    },
+    /// The requested root link is not on the path from the tree's root to the tip.
+    #[error(
+        "{path}: root link '{root}' is not an ancestor of the tip link '{tip}': the chain \
+         cannot start there (the tip's ancestors, from the tree's root: {ancestors})"
+    )]
+    RootNotAncestor {
+        /// The URDF file.
+        path: PathBuf,
+        /// The requested link.
+        root: String,
+        /// The tip link.
+        tip: String,
+        /// The links from the tree's root to the tip, comma separated.
+        ancestors: String,
     },
     /// A mimic joint lies on the chain.
     #[error(
@@ -558,6 +585,15 @@ impl RobotError {
         matches!(
             self,
             RobotError::NoSuchTip { .. } | RobotError::WrongDof { .. }
+        )
+    }
+
+    /// Whether a named root link is what the description refuses: it does not exist or is not
+    /// the tip's ancestor.
+    pub fn concerns_root(&self) -> bool {
+        matches!(
+            self,
+            RobotError::NoSuchRoot { .. } | RobotError::RootNotAncestor { .. }
         )
     }
 }

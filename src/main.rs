@@ -67,6 +67,38 @@ struct RobotArgs {
         allow_hyphen_values = true
     )]
     tool_length: f64,
+    /// Start the chain at this link (joints above it, e.g. a linear track, are left out).
+    #[arg(long, value_name = "LINK")]
+    root: Option<String>,
+    /// Reference posture: joint angles in degrees, NAME=DEG,... by URDF joint name or j1 … j6
+    /// (the others at 0); joint 5 is moved to the nearest angle of ω4 ∥ ω6.
+    #[arg(long, value_name = "NAME=DEG,...", allow_hyphen_values = true, value_parser = parse_posture)]
+    posture: Option<Posture>,
+}
+
+/// Joint angles of `--posture` (rad), by name.
+#[derive(Clone, Debug)]
+struct Posture(Vec<(String, f64)>);
+
+fn parse_posture(s: &str) -> Result<Posture, String> {
+    let mut out = Vec::new();
+    for item in s.split(',').map(str::trim).filter(|i| !i.is_empty()) {
+        let Some((name, deg)) = item.split_once('=') else {
+            return Err(format!("'{item}' is not NAME=DEG"));
+        };
+        let deg: f64 = deg
+            .trim()
+            .parse()
+            .map_err(|_| format!("'{}' in '{item}' is not a number of degrees", deg.trim()))?;
+        if !deg.is_finite() {
+            return Err(format!("'{item}': the angle must be finite"));
+        }
+        out.push((name.trim().to_string(), deg.to_radians()));
+    }
+    if out.is_empty() {
+        return Err("give at least one NAME=DEG".into());
+    }
+    Ok(Posture(out))
 }
 
 /// The task and output options of the batch commands, `analyze` and `plan`.
@@ -226,6 +258,8 @@ fn run(command: Command) -> Result<(), CommandError> {
                 deflection_rad: deflection.map(f64::to_radians),
                 pivot_m: pivot,
                 tilt: tilt_centre(tilt_about),
+                root: robot.root,
+                posture: robot.posture.map(|p| p.0),
             })?;
             if json {
                 print(&report.json()?)
@@ -285,6 +319,8 @@ fn run(command: Command) -> Result<(), CommandError> {
                     PathArg::Actual => PathKind::Actual,
                     PathArg::Adjusted => PathKind::Adjusted { ratio_paper: ratio },
                 },
+                root: robot.root,
+                posture: robot.posture.map(|p| p.0),
             })?;
             let csv = report.csv()?;
             let written = match out {
@@ -394,6 +430,9 @@ fn run_plan(
     if let Some(b) = bar {
         b.finish_and_clear();
     }
+    for w in &report.warnings {
+        note(&w.to_string());
+    }
     // files first, then the terminal
     let dir = &report.task.output;
     create_dir(dir)?;
@@ -449,6 +488,9 @@ fn run_analyze(
     let report = analyze(task, overrides, |done, total| update(&bar, done, total))?;
     if let Some(b) = bar {
         b.finish_and_clear();
+    }
+    for w in &report.warnings {
+        note(&w.to_string());
     }
     let path = terminal.csv_path(&report.task.output, "analysis.csv")?;
     write_atomic(&path, report.csv()?.as_bytes())?;

@@ -14,7 +14,7 @@ use crate::reference::{read_reference, row_at, PaperRow, ReferenceError};
 use crate::report::csv::{to_csv, AnalysisRow};
 use crate::report::view::CaseView;
 use crate::report::{text, ReportError};
-use crate::task::{load_task, Case, Task, TaskError};
+use crate::task::{load_task, resolve_postures, Case, PostureWarning, Task, TaskError};
 use std::path::{Path, PathBuf};
 
 /// Why `analyze` could not run at all.
@@ -69,6 +69,8 @@ pub struct AnalyzeReport {
     pub cases: Vec<CaseResult>,
     /// Whether the stage times are reported ([`Overrides::timings`]).
     pub timings: bool,
+    /// Arm singularities near the reference postures (DESIGN 13.5), for standard error.
+    pub warnings: Vec<PostureWarning>,
 }
 
 impl AnalyzeReport {
@@ -117,7 +119,7 @@ pub fn analyze_case(
         pivot_m: task.pivot_m,
         tilt: task.tilt,
     };
-    let lp = model.closed_loop(setup);
+    let lp = model.loop_at(case.reference_rad.as_ref(), setup);
     let f = Follower {
         lp: &lp,
         settings: FollowSettings {
@@ -156,6 +158,8 @@ pub struct Batch {
     pub model: RobotModel,
     /// The paper's rows.
     pub reference: Vec<PaperRow>,
+    /// Arm singularities near the reference postures (DESIGN 13.5), for standard error.
+    pub warnings: Vec<PostureWarning>,
 }
 
 impl Batch {
@@ -169,8 +173,23 @@ impl Batch {
         if let Some(t) = overrides.tilt {
             task.tilt = t;
         }
-        let model = match RobotModel::load(&task.robot, task.tip.as_deref(), task.tool_length_m) {
+        let loaded = RobotModel::load_rooted(
+            &task.robot,
+            task.root.as_deref(),
+            task.tip.as_deref(),
+            task.tool_length_m,
+        );
+        let model = match loaded {
             Ok(m) => m,
+            // a root the URDF refuses is the task's `root` line at fault
+            Err(LoopError::Robot(e)) if task.root.is_some() && e.concerns_root() => {
+                return Err(TaskError::Root {
+                    path: task.file.clone(),
+                    at: task.root_at,
+                    source: e,
+                }
+                .into())
+            }
             // a tip the URDF refuses is the task's `tip` line at fault
             Err(LoopError::Robot(e)) if task.tip.is_some() && e.concerns_tip() => {
                 return Err(TaskError::Tip {
@@ -182,6 +201,7 @@ impl Batch {
             }
             Err(e) => return Err(e.into()),
         };
+        let warnings = resolve_postures(&mut task, &model)?;
         let reference = match &task.reference {
             Some(p) => read_reference(p)?,
             None => Vec::new(),
@@ -190,6 +210,7 @@ impl Batch {
             task,
             model,
             reference,
+            warnings,
         })
     }
 
@@ -230,5 +251,6 @@ pub fn analyze(
         task: batch.task,
         cases,
         timings: overrides.timings,
+        warnings: batch.warnings,
     })
 }

@@ -2,7 +2,11 @@
 //! the tool length of a URDF robot (Section 2).
 
 use crate::error::RobotError;
-use crate::robot::{urdf::load_robot, Robot};
+use crate::robot::posture::{
+    arm_measures, check_limits, named_posture, reference_near, singularity_warnings, ArmMeasures,
+    PostureError,
+};
+use crate::robot::{urdf::load_robot_rooted, Robot};
 use crate::wrist::{detect, Tolerance, WristGeometry};
 use nalgebra::Isometry3;
 use serde::Serialize;
@@ -24,6 +28,48 @@ pub struct InspectOptions {
     pub pivot_m: f64,
     /// The deflection construction.
     pub tilt: crate::closed_loop::TiltCentre,
+    /// The link the chain starts at (`--root`, DESIGN 13.4); `None`: the URDF tree's root.
+    pub root: Option<String>,
+    /// A reference posture to check (`--posture`): angles (rad) by URDF joint name or `j1` …
+    /// `j6`, the others at 0; joint 5 is then moved to ω4 ∥ ω6 (DESIGN 13.3).
+    pub posture: Option<Vec<(String, f64)>>,
+}
+
+/// Why `inspect` failed.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum InspectError {
+    /// The robot description was refused.
+    #[error(transparent)]
+    Robot(#[from] RobotError),
+    /// The `--posture` cannot be used.
+    #[error("--posture: {0}")]
+    Posture(#[from] PostureError),
+}
+
+impl InspectError {
+    /// The process exit code: bad input.
+    pub fn exit_code(&self) -> i32 {
+        crate::exit_codes::BAD_INPUT
+    }
+}
+
+/// The reference posture (ω4 ∥ ω6) at which the loop is built, and how near the arm's own
+/// singularities it is (DESIGN 13.5).
+#[derive(Clone, Debug, Serialize)]
+pub struct ReferenceReport {
+    /// Whether it was given (`--posture`) rather than the default URDF zero.
+    pub given: bool,
+    /// The six joint angles (deg) by URDF joint name, joint 5 at ω4 ∥ ω6.
+    pub joints_deg: Vec<(String, f64)>,
+    /// The TCP there (m, root frame).
+    pub tcp_m: [f64; 3],
+    /// The tool direction there.
+    pub tool_direction: [f64; 3],
+    /// The measures of the arm's singularities.
+    pub measures: ArmMeasures,
+    /// One sentence per arm singularity near it.
+    pub warnings: Vec<String>,
 }
 
 /// One joint of the chain at the zero posture, in the root frame.
@@ -110,18 +156,53 @@ pub struct InspectReport {
     /// The virtual joints 7-9 (with `--deflection`, where the wrist has a posture with
     /// ω4 ∥ ω6).
     pub virtual_loop: Option<VirtualLoop>,
+    /// The reference posture and its warnings (where the wrist has a posture with ω4 ∥ ω6).
+    pub reference_posture: Option<ReferenceReport>,
 }
 
 /// Loads and classifies the robot.
-pub fn inspect(opts: &InspectOptions) -> Result<InspectReport, RobotError> {
-    let robot = load_robot(&opts.urdf, opts.tip.as_deref(), opts.tool_length_m)?;
-    let wrist = detect(&robot, Tolerance::default());
-    let virtual_loop = match (opts.deflection_rad, wrist.reference_posture()) {
+pub fn inspect(opts: &InspectOptions) -> Result<InspectReport, InspectError> {
+    let robot = load_robot_rooted(
+        &opts.urdf,
+        opts.root.as_deref(),
+        opts.tip.as_deref(),
+        opts.tool_length_m,
+    )?;
+    let tol = Tolerance::default();
+    let wrist = detect(&robot, tol);
+    let reference = match &opts.posture {
+        Some(angles) => {
+            let pairs: Vec<(&str, f64)> = angles.iter().map(|(n, a)| (n.as_str(), *a)).collect();
+            let q = named_posture(&robot, &pairs)?;
+            let r = reference_near(&robot, &q, tol.angle_rad)?;
+            check_limits(&robot, &r)?;
+            Some(r)
+        }
+        None => wrist.reference_posture(),
+    };
+    let virtual_loop = match (opts.deflection_rad, reference) {
         (Some(d), Some(reference)) => Some(virtual_loop(&robot, reference, d, opts)),
         _ => None,
     };
+    let reference_posture = reference.map(|q| {
+        let x = robot.tcp_frame(&q);
+        ReferenceReport {
+            given: opts.posture.is_some(),
+            joints_deg: robot
+                .joint_names()
+                .iter()
+                .zip(q)
+                .map(|(n, a)| (n.to_string(), clean(a.to_degrees())))
+                .collect(),
+            tcp_m: xyz(&x.translation.vector),
+            tool_direction: xyz(&(x.rotation * nalgebra::Vector3::z())),
+            measures: arm_measures(&robot, &q),
+            warnings: singularity_warnings(&robot, &q),
+        }
+    });
     let mut r = report(&robot, wrist, opts.urdf.display().to_string());
     r.virtual_loop = virtual_loop;
+    r.reference_posture = reference_posture;
     Ok(r)
 }
 
@@ -239,6 +320,7 @@ fn report(robot: &Robot, wrist: WristGeometry, file: String) -> InspectReport {
         tool_direction_at_zero: xyz(&robot.tool_direction_at_zero()),
         wrist,
         virtual_loop: None,
+        reference_posture: None,
     }
 }
 

@@ -21,6 +21,9 @@ pub enum CommandError {
     /// The robot of `inspect` was refused.
     #[error(transparent)]
     Robot(#[from] crate::error::RobotError),
+    /// `inspect` failed (the robot, or its `--posture`).
+    #[error(transparent)]
+    Inspect(#[from] inspect::InspectError),
     /// An output could not be rendered.
     #[error(transparent)]
     Report(#[from] crate::report::ReportError),
@@ -79,6 +82,7 @@ impl CommandError {
             CommandError::Analyze(e) => e.exit_code(),
             CommandError::Trace(e) => e.exit_code(),
             CommandError::Robot(e) => e.exit_code(),
+            CommandError::Inspect(e) => e.exit_code(),
             CommandError::Report(e) => e.exit_code(),
             CommandError::Figure(e) => e.exit_code(),
             CommandError::Output(_) | CommandError::OutputDir { .. } => OUTPUT_FAILED,

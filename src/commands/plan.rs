@@ -168,6 +168,8 @@ pub struct PlanReport {
     pub cases: Vec<PlanCaseResult>,
     /// Whether the stage times are reported (`Overrides::timings`).
     pub timings: bool,
+    /// Arm singularities near the reference postures (DESIGN 13.5), for standard error.
+    pub warnings: Vec<crate::task::PostureWarning>,
 }
 
 impl PlanReport {
@@ -190,7 +192,7 @@ pub type PlanOverrides = crate::commands::analyze::Overrides;
 /// Plans one case: locate (3.1), least maximum (3.2), the maneuver (3.3-3.4.3), its execution
 /// (3.5), the class of the actual path (Section 4), samples and limit checks.
 pub fn plan_case(model: &RobotModel, task: &Task, case: &Case) -> Result<CasePlan, CaseError> {
-    let lp = model.closed_loop(case_setup(task, case));
+    let lp = model.loop_at(case.reference_rad.as_ref(), case_setup(task, case));
     let f = Follower {
         lp: &lp,
         settings: FollowSettings {
@@ -349,6 +351,7 @@ pub fn plan(
         model: batch.model,
         cases,
         timings: overrides.timings,
+        warnings: batch.warnings,
     })
 }
 
@@ -427,7 +430,8 @@ impl PlanReport {
 
     /// The 9-joint loop of one case, as `plan_case` built it.
     pub fn case_loop(&self, case: &Case) -> ClosedLoop {
-        self.model.closed_loop(case_setup(&self.task, case))
+        self.model
+            .loop_at(case.reference_rad.as_ref(), case_setup(&self.task, case))
     }
 }
 

@@ -4,7 +4,7 @@
 //! θ9 and C4/C9 are reported with the paper's sign of θ9 (the opposite of the loop sign used
 //! inside, DESIGN 3.4); joint 6 is the physical angle θ6W = θ6 + θ8.
 
-use crate::closed_loop::{ClosedLoop, LoopSetup, TiltCentre};
+use crate::closed_loop::{ClosedLoop, LoopSetup, RobotModel, TiltCentre};
 use crate::error::{LoopError, SeriesError};
 use crate::follow::{order_is_followable, FollowSettings, Follower, MIN_FOLLOW_ORDER};
 use crate::joints::{ratio_loop, theta9_loop};
@@ -49,6 +49,11 @@ pub struct TraceOptions {
     pub order: usize,
     /// Which path.
     pub path: PathKind,
+    /// The link the chain starts at (`--root`, DESIGN 13.4).
+    pub root: Option<String>,
+    /// The reference posture (`--posture`, rad by joint name; DESIGN 13); `None`: the URDF zero
+    /// with joint 5 at ω4 ∥ ω6.
+    pub posture: Option<Vec<(String, f64)>>,
 }
 
 /// Why `trace` failed.
@@ -97,6 +102,9 @@ pub enum TraceError {
         /// The ratio given.
         ratio: f64,
     },
+    /// The `--posture` cannot be used.
+    #[error("--posture: {0}")]
+    Posture(#[from] crate::robot::posture::PostureError),
     /// The method failed.
     #[error("tracing failed: {0}")]
     Series(#[from] SeriesError),
@@ -169,7 +177,24 @@ pub fn trace(opts: &TraceOptions) -> Result<TraceReport, TraceError> {
         pivot_m: opts.pivot_m,
         tilt: opts.tilt,
     };
-    let lp = ClosedLoop::from_urdf(&opts.urdf, opts.tip.as_deref(), opts.tool_length_m, setup)?;
+    let model = RobotModel::load_rooted(
+        &opts.urdf,
+        opts.root.as_deref(),
+        opts.tip.as_deref(),
+        opts.tool_length_m,
+    )?;
+    let reference = match &opts.posture {
+        Some(angles) => {
+            use crate::robot::posture::{check_limits, named_posture, reference_near};
+            let pairs: Vec<(&str, f64)> = angles.iter().map(|(n, a)| (n.as_str(), *a)).collect();
+            let q = named_posture(&model.robot, &pairs)?;
+            let r = reference_near(&model.robot, &q, crate::wrist::Tolerance::default().angle_rad)?;
+            check_limits(&model.robot, &r)?;
+            Some(r)
+        }
+        None => None,
+    };
+    let lp = model.loop_at(reference.as_ref(), setup);
     let settings = FollowSettings {
         order: opts.order,
         ..FollowSettings::default()

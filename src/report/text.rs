@@ -312,6 +312,37 @@ pub fn inspect_listing(r: &InspectReport) -> String {
         "TCP at zero  ({:.4}, {:.4}, {:.4}) m, tool direction ({:.4}, {:.4}, {:.4})",
         t[0], t[1], t[2], d[0], d[1], d[2]
     );
+    if let Some(p) = r.reference_posture.as_ref().filter(|p| p.given) {
+        let angles: Vec<String> = p
+            .joints_deg
+            .iter()
+            .map(|(n, a)| format!("{n}={}", fixed(*a, 4)))
+            .collect();
+        let _ = writeln!(
+            s,
+            "reference    {} (joint 5 at ω4 ∥ ω6; deg)",
+            angles.join(" ")
+        );
+        let (t, d) = (p.tcp_m, p.tool_direction);
+        let _ = writeln!(
+            s,
+            "TCP there    ({:.4}, {:.4}, {:.4}) m, tool direction ({:.4}, {:.4}, {:.4})",
+            t[0], t[1], t[2], d[0], d[1], d[2]
+        );
+        let elbow = p
+            .measures
+            .elbow_deg
+            .map_or("-".to_string(), |e| format!("{}°", fixed(e, 3)));
+        let _ = writeln!(
+            s,
+            "arm          elbow angle {elbow} (180° stretched, 0° folded), joint-1 lever on the \
+             wrist centre {:.4} m/rad",
+            p.measures.shoulder_lever_m
+        );
+    }
+    for w in r.reference_posture.iter().flat_map(|p| &p.warnings) {
+        let _ = writeln!(s, "warning      {w}");
+    }
     if let Some(v) = &r.virtual_loop {
         let _ = writeln!(
             s,

@@ -8,6 +8,7 @@
 //! URDF's `origin xyz/rpy` and any unit axis (see [`urdf`]). Angles in radians, lengths in metres.
 
 pub mod dh;
+pub mod posture;
 pub mod urdf;
 
 use crate::screw::Screw;

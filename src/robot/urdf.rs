@@ -23,6 +23,18 @@ pub const TOOL_AXIS_TOLERANCE_M: f64 = 1e-6;
 /// `tool_length` (m, ≥ 0) moves the TCP beyond the tip link origin along the joint-6 axis.
 /// Files larger than [`MAX_URDF_BYTES`] are refused without being read further.
 pub fn load_robot(path: &Path, tip: Option<&str>, tool_length: f64) -> Result<Robot, RobotError> {
+    load_robot_rooted(path, None, tip, tool_length)
+}
+
+/// As [`load_robot`], the chain starting at link `root` when given (DESIGN 13.4): joints above
+/// it (a linear track, a world frame) are outside the chain, and the root frame is that link's.
+/// `root` must be the tip's ancestor; without it the chain starts at the tree's root.
+pub fn load_robot_rooted(
+    path: &Path,
+    root: Option<&str>,
+    tip: Option<&str>,
+    tool_length: f64,
+) -> Result<Robot, RobotError> {
     let text = read_limited(path, MAX_URDF_BYTES).map_err(|e| match e {
         ReadError::Io(source) => RobotError::Io {
             path: path.to_path_buf(),
@@ -34,7 +46,7 @@ pub fn load_robot(path: &Path, tip: Option<&str>, tool_length: f64) -> Result<Ro
             limit: MAX_URDF_BYTES,
         },
     })?;
-    load_robot_str(&text, path, tip, tool_length)
+    load_robot_str_rooted(&text, path, root, tip, tool_length)
 }
 
 /// As [`load_robot`], from the text of a URDF; `path` names it in errors.
@@ -45,6 +57,17 @@ pub fn load_robot(path: &Path, tip: Option<&str>, tool_length: f64) -> Result<Ro
 pub fn load_robot_str(
     text: &str,
     path: &Path,
+    tip: Option<&str>,
+    tool_length: f64,
+) -> Result<Robot, RobotError> {
+    load_robot_str_rooted(text, path, None, tip, tool_length)
+}
+
+/// As [`load_robot_str`], the chain starting at link `root` when given ([`load_robot_rooted`]).
+pub fn load_robot_str_rooted(
+    text: &str,
+    path: &Path,
+    root: Option<&str>,
     tip: Option<&str>,
     tool_length: f64,
 ) -> Result<Robot, RobotError> {
@@ -214,11 +237,45 @@ pub fn load_robot_str(
             }
         }
     };
-    let chain_idx = &chains[tip_name.as_str()];
-    let root = chain_idx
+    let full_chain = &chains[tip_name.as_str()];
+    let tree_root = full_chain
         .first()
         .map(|&j| urdf.joints[j].parent.link.clone())
         .unwrap_or_else(|| tip_name.clone());
+    // the chosen root (DESIGN 13.4): the chain starts after the joint whose parent it is
+    let root_given = root.is_some();
+    let (chain_idx, root) = match root {
+        None => (full_chain.as_slice(), tree_root),
+        Some(r) => {
+            if !links.contains(r) {
+                let mut names: Vec<&str> = links.iter().copied().collect();
+                names.sort_unstable();
+                return Err(RobotError::NoSuchRoot {
+                    path: p(),
+                    root: r.to_string(),
+                    links: names.join(", "),
+                });
+            }
+            let start = if r == tip_name {
+                Some(full_chain.len())
+            } else {
+                full_chain
+                    .iter()
+                    .position(|&j| urdf.joints[j].parent.link == r)
+            };
+            let Some(start) = start else {
+                let mut ancestors = vec![tree_root.as_str()];
+                ancestors.extend(full_chain.iter().map(|&j| urdf.joints[j].child.link.as_str()));
+                return Err(RobotError::RootNotAncestor {
+                    path: p(),
+                    root: r.to_string(),
+                    tip: tip_name.clone(),
+                    ancestors: ancestors.join(", "),
+                });
+            };
+            (&full_chain[start..], r.to_string())
+        }
+    };
 
     let mut frame = Isometry3::identity();
     let mut moving = Vec::new();
@@ -235,10 +292,22 @@ pub fn load_robot_str(
             JointType::Spherical => "spherical",
         };
         if !matches!(kind, "revolute" | "continuous" | "fixed") {
+            // below it, the link a chain of six revolute joints could start at
+            let below = &joint.child.link;
+            let hint = if root_given {
+                String::new()
+            } else {
+                format!(
+                    "; if it lies above the robot's base (a linear track, a world frame), start \
+                     the chain below it: `root: {below}` (or the robot's base link) in the task, \
+                     --root on inspect and trace"
+                )
+            };
             return Err(RobotError::UnsupportedJoint {
                 path: p(),
                 joint: joint.name.clone(),
                 kind: kind.to_string(),
+                hint,
             });
         }
         if let Some(m) = &joint.mimic {

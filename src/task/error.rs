@@ -229,6 +229,42 @@ pub enum TaskError {
         /// What the robot description says.
         source: Box<crate::error::RobotError>,
     },
+    /// The robot description refuses the task's `root` (no such link, or not an ancestor of
+    /// the tip; DESIGN 13.4).
+    #[error("{}: root: {source}", place(path, at))]
+    Root {
+        /// The task file.
+        path: PathBuf,
+        /// Where `root` is.
+        at: Option<Position>,
+        /// What the robot description says.
+        source: Box<crate::error::RobotError>,
+    },
+    /// A `posture` that is not one as written (DESIGN 13.1).
+    #[error("{}: {field}: {reason}", place(path, at))]
+    BadPosture {
+        /// The task file.
+        path: PathBuf,
+        /// Where the field is.
+        at: Option<Position>,
+        /// The field, e.g. `cases[2].posture.direction`.
+        field: String,
+        /// What is wrong.
+        reason: String,
+    },
+    /// A `posture` the robot cannot take: an unknown joint, out of reach, beyond a URDF limit
+    /// (DESIGN 13).
+    #[error("{}: {field}: {source}", place(path, at))]
+    Posture {
+        /// The task file.
+        path: PathBuf,
+        /// Where the field is.
+        at: Option<Position>,
+        /// The field, e.g. `posture.joints.elbow`.
+        field: String,
+        /// Why.
+        source: Box<crate::robot::posture::PostureError>,
+    },
 }
 
 /// `file:line:column`, or `file` without a position.

@@ -34,8 +34,8 @@ pub(super) fn parse_yaml(text: &str, path: &Path) -> Result<schema::Task, TaskEr
 
 /// One step of a field path.
 #[derive(Clone, Copy, Debug)]
-pub(super) enum Seg {
-    Key(&'static str),
+pub(super) enum Seg<'a> {
+    Key(&'a str),
     Index(usize),
 }
 
@@ -60,7 +60,7 @@ pub(super) fn field_name(segs: &[Seg]) -> String {
 const HERE: &str = "wristcross task locator: node found";
 
 /// Walks the YAML events down `segs` and fails, with the node's position, on reaching it.
-struct Nav<'a>(&'a [Seg]);
+struct Nav<'a>(&'a [Seg<'a>]);
 
 impl<'de> DeserializeSeed<'de> for Nav<'_> {
     type Value = ();

@@ -4,6 +4,7 @@
 
 use crate::closed_loop::TiltCentre;
 use serde::{de, Deserialize};
+use std::collections::BTreeMap;
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -25,6 +26,10 @@ pub struct Task {
     pub cases: Option<Vec<Case>>,
     #[serde(default, deserialize_with = "present")]
     pub sweep: Option<Sweep>,
+    // reference posture and root link (DESIGN 13)
+    pub root: Option<String>,
+    #[serde(default, deserialize_with = "present")]
+    pub posture: Option<Posture>,
 }
 
 #[derive(Deserialize)]
@@ -34,6 +39,20 @@ pub struct Case {
     pub name: Option<String>,
     pub rate_limit: Option<f64>,
     pub acceleration_limit: Option<f64>,
+    // reference posture (DESIGN 13)
+    #[serde(default, deserialize_with = "present")]
+    pub posture: Option<Posture>,
+}
+
+/// A reference posture (DESIGN 13): joint angles (deg) by URDF joint name, or a TCP position
+/// (m) and tool direction with an optional seed posture `near` (deg by name).
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Posture {
+    pub joints: Option<BTreeMap<String, f64>>,
+    pub tcp: Option<[f64; 3]>,
+    pub direction: Option<[f64; 3]>,
+    pub near: Option<BTreeMap<String, f64>>,
 }
 
 #[derive(Deserialize)]

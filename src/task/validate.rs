@@ -154,6 +154,115 @@ impl Checker<'_> {
         })
     }
 
+    fn bad_posture(&self, segs: &[Seg], reason: String) -> TaskError {
+        TaskError::BadPosture {
+            path: self.path.to_path_buf(),
+            at: self.at(segs),
+            field: field_name(segs),
+            reason,
+        }
+    }
+
+    /// Angles (deg) by joint name under `segs`, finite, in radians.
+    fn joint_angles(
+        &self,
+        segs: &[Seg],
+        map: std::collections::BTreeMap<String, f64>,
+    ) -> Result<Vec<JointAngle>, TaskError> {
+        let mut out = Vec::with_capacity(map.len());
+        for (name, deg) in map {
+            let mut at: Vec<Seg> = segs.to_vec();
+            at.push(Seg::Key(&name));
+            let deg = self.finite(&at, deg)?;
+            out.push(JointAngle {
+                angle_rad: deg.to_radians(),
+                field: field_name(&at),
+                at: self.at(&at),
+                name: name.clone(),
+            });
+        }
+        Ok(out)
+    }
+
+    /// A reference posture at `segs` (DESIGN 13.1): exactly one of `joints` and `tcp` (with
+    /// `direction`, and optionally `near`).
+    fn posture(&self, segs: &[Seg], raw: schema::Posture) -> Result<PostureSpec, TaskError> {
+        let sub = |key| {
+            let mut v: Vec<Seg> = segs.to_vec();
+            v.push(Seg::Key(key));
+            v
+        };
+        let kind = match (raw.joints, raw.tcp, raw.direction) {
+            (Some(_), Some(_), _) => {
+                return Err(self.bad_posture(
+                    &sub("tcp"),
+                    "give either `joints` or `tcp` with `direction`, not both".into(),
+                ))
+            }
+            (Some(joints), None, direction) => {
+                if direction.is_some() || raw.near.is_some() {
+                    let key = if direction.is_some() { "direction" } else { "near" };
+                    return Err(self.bad_posture(
+                        &sub(key),
+                        format!("`{key}` goes with `tcp`, not with `joints`"),
+                    ));
+                }
+                PostureKind::Joints(self.joint_angles(&sub("joints"), joints)?)
+            }
+            (None, Some(_), None) => {
+                return Err(self.bad_posture(
+                    &sub("tcp"),
+                    "`tcp` needs `direction`, the tool direction (a vector in the root \
+                     link's frame)"
+                        .into(),
+                ))
+            }
+            (None, None, _) => {
+                return Err(self.bad_posture(
+                    segs,
+                    "give `joints` (angles in degrees by URDF joint name) or `tcp` (m) with \
+                     `direction`"
+                        .into(),
+                ))
+            }
+            (None, Some(tcp), Some(direction)) => {
+                for (i, v) in tcp.iter().enumerate() {
+                    let mut at = sub("tcp");
+                    at.push(Seg::Index(i));
+                    self.finite(&at, *v)?;
+                }
+                for (i, v) in direction.iter().enumerate() {
+                    let mut at = sub("direction");
+                    at.push(Seg::Index(i));
+                    self.finite(&at, *v)?;
+                }
+                let d = nalgebra::Vector3::from(direction);
+                let n = d.norm();
+                if !(n > 1e-9) || !n.is_finite() {
+                    return Err(self.bad_posture(
+                        &sub("direction"),
+                        format!("{direction:?} has length {n:e}: not a direction"),
+                    ));
+                }
+                let near = match raw.near {
+                    Some(m) => self.joint_angles(&sub("near"), m)?,
+                    None => Vec::new(),
+                };
+                let u = d / n;
+                PostureKind::Tcp {
+                    position_m: tcp,
+                    direction: [u.x, u.y, u.z],
+                    near,
+                }
+            }
+        };
+        Ok(PostureSpec {
+            field: field_name(segs),
+            at: self.at(segs),
+            kind,
+        })
+    }
+
     fn bad_sweep(&self, key: &'static str, reason: String) -> TaskError {
         let segs = [Seg::Key("sweep"), Seg::Key(key)];
         TaskError::BadSweep {
@@ -254,6 +363,13 @@ pub(super) fn task(raw: schema::Task, text: &str, path: &Path) -> Result<Task, T
     let output = dir.join(output);
 
     let robot = ck.existing_file(dir, "robot", raw.robot)?;
+    // reference posture and root link (DESIGN 13)
+    let root = raw.root.map(|r| ck.non_empty(&k("root"), r)).transpose()?;
+    let root_at = root.as_ref().and_then(|_| locate(text, &k("root")));
+    let posture = raw
+        .posture
+        .map(|p| ck.posture(&k("posture"), p))
+        .transpose()?;
     let reference = raw
         .reference
         .map(|r| ck.existing_file(dir, "reference", r))
@@ -291,6 +407,10 @@ pub(super) fn task(raw: schema::Task, text: &str, path: &Path) -> Result<Task, T
                     acceleration_limit,
                     " rad/s²",
                 )?;
+                let case_posture = match c.posture {
+                    Some(p) => Some(ck.posture(&f("posture"), p)?),
+                    None => posture.clone(),
+                };
                 let derived = c.name.is_none();
                 let name = match c.name {
                     Some(n) => ck.name(&f("name"), n)?,
@@ -309,6 +429,8 @@ pub(super) fn task(raw: schema::Task, text: &str, path: &Path) -> Result<Task, T
                     deflection_rad: deg.to_radians(),
                     rate_limit: case_rate,
                     acceleration_limit_rad_s2: case_accel,
+                    posture: case_posture,
+                    reference_rad: None,
                 });
             }
         }
@@ -357,6 +479,8 @@ pub(super) fn task(raw: schema::Task, text: &str, path: &Path) -> Result<Task, T
                     deflection_rad: deg.to_radians(),
                     rate_limit,
                     acceleration_limit_rad_s2: acceleration_limit,
+                    posture: posture.clone(),
+                    reference_rad: None,
                 });
             }
         }
@@ -395,5 +519,8 @@ pub(super) fn task(raw: schema::Task, text: &str, path: &Path) -> Result<Task, T
         sample_period_s: sample_period,
         reference,
         cases,
+        root,
+        root_at,
+        posture,
     })
 }
