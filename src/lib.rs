@@ -12,6 +12,7 @@
 //! | Section 2, Table 1: the 6R robot, its tool | [`robot`] (URDF chain, forward kinematics, D-H rows) |
 //! | Section 2, 4.1.1: the wrist's kind and offset | [`wrist`] |
 //! | Section 2: the 9-joint loop, virtual wrist, joint 9, tool deflection | [`closed_loop`], [`joints`] |
+//! | Section 3.1: the reference posture (ω4 ∥ ω6) chosen, IK, arm-singularity warnings (DESIGN 13) | [`robot::posture`] |
 //! | Appendix A, Eqs. (A1)-(A2): joint screws, Lie product | [`screw`] |
 //! | Appendix A, Eqs. (A1)-(A12): series expansion, guided displacement | [`series`] |
 //! | Appendix A (predictor-corrector), Appendix B (`findZeroAngleDerivative`), Section 3.5 (1 rad rule) | [`follow`] |

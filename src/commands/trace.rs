@@ -188,7 +188,11 @@ pub fn trace(opts: &TraceOptions) -> Result<TraceReport, TraceError> {
             use crate::robot::posture::{check_limits, named_posture, reference_near};
             let pairs: Vec<(&str, f64)> = angles.iter().map(|(n, a)| (n.as_str(), *a)).collect();
             let q = named_posture(&model.robot, &pairs)?;
-            let r = reference_near(&model.robot, &q, crate::wrist::Tolerance::default().angle_rad)?;
+            let r = reference_near(
+                &model.robot,
+                &q,
+                crate::wrist::Tolerance::default().angle_rad,
+            )?;
             check_limits(&model.robot, &r)?;
             Some(r)
         }

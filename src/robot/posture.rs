@@ -35,8 +35,8 @@ pub enum PostureError {
     /// Inverse kinematics found no posture with the requested TCP and tool direction.
     #[error(
         "no posture reaches TCP {tcp_m:?} m with tool direction {direction:?} from the seed \
-         posture: damped Newton stopped after {iterations} iterations {position_m:.3e} m and \
-         {angle_deg:.3e}° away (out of reach, or start it elsewhere with `near:`)"
+         posture: damped Newton stopped after {iterations} iterations, {position_m:.3e} m and \
+         {angle_deg:.3e}° from it (out of reach, or start it elsewhere with `near:`)"
     )]
     Unreachable {
         /// The requested TCP (m).
@@ -87,10 +87,12 @@ pub fn joint_index(robot: &Robot, name: &str) -> Result<usize, PostureError> {
         .or_else(|| name.strip_prefix('J'))
         .and_then(|n| n.parse::<usize>().ok())
         .filter(|n| (1..=DOF).contains(n));
-    by_number.map(|n| n - 1).ok_or_else(|| PostureError::UnknownJoint {
-        name: name.to_string(),
-        known: robot.joint_names().join(", "),
-    })
+    by_number
+        .map(|n| n - 1)
+        .ok_or_else(|| PostureError::UnknownJoint {
+            name: name.to_string(),
+            known: robot.joint_names().join(", "),
+        })
 }
 
 /// The posture with the named joints at their angles (rad) and every other joint at 0.
@@ -191,7 +193,11 @@ pub fn solve_tcp(
         direction: [target_u.x, target_u.y, target_u.z],
         iterations,
         position_m: r.fixed_rows::<3>(0).norm(),
-        angle_deg: u.cross(&target_u).norm().atan2(u.dot(&target_u)).to_degrees(),
+        angle_deg: u
+            .cross(&target_u)
+            .norm()
+            .atan2(u.dot(&target_u))
+            .to_degrees(),
     })
 }
 
@@ -247,7 +253,11 @@ pub fn nearest_parallel_theta5(robot: &Robot, theta5: f64, tol_rad: f64) -> Opti
 
 /// The reference posture at `q` (DESIGN 13.3): `q` with joint 5 moved to the nearest angle of
 /// ω4 ∥ ω6 ([`nearest_parallel_theta5`]).
-pub fn reference_near(robot: &Robot, q: &[f64; DOF], tol_rad: f64) -> Result<[f64; DOF], PostureError> {
+pub fn reference_near(
+    robot: &Robot,
+    q: &[f64; DOF],
+    tol_rad: f64,
+) -> Result<[f64; DOF], PostureError> {
     let t5 = nearest_parallel_theta5(robot, q[4], tol_rad).ok_or(PostureError::NoParallel)?;
     let mut r = *q;
     r[4] = t5;

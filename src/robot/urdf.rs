@@ -265,7 +265,11 @@ pub fn load_robot_str_rooted(
             };
             let Some(start) = start else {
                 let mut ancestors = vec![tree_root.as_str()];
-                ancestors.extend(full_chain.iter().map(|&j| urdf.joints[j].child.link.as_str()));
+                ancestors.extend(
+                    full_chain
+                        .iter()
+                        .map(|&j| urdf.joints[j].child.link.as_str()),
+                );
                 return Err(RobotError::RootNotAncestor {
                     path: p(),
                     root: r.to_string(),

@@ -955,4 +955,82 @@ mod tests {
             }
         }
     }
+
+    #[test]
+    fn posture_and_root_as_written() {
+        let text = format!(
+            "{ROBOT}root: base_link\nposture:\n  joints: {{joint_2: -30, j3: 10}}\ncases:\n\
+             \x20 - deflection: 1\n\
+             \x20 - deflection: 2\n    posture:\n      tcp: [1, 0, 1]\n      \
+             direction: [0, 0, -2]\n      near: {{joint_3: 5}}\n"
+        );
+        let t = parse(&text).unwrap();
+        assert_eq!(t.root.as_deref(), Some("base_link"));
+        assert_eq!(t.root_at, Some(Position { line: 2, column: 7 }));
+        let p = t.posture.clone().expect("task posture");
+        assert_eq!(p.field, "posture");
+        assert_eq!(p.at.map(|a| a.line), Some(4));
+        let PostureKind::Joints(j) = &p.kind else {
+            panic!("{p:?}")
+        };
+        // by name, in name order, in radians, each with its own field and line
+        assert_eq!(j.len(), 2);
+        assert_eq!(j[0].name, "j3");
+        assert_eq!(j[0].angle_rad, 10f64.to_radians());
+        assert_eq!(j[0].field, "posture.joints.j3");
+        assert_eq!(j[1].name, "joint_2");
+        assert_eq!(j[1].angle_rad, (-30f64).to_radians());
+        assert_eq!(
+            j[1].at,
+            Some(Position {
+                line: 4,
+                column: 21
+            })
+        );
+        // the first case takes the task's posture, the second its own
+        assert_eq!(t.cases[0].posture.as_ref(), Some(&p));
+        let own = t.cases[1].posture.as_ref().expect("case posture");
+        assert_eq!(own.field, "cases[1].posture");
+        let PostureKind::Tcp {
+            position_m,
+            direction,
+            near,
+        } = &own.kind
+        else {
+            panic!("{own:?}")
+        };
+        assert_eq!(*position_m, [1.0, 0.0, 1.0]);
+        assert_eq!(*direction, [0.0, 0.0, -1.0], "normalised");
+        assert_eq!(near[0].field, "cases[1].posture.near.joint_3");
+        assert!(t.cases.iter().all(|c| c.reference_rad.is_none()));
+    }
+
+    #[test]
+    fn bad_postures_name_the_field_and_line() {
+        for (extra, parts) in [
+            (
+                "posture: {joints: {joint_2: 1}, direction: [0, 0, 1]}\n",
+                &[
+                    "test.yaml:2:",
+                    "posture.direction: `direction` goes with `tcp`",
+                ][..],
+            ),
+            (
+                "posture: {tcp: [0, 0, 1], direction: [0, 0, 1], joints: {joint_2: 1}}\n",
+                &["test.yaml:2:16: posture.tcp: give either"][..],
+            ),
+            (
+                "posture: {}\n",
+                &["test.yaml:2:10: posture: give `joints`"][..],
+            ),
+            (
+                "posture: {tcp: [0, .inf, 1], direction: [0, 0, 1]}\n",
+                &["posture.tcp[1]", "finite"][..],
+            ),
+            ("posture: {tcp: [0, 1]}\n", &["test.yaml:2:"][..]),
+            ("root: ''\n", &["root"][..]),
+        ] {
+            refusal(&one_case(extra), parts);
+        }
+    }
 }

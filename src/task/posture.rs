@@ -30,7 +30,11 @@ impl std::fmt::Display for PostureWarning {
 
 /// The reference posture of `spec` for the robot of `model` (rad): the named or solved posture
 /// with joint 5 at the nearest ω4 ∥ ω6, within the URDF limits.
-pub fn resolve(task: &Task, model: &RobotModel, spec: &PostureSpec) -> Result<[f64; DOF], TaskError> {
+pub fn resolve(
+    task: &Task,
+    model: &RobotModel,
+    spec: &PostureSpec,
+) -> Result<[f64; DOF], TaskError> {
     let robot = &model.robot;
     let err = |field: &str, at, e: PostureError| TaskError::Posture {
         path: task.file.clone(),
@@ -44,7 +48,10 @@ pub fn resolve(task: &Task, model: &RobotModel, spec: &PostureSpec) -> Result<[f
             crate::robot::posture::joint_index(robot, &a.name)
                 .map_err(|e| err(&a.field, a.at, e))?;
         }
-        let pairs: Vec<(&str, f64)> = angles.iter().map(|a| (a.name.as_str(), a.angle_rad)).collect();
+        let pairs: Vec<(&str, f64)> = angles
+            .iter()
+            .map(|a| (a.name.as_str(), a.angle_rad))
+            .collect();
         named_posture(robot, &pairs).map_err(|e| err(&spec.field, spec.at, e))
     };
     let q = match &spec.kind {

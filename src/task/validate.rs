@@ -201,7 +201,11 @@ impl Checker<'_> {
             }
             (Some(joints), None, direction) => {
                 if direction.is_some() || raw.near.is_some() {
-                    let key = if direction.is_some() { "direction" } else { "near" };
+                    let key = if direction.is_some() {
+                        "direction"
+                    } else {
+                        "near"
+                    };
                     return Err(self.bad_posture(
                         &sub(key),
                         format!("`{key}` goes with `tcp`, not with `joints`"),
@@ -238,7 +242,7 @@ impl Checker<'_> {
                 }
                 let d = nalgebra::Vector3::from(direction);
                 let n = d.norm();
-                if !(n > 1e-9) || !n.is_finite() {
+                if !n.is_finite() || n <= 1e-9 {
                     return Err(self.bad_posture(
                         &sub("direction"),
                         format!("{direction:?} has length {n:e}: not a direction"),
