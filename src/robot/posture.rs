@@ -241,7 +241,7 @@ pub fn nearest_parallel_theta5(robot: &Robot, theta5: f64, tol_rad: f64) -> Opti
             let cand = (!inside(v), (v - theta5).abs(), v);
             let better = match best {
                 None => true,
-                Some(b) => cand.0 < b.0 || (cand.0 == b.0 && cand.1 < b.1 - 1e-12),
+                Some(b) => (!cand.0 && b.0) || (cand.0 == b.0 && cand.1 < b.1 - 1e-12),
             };
             if better {
                 best = Some(cand);
