@@ -20,11 +20,16 @@
 //! output: out                  # output directory, default "out"
 //! sample_period: 0.001         # s, > 0, default 0.001 (trajectory CSV of `plan`)
 //! reference: ../tests/data/table2_ma1400.csv   # optional: the paper's rows to compare with
+//! root: base_link              # optional: the link the chain starts at (DESIGN 13.4)
+//! posture:                     # optional reference posture (DESIGN 13); also per case
+//!   joints: {joint_2_l: -10}   # deg by URDF joint name, others 0; or `tcp: [x, y, z]` (m)
+//!                              # with `direction: [x, y, z]` and an optional seed `near:`
 //! cases:                       # either `cases` ...
 //!   - deflection: -8           # deg, |δ| < 90, required
 //!     name: t2_r01             # optional, default "defl_-8"; [A-Za-z0-9_.+-], unique
 //!     rate_limit: 6            # optional per-case override
 //!     acceleration_limit: 50   # optional per-case override
+//!     posture: {joints: {joint_3_u: 5}}   # optional per-case reference posture
 //! # sweep: {from: -16, to: 16, step: 0.5}   # ... or `sweep`, exactly one of the two
 //! ```
 //!
