@@ -14,7 +14,7 @@ use crate::reference::{read_reference, row_at, PaperRow, ReferenceError};
 use crate::report::csv::{to_csv, AnalysisRow};
 use crate::report::view::CaseView;
 use crate::report::{text, ReportError};
-use crate::task::{load_task, Case, Task, TaskError};
+use crate::task::{load_task, resolve_postures, Case, PostureWarning, Task, TaskError};
 use std::path::{Path, PathBuf};
 
 /// Why `analyze` could not run at all.
@@ -69,6 +69,8 @@ pub struct AnalyzeReport {
     pub cases: Vec<CaseResult>,
     /// Whether the stage times are reported ([`Overrides::timings`]).
     pub timings: bool,
+    /// Arm singularities near the reference postures (DESIGN 13.5), for standard error.
+    pub warnings: Vec<PostureWarning>,
 }
 
 impl AnalyzeReport {
@@ -112,7 +114,8 @@ pub fn analyze_case(
     task: &Task,
     case: &Case,
 ) -> Result<CaseAnalysis, SeriesError> {
-    let lp = model.closed_loop(crate::commands::plan::case_setup(task, case));
+    let setup = crate::commands::plan::case_setup(task, case);
+    let lp = model.loop_at(case.reference_rad.as_ref(), setup);
     // a seam is analysed over its own span about θ9 = 0 where it gives one (DESIGN 15.2)
     let span = crate::commands::plan::case_span(&lp, task, case, 0.0);
     let window_rad = span.first.abs().max(span.last.abs());
@@ -151,6 +154,8 @@ pub struct Batch {
     pub model: RobotModel,
     /// The paper's rows.
     pub reference: Vec<PaperRow>,
+    /// Arm singularities near the reference postures (DESIGN 13.5), for standard error.
+    pub warnings: Vec<PostureWarning>,
 }
 
 impl Batch {
@@ -164,8 +169,23 @@ impl Batch {
         if let Some(t) = overrides.tilt {
             task.tilt = t;
         }
-        let model = match RobotModel::load(&task.robot, task.tip.as_deref(), task.tool_length_m) {
+        let loaded = RobotModel::load_rooted(
+            &task.robot,
+            task.root.as_deref(),
+            task.tip.as_deref(),
+            task.tool_length_m,
+        );
+        let model = match loaded {
             Ok(m) => m,
+            // a root the URDF refuses is the task's `root` line at fault
+            Err(LoopError::Robot(e)) if task.root.is_some() && e.concerns_root() => {
+                return Err(TaskError::Root {
+                    path: task.file.clone(),
+                    at: task.root_at,
+                    source: e,
+                }
+                .into())
+            }
             // a tip the URDF refuses is the task's `tip` line at fault
             Err(LoopError::Robot(e)) if task.tip.is_some() && e.concerns_tip() => {
                 return Err(TaskError::Tip {
@@ -180,6 +200,7 @@ impl Batch {
         // a `controller` entry naming a joint the robot does not have is refused here, by every
         // command, not only where the export uses it
         task.joint_map(&model.robot.joint_names())?;
+        let warnings = resolve_postures(&mut task, &model)?;
         let reference = match &task.reference {
             Some(p) => read_reference(p)?,
             None => Vec::new(),
@@ -188,6 +209,7 @@ impl Batch {
             task,
             model,
             reference,
+            warnings,
         })
     }
 
@@ -232,5 +254,6 @@ pub fn analyze(
         task: batch.task,
         cases,
         timings: overrides.timings,
+        warnings: batch.warnings,
     })
 }

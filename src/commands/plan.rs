@@ -295,6 +295,8 @@ pub struct PlanReport {
     pub export: Option<ExportFormat>,
     /// The controller conventions of the export (the task's `controller`).
     pub joint_map: JointMap,
+    /// Arm singularities near the reference postures (DESIGN 13.5), for standard error.
+    pub warnings: Vec<crate::task::PostureWarning>,
 }
 
 impl PlanReport {
@@ -317,7 +319,7 @@ pub type PlanOverrides = crate::commands::analyze::Overrides;
 /// Plans one case: locate (3.1), least maximum (3.2), the maneuver (3.3-3.4.3), its execution
 /// (3.5), the class of the actual path (Section 4), samples and limit checks.
 pub fn plan_case(model: &RobotModel, task: &Task, case: &Case) -> Result<CasePlan, CaseError> {
-    let lp = model.closed_loop(case_setup(task, case));
+    let lp = model.loop_at(case.reference_rad.as_ref(), case_setup(task, case));
     let f = Follower {
         lp: &lp,
         settings: FollowSettings {
@@ -394,8 +396,14 @@ pub fn plan_case(model: &RobotModel, task: &Task, case: &Case) -> Result<CasePla
         .fold(0.0, f64::max);
     let equivalent_deflection_rad = match case.seam {
         None => Some(case.deflection_rad),
-        Some(_) => equivalent_deflection(model, f.settings, task.pivot_m, lm.q[J7])
-            .map_err(|e| e.in_stage(Stage::LeastMax))?,
+        Some(_) => equivalent_deflection(
+            model,
+            case.reference_rad.as_ref(),
+            f.settings,
+            task.pivot_m,
+            lm.q[J7],
+        )
+        .map_err(|e| e.in_stage(Stage::LeastMax))?,
     };
     let peak_rates = peak_rates_per_theta9(&crossing);
     let highest_safe = highest_safe_speed(&model.robot, &peak_rates, travel);
@@ -555,6 +563,7 @@ pub fn plan(
         timings: overrides.timings,
         export,
         joint_map,
+        warnings: batch.warnings,
     })
 }
 
@@ -667,7 +676,8 @@ impl PlanReport {
 
     /// The 9-joint loop of one case, as `plan_case` built it.
     pub fn case_loop(&self, case: &Case) -> ClosedLoop {
-        self.model.closed_loop(case_setup(&self.task, case))
+        self.model
+            .loop_at(case.reference_rad.as_ref(), case_setup(&self.task, case))
     }
 }
 

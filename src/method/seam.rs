@@ -16,21 +16,27 @@ use crate::follow::{FollowSettings, Follower};
 use crate::joints::J7;
 use crate::method::least_max::{least_max, STATIONARITY_TOL};
 use crate::method::locate::locate;
+use crate::robot::DOF;
 
 /// The least-maximum deviation θ7* (rad, signed) of the paper's `tcp` construction at
-/// deflection `deflection_rad` with `pivot_m`.
+/// deflection `deflection_rad` with `pivot_m`, at the reference posture `reference` (the
+/// model's where `None`).
 fn deviation_at(
     model: &RobotModel,
+    reference: Option<&[f64; DOF]>,
     settings: FollowSettings,
     pivot_m: f64,
     deflection_rad: f64,
 ) -> Result<f64, SeriesError> {
-    let lp = model.closed_loop(LoopSetup {
-        deflection_rad,
-        pivot_m,
-        tilt: TiltCentre::Tcp,
-        seam: None,
-    });
+    let lp = model.loop_at(
+        reference,
+        LoopSetup {
+            deflection_rad,
+            pivot_m,
+            tilt: TiltCentre::Tcp,
+            seam: None,
+        },
+    );
     let f = Follower { lp: &lp, settings };
     let q0 = locate(&f)?;
     Ok(least_max(&f, &q0, STATIONARITY_TOL)?.q[J7])
@@ -42,12 +48,13 @@ fn deviation_at(
 /// when the iteration does not settle within 40 steps (the deviation is not monotone there).
 pub fn equivalent_deflection(
     model: &RobotModel,
+    reference: Option<&[f64; DOF]>,
     settings: FollowSettings,
     pivot_m: f64,
     deviation_rad: f64,
 ) -> Result<Option<f64>, SeriesError> {
     let g = |d: f64| -> Result<f64, SeriesError> {
-        Ok(deviation_at(model, settings, pivot_m, d)? - deviation_rad)
+        Ok(deviation_at(model, reference, settings, pivot_m, d)? - deviation_rad)
     };
     let (mut a, mut b) = (deviation_rad, deviation_rad + 1e-3);
     let (mut ga, mut gb) = (g(a)?, g(b)?);

@@ -24,11 +24,16 @@
 //! export: json                 # json | yaml: plan also writes ROS 2 JointTrajectory files
 //! controller:                  # by URDF joint name: controller = sign · URDF + offset (deg)
 //!   joint_4_r: {sign: -1, offset: 90}
+//! root: base_link              # optional: the link the chain starts at (DESIGN 13.4)
+//! posture:                     # optional reference posture (DESIGN 13); also per case
+//!   joints: {joint_2_l: -10}   # deg by URDF joint name, others 0; or `tcp: [x, y, z]` (m)
+//!                              # with `direction: [x, y, z]` and an optional seed `near:`
 //! cases:                       # either `cases` ...
 //!   - deflection: -8           # deg, |δ| < 90, required
 //!     name: t2_r01             # optional, default "defl_-8"; [A-Za-z0-9_.+-], unique
 //!     rate_limit: 6            # optional per-case override
 //!     acceleration_limit: 50   # optional per-case override
+//!     posture: {joints: {joint_3_u: 5}}   # optional per-case reference posture
 //! # sweep: {from: -16, to: 16, step: 0.5}   # ... or `sweep`, exactly one of the two
 //! ```
 //!
@@ -49,10 +54,12 @@ use std::path::{Path, PathBuf};
 
 mod error;
 mod locate;
+mod posture;
 mod schema;
 mod validate;
 
 pub use error::{Position, TaskError};
+pub use posture::{resolve_postures, PostureWarning};
 pub use validate::default_case_name;
 
 /// Default tool length beyond the tip link (m).
@@ -139,6 +146,14 @@ pub struct Task {
     /// sign · URDF angle + offset, for the export only (DESIGN 14.4). File order; the names are
     /// checked against the URDF by [`Task::joint_map`].
     pub controller: Vec<ControllerJoint>,
+    // reference posture and root link (DESIGN 13)
+    /// The link the chain starts at (`root`, DESIGN 13.4); `None`: the URDF tree's root.
+    pub root: Option<String>,
+    /// Where the task gives `root`, for a root the URDF refuses ([`TaskError::Root`]).
+    pub root_at: Option<Position>,
+    /// The task's reference posture (`posture`, DESIGN 13); `None`: the URDF zero with joint 5
+    /// at ω4 ∥ ω6. Each case carries the one that applies to it ([`Case::posture`]).
+    pub posture: Option<PostureSpec>,
 }
 
 /// One entry of `controller`: how a controller's angle of one joint relates to the URDF's.
@@ -185,6 +200,48 @@ impl Task {
     }
 }
 
+/// A reference posture as the task writes it (DESIGN 13), resolved against the robot once it
+/// is loaded ([`resolve_postures`]).
+#[derive(Clone, Debug, PartialEq)]
+pub struct PostureSpec {
+    /// The field: `posture` or `cases[3].posture`.
+    pub field: String,
+    /// Where it is in the file.
+    pub at: Option<Position>,
+    /// What it gives.
+    pub kind: PostureKind,
+}
+
+/// The two ways of giving a reference posture.
+#[derive(Clone, Debug, PartialEq)]
+pub enum PostureKind {
+    /// `joints:` angles by URDF joint name; joints not named are at 0.
+    Joints(Vec<JointAngle>),
+    /// `tcp:` and `direction:`, solved by inverse kinematics from the seed `near:` (the URDF
+    /// zero where empty).
+    Tcp {
+        /// TCP position in the root link's frame (m).
+        position_m: [f64; 3],
+        /// Tool direction (unit, normalised from what is written).
+        direction: [f64; 3],
+        /// The seed posture's angles by name.
+        near: Vec<JointAngle>,
+    },
+}
+
+/// One joint angle of a posture.
+#[derive(Clone, Debug, PartialEq)]
+pub struct JointAngle {
+    /// The joint's name as written (a URDF joint name, or `j1` … `j6`).
+    pub name: String,
+    /// The angle (given in degrees; rad).
+    pub angle_rad: f64,
+    /// The field, e.g. `posture.joints.elbow_joint`.
+    pub field: String,
+    /// Where it is in the file.
+    pub at: Option<Position>,
+}
+
 /// One case of a task, with the task-level limits already overridden where the case gives its own.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Case {
@@ -202,6 +259,12 @@ pub struct Case {
     /// Joint-4 acceleration limit at C9 = 1 rad/s (rad/s², > 0): the case's
     /// `acceleration_limit` or the task's.
     pub acceleration_limit_rad_s2: f64,
+    /// The reference posture that applies (DESIGN 13): the case's `posture` or the task's.
+    pub posture: Option<PostureSpec>,
+    /// That posture resolved against the robot, joint 5 at ω4 ∥ ω6 (rad): filled in by
+    /// [`resolve_postures`]; `None` until then and without a posture (the robot model's
+    /// default reference).
+    pub reference_rad: Option<[f64; crate::robot::DOF]>,
 }
 
 /// A seam case's seam and the part of it to cover (DESIGN 15).
@@ -352,6 +415,8 @@ mod tests {
                 seam: None,
                 rate_limit: 48.0,
                 acceleration_limit_rad_s2: 5000.0,
+                posture: None,
+                reference_rad: None,
             }]
         );
     }
@@ -1088,6 +1153,84 @@ mod tests {
             for part in parts {
                 assert!(msg.contains(part), "{file}: {part:?} missing from: {msg}");
             }
+        }
+    }
+
+    #[test]
+    fn posture_and_root_as_written() {
+        let text = format!(
+            "{ROBOT}root: base_link\nposture:\n  joints: {{joint_2: -30, j3: 10}}\ncases:\n\
+             \x20 - deflection: 1\n\
+             \x20 - deflection: 2\n    posture:\n      tcp: [1, 0, 1]\n      \
+             direction: [0, 0, -2]\n      near: {{joint_3: 5}}\n"
+        );
+        let t = parse(&text).unwrap();
+        assert_eq!(t.root.as_deref(), Some("base_link"));
+        assert_eq!(t.root_at, Some(Position { line: 2, column: 7 }));
+        let p = t.posture.clone().expect("task posture");
+        assert_eq!(p.field, "posture");
+        assert_eq!(p.at.map(|a| a.line), Some(4));
+        let PostureKind::Joints(j) = &p.kind else {
+            panic!("{p:?}")
+        };
+        // by name, in name order, in radians, each with its own field and line
+        assert_eq!(j.len(), 2);
+        assert_eq!(j[0].name, "j3");
+        assert_eq!(j[0].angle_rad, 10f64.to_radians());
+        assert_eq!(j[0].field, "posture.joints.j3");
+        assert_eq!(j[1].name, "joint_2");
+        assert_eq!(j[1].angle_rad, (-30f64).to_radians());
+        assert_eq!(
+            j[1].at,
+            Some(Position {
+                line: 4,
+                column: 21
+            })
+        );
+        // the first case takes the task's posture, the second its own
+        assert_eq!(t.cases[0].posture.as_ref(), Some(&p));
+        let own = t.cases[1].posture.as_ref().expect("case posture");
+        assert_eq!(own.field, "cases[1].posture");
+        let PostureKind::Tcp {
+            position_m,
+            direction,
+            near,
+        } = &own.kind
+        else {
+            panic!("{own:?}")
+        };
+        assert_eq!(*position_m, [1.0, 0.0, 1.0]);
+        assert_eq!(*direction, [0.0, 0.0, -1.0], "normalised");
+        assert_eq!(near[0].field, "cases[1].posture.near.joint_3");
+        assert!(t.cases.iter().all(|c| c.reference_rad.is_none()));
+    }
+
+    #[test]
+    fn bad_postures_name_the_field_and_line() {
+        for (extra, parts) in [
+            (
+                "posture: {joints: {joint_2: 1}, direction: [0, 0, 1]}\n",
+                &[
+                    "test.yaml:2:",
+                    "posture.direction: `direction` goes with `tcp`",
+                ][..],
+            ),
+            (
+                "posture: {tcp: [0, 0, 1], direction: [0, 0, 1], joints: {joint_2: 1}}\n",
+                &["test.yaml:2:16: posture.tcp: give either"][..],
+            ),
+            (
+                "posture: {}\n",
+                &["test.yaml:2:10: posture: give `joints`"][..],
+            ),
+            (
+                "posture: {tcp: [0, .inf, 1], direction: [0, 0, 1]}\n",
+                &["posture.tcp[1]", "finite"][..],
+            ),
+            ("posture: {tcp: [0, 1]}\n", &["test.yaml:2:"][..]),
+            ("root: ''\n", &["root"][..]),
+        ] {
+            refusal(&one_case(extra), parts);
         }
     }
 }
