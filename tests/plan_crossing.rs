@@ -6,6 +6,7 @@
 
 mod common;
 
+use common::fk::{angle, fk_errors};
 use common::{loop_of, newton};
 use wristcross::closed_loop::{ClosedLoop, LoopPosture, TiltCentre};
 use wristcross::follow::Follower;
@@ -14,7 +15,7 @@ use wristcross::method::least_max::{least_max, LeastMax, STATIONARITY_TOL};
 use wristcross::method::locate::locate;
 use wristcross::method::maneuver::execute::{execute_crossing, Crossing, ExecStep, Segment};
 use wristcross::method::maneuver::plan::{plan_maneuver, ManeuverLimits, ManeuverPlan};
-use wristcross::method::maneuver::sample::{sample_crossing, TrajectorySample};
+use wristcross::method::maneuver::sample::sample_crossing;
 use wristcross::method::singular::located;
 
 const WINDOW: f64 = 30.0 * std::f64::consts::PI / 180.0;
@@ -41,21 +42,6 @@ fn plan(lp: &ClosedLoop, limits: &ManeuverLimits) -> Planned {
     let plan = plan_maneuver(&near, &lm, limits, WINDOW).unwrap();
     let crossing = execute_crossing(&near, &plan, WINDOW).unwrap();
     Planned { lm, plan, crossing }
-}
-
-/// Angle between two unit vectors (rad), robust near 0.
-fn angle(a: &nalgebra::Vector3<f64>, b: &nalgebra::Vector3<f64>) -> f64 {
-    a.cross(b).norm().atan2(a.dot(b))
-}
-
-/// The FK tool axis and TCP of the robot at a sample, and the desired ones at its θ9.
-fn fk_errors(lp: &ClosedLoop, s: &TrajectorySample) -> (f64, f64) {
-    let x = lp.robot.tcp_frame(&s.joints_rad);
-    let d = lp.desired_frame(s.q[J9]);
-    let tcp_err = (x.translation.vector - d.translation.vector).norm();
-    let z = nalgebra::Vector3::z();
-    let tool_angle = angle(&(x.rotation * z), &(d.rotation * z));
-    (tcp_err, tool_angle)
 }
 
 /// Checks one crossing by forward kinematics and finite differences; returns the worst TCP

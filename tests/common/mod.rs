@@ -10,8 +10,11 @@
 
 #![allow(dead_code)]
 
+pub mod fk;
 pub mod newton;
+pub mod reframe;
 pub mod table1;
+pub mod watchdog;
 
 use assert_cmd::Command;
 use nalgebra::{Unit, UnitQuaternion, Vector3};
