@@ -243,15 +243,17 @@ pub enum RobotError {
     /// The chain's geometry is not that of a robot: a joint axis or the TCP lies farther from
     /// the base than any robot reaches, or is not a finite number (e.g. origins of 1e308).
     #[error(
-        "{path}: {what} lies {distance_m:e} m from the base, beyond {limit_m} m: not the \
-         geometry of a robot (check the origins and the tool length)"
+        "{path}: {what} lies {} from the base, beyond {limit_m} m: not the geometry of a robot \
+         (check the origins and the tool length)",
+        distance_text(*.distance_m)
     )]
     Unreachable {
         /// The URDF file.
         path: PathBuf,
         /// What, e.g. `the axis of joint 'joint_3_u'` or `the TCP`.
         what: String,
-        /// Its distance from the base (m), or NaN.
+        /// Its distance from the base (m), or NaN where the file's numbers overflow (the message
+        /// then says so rather than print NaN: DESIGN 17.3).
         distance_m: f64,
         /// The limit (m).
         limit_m: f64,
@@ -583,5 +585,15 @@ mod tests {
         assert!(e
             .to_string()
             .starts_with("least-maximum deviation (Section 3.2): the series allows"));
+    }
+}
+
+/// A distance for a message (m): `1.5e3 m`, or where it is not a number (huge numbers in a
+/// file that overflow to ∞ − ∞), words instead of `NaN`.
+fn distance_text(d: f64) -> String {
+    if d.is_nan() {
+        "at no finite distance (its numbers overflow)".to_string()
+    } else {
+        format!("{d:e} m")
     }
 }

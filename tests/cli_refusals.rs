@@ -716,26 +716,8 @@ fn huge_numbers_are_not_the_geometry_of_a_robot() {
             "not the geometry of a robot",
         ],
     );
-    refuse_edit(
-        "huge_axis.urdf",
-        |t| {
-            edit(
-                t,
-                r#"<origin xyz="0 0.150 0" rpy="0 0 0"/>
-    <parent link="link_1_s"/>
-    <child link="link_2_l"/>
-    <axis xyz="1 0 0"/>"#,
-                r#"<origin xyz="0 0.150 0" rpy="0 0 0"/>
-    <parent link="link_1_s"/>
-    <child link="link_2_l"/>
-    <axis xyz="0 1e300 1e300"/>"#,
-            )
-        },
-        &[
-            "the axis of joint 'joint_2_l'",
-            "not the geometry of a robot",
-        ],
-    );
+    // an axis with huge components (`0 1e300 1e300`) is no longer refused: it is a direction,
+    // normalised without overflow (DESIGN 17.3; tests/fuzz_inputs.rs)
     let dir = TempDir::new().unwrap();
     let path = write_urdf(&dir, "base.urdf", &base_urdf());
     refused(

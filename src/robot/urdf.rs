@@ -266,7 +266,9 @@ pub fn load_robot_str(
                     axis: format!("{} {} {}", a.x, a.y, a.z),
                 });
             }
-            let direction = frame.rotation * a.normalize();
+            // scaled by its largest component first: the norm of an axis such as
+            // `0 1 -1e308` overflows to ∞ and would normalise it to zero (DESIGN 17.3)
+            let direction = frame.rotation * (a / a.amax()).normalize();
             let point = Point3::from(frame.translation.vector);
             let continuous = kind == "continuous";
             let l = &joint.limit;
