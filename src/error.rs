@@ -564,6 +564,16 @@ impl RobotError {
     }
 }
 
+/// A distance for a message (m): `1.5e3 m`, or where it is not a number (huge numbers in a
+/// file that overflow to ∞ − ∞), words instead of `NaN`.
+fn distance_text(d: f64) -> String {
+    if d.is_nan() {
+        "at no finite distance (its numbers overflow)".to_string()
+    } else {
+        format!("{d:e} m")
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -585,15 +595,5 @@ mod tests {
         assert!(e
             .to_string()
             .starts_with("least-maximum deviation (Section 3.2): the series allows"));
-    }
-}
-
-/// A distance for a message (m): `1.5e3 m`, or where it is not a number (huge numbers in a
-/// file that overflow to ∞ − ∞), words instead of `NaN`.
-fn distance_text(d: f64) -> String {
-    if d.is_nan() {
-        "at no finite distance (its numbers overflow)".to_string()
-    } else {
-        format!("{d:e} m")
     }
 }

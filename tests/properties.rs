@@ -34,6 +34,10 @@ use std::sync::Arc;
 use std::time::{Duration, Instant};
 use wristcross::closed_loop::RobotModel;
 use wristcross::commands::plan::{case_setup, plan_case, CasePlan, PlanCaseResult, PlanReport};
+use wristcross::follow::{FollowSettings, Follower};
+use wristcross::joints::J7;
+use wristcross::method::least_max::{least_max, STATIONARITY_TOL};
+use wristcross::method::locate::locate;
 use wristcross::robot::urdf::load_robot_str;
 use wristcross::task::{parse_task, Task};
 
@@ -240,10 +244,26 @@ fn config() -> Config {
 /// The one known split outcome (DESIGN 17.1): where the least-maximum deviation is exactly zero
 /// (δ = 0 on the 50E: the desired path runs through the reference posture, and the actual path
 /// needs no avoidance), both halves' usable peaks shrink to C4/C9 ≈ ±1e-5 and whether they
-/// match is decided by rounding: one frame plans, another reports `NotMatched`. Both outcomes
-/// are a checked crossing or a typed error; only their agreement is lost, and it is counted.
-fn zero_deviation_rounding(planned: &CasePlan, message: &str) -> bool {
-    planned.deviation().abs() < 1e-12 && message.contains("share no peak")
+/// match is decided by rounding: one frame reports `NotMatched`, the other matches and then
+/// plans (or fails later, in execution). Each outcome is a checked crossing or a typed error;
+/// only their agreement is lost, and it is counted. The deviation is computed here from the
+/// original robot by the method's first two stages alone.
+fn zero_deviation_split(model: &RobotModel, task: &Task, messages: [&str; 2]) -> bool {
+    if !messages.iter().any(|m| m.contains("share no peak")) {
+        return false;
+    }
+    let lp = model.closed_loop(case_setup(task, &task.cases[0]));
+    let f = Follower {
+        lp: &lp,
+        settings: FollowSettings {
+            order: task.order,
+            ..FollowSettings::default()
+        },
+    };
+    let deviation = locate(&f)
+        .and_then(|q0| least_max(&f, &q0, STATIONARITY_TOL))
+        .map(|lm| lm.q[J7]);
+    deviation.is_ok_and(|d| d.abs() < 1e-12)
 }
 
 /// Counts of the outcomes, printed at the end of the run (`--nocapture`).
@@ -321,6 +341,42 @@ fn property(p: Params) -> Result<(), TestCaseError> {
             prop_assert!(outputs_clean(&task, &moved, Ok(*b)), "NaN in an output");
             tally(|t| t.planned += 1);
         }
+        (Outcome::Failed(ma, ka), Outcome::Failed(mb, kb))
+            if ka != kb && zero_deviation_split(&original, &task, [&ma, &mb]) =>
+        {
+            tally(|t| t.zero_deviation_split += 1);
+        }
+        (Outcome::Planned(c), Outcome::Failed(m, _))
+            if zero_deviation_split(&original, &task, [&m, ""]) =>
+        {
+            // the one that planned still passes the checks
+            check_samples(
+                &path_loop,
+                &Isometry3::identity(),
+                &path_loop,
+                &c.samples,
+                c.deviation(),
+                TCP_TOL_M,
+                ANGLE_TOL_RAD,
+            )
+            .map_err(|m| TestCaseError::fail(format!("original: {m}")))?;
+            tally(|t| t.zero_deviation_split += 1);
+        }
+        (Outcome::Failed(m, _), Outcome::Planned(c))
+            if zero_deviation_split(&original, &task, [&m, ""]) =>
+        {
+            check_samples(
+                &moved_loop,
+                &re.base,
+                &path_loop,
+                &c.samples,
+                c.deviation(),
+                TCP_TOL_M,
+                ANGLE_TOL_RAD,
+            )
+            .map_err(|m| TestCaseError::fail(format!("re-expressed: {m}")))?;
+            tally(|t| t.zero_deviation_split += 1);
+        }
         (Outcome::Failed(ma, ka), Outcome::Failed(mb, kb)) => {
             for m in [&ma, &mb] {
                 prop_assert!(
@@ -339,12 +395,6 @@ fn property(p: Params) -> Result<(), TestCaseError> {
                 *t.failed.entry(ka).or_default() += 1;
                 *t.messages.entry(shape).or_default() += 1;
             });
-        }
-        (Outcome::Planned(c), Outcome::Failed(m, _))
-        | (Outcome::Failed(m, _), Outcome::Planned(c))
-            if zero_deviation_rounding(&c, &m) =>
-        {
-            tally(|t| t.zero_deviation_split += 1);
         }
         (Outcome::Planned(_), Outcome::Failed(m, _)) => {
             return Err(TestCaseError::fail(format!(
