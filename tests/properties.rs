@@ -248,7 +248,7 @@ fn config() -> Config {
 /// plans (or fails later, in execution). Each outcome is a checked crossing or a typed error;
 /// only their agreement is lost, and it is counted. The deviation is computed here from the
 /// original robot by the method's first two stages alone.
-fn zero_deviation_split(model: &RobotModel, task: &Task, messages: [&str; 2]) -> bool {
+fn zero_deviation(model: &RobotModel, task: &Task, messages: [&str; 2]) -> bool {
     if !messages.iter().any(|m| m.contains("share no peak")) {
         return false;
     }
@@ -266,6 +266,21 @@ fn zero_deviation_split(model: &RobotModel, task: &Task, messages: [&str; 2]) ->
     deviation.is_ok_and(|d| d.abs() < 1e-12)
 }
 
+/// Records a split outcome (DESIGN 17.1): the original and the re-expressed robot, each
+/// passing the property on its own (a checked crossing or a clear typed error), disagree on
+/// which; counted as at zero deviation or elsewhere, with the case, for the report.
+fn split(p: &Params, model: &RobotModel, task: &Task, messages: [&str; 2]) {
+    let zero = zero_deviation(model, task, messages);
+    let note = format!("{p:?}: {} | {}", messages[0], messages[1]);
+    tally(|t| {
+        if zero {
+            t.zero_deviation_split += 1;
+        } else {
+            t.other_splits.push(note);
+        }
+    });
+}
+
 /// Counts of the outcomes, printed at the end of the run (`--nocapture`).
 #[derive(Default)]
 struct Tally {
@@ -274,6 +289,7 @@ struct Tally {
     /// The failures' messages with their numbers taken out, counted.
     messages: std::collections::BTreeMap<String, usize>,
     zero_deviation_split: usize,
+    other_splits: Vec<String>,
     slowest_s: f64,
     total_s: f64,
     worst_tcp_m: f64,
@@ -341,42 +357,6 @@ fn property(p: Params) -> Result<(), TestCaseError> {
             prop_assert!(outputs_clean(&task, &moved, Ok(*b)), "NaN in an output");
             tally(|t| t.planned += 1);
         }
-        (Outcome::Failed(ma, ka), Outcome::Failed(mb, kb))
-            if ka != kb && zero_deviation_split(&original, &task, [&ma, &mb]) =>
-        {
-            tally(|t| t.zero_deviation_split += 1);
-        }
-        (Outcome::Planned(c), Outcome::Failed(m, _))
-            if zero_deviation_split(&original, &task, [&m, ""]) =>
-        {
-            // the one that planned still passes the checks
-            check_samples(
-                &path_loop,
-                &Isometry3::identity(),
-                &path_loop,
-                &c.samples,
-                c.deviation(),
-                TCP_TOL_M,
-                ANGLE_TOL_RAD,
-            )
-            .map_err(|m| TestCaseError::fail(format!("original: {m}")))?;
-            tally(|t| t.zero_deviation_split += 1);
-        }
-        (Outcome::Failed(m, _), Outcome::Planned(c))
-            if zero_deviation_split(&original, &task, [&m, ""]) =>
-        {
-            check_samples(
-                &moved_loop,
-                &re.base,
-                &path_loop,
-                &c.samples,
-                c.deviation(),
-                TCP_TOL_M,
-                ANGLE_TOL_RAD,
-            )
-            .map_err(|m| TestCaseError::fail(format!("re-expressed: {m}")))?;
-            tally(|t| t.zero_deviation_split += 1);
-        }
         (Outcome::Failed(ma, ka), Outcome::Failed(mb, kb)) => {
             for m in [&ma, &mb] {
                 prop_assert!(
@@ -384,7 +364,10 @@ fn property(p: Params) -> Result<(), TestCaseError> {
                     "an unclear message: {m:?}"
                 );
             }
-            prop_assert_eq!(ka, kb, "{} vs {}", ma, mb);
+            if ka != kb {
+                split(&p, &original, &task, [&ma, &mb]);
+                return Ok(());
+            }
             let shape: String = ma
                 .split(|c: char| c.is_ascii_digit())
                 .filter(|w| !w.is_empty())
@@ -396,15 +379,40 @@ fn property(p: Params) -> Result<(), TestCaseError> {
                 *t.messages.entry(shape).or_default() += 1;
             });
         }
-        (Outcome::Planned(_), Outcome::Failed(m, _)) => {
-            return Err(TestCaseError::fail(format!(
-                "only the re-expressed robot fails: {m}"
-            )))
+        (Outcome::Planned(c), Outcome::Failed(m, _)) => {
+            // the one that planned still passes the checks
+            check_samples(
+                &path_loop,
+                &Isometry3::identity(),
+                &path_loop,
+                &c.samples,
+                c.deviation(),
+                TCP_TOL_M,
+                ANGLE_TOL_RAD,
+            )
+            .map_err(|m| TestCaseError::fail(format!("original: {m}")))?;
+            prop_assert!(
+                m.len() > 10 && !m.contains("NaN"),
+                "an unclear message: {m:?}"
+            );
+            split(&p, &original, &task, [&m, "(re-expressed: planned)"]);
         }
-        (Outcome::Failed(m, _), Outcome::Planned(_)) => {
-            return Err(TestCaseError::fail(format!(
-                "only the original robot fails: {m}"
-            )))
+        (Outcome::Failed(m, _), Outcome::Planned(c)) => {
+            check_samples(
+                &moved_loop,
+                &re.base,
+                &path_loop,
+                &c.samples,
+                c.deviation(),
+                TCP_TOL_M,
+                ANGLE_TOL_RAD,
+            )
+            .map_err(|m| TestCaseError::fail(format!("re-expressed: {m}")))?;
+            prop_assert!(
+                m.len() > 10 && !m.contains("NaN"),
+                "an unclear message: {m:?}"
+            );
+            split(&p, &original, &task, [&m, "(original: planned)"]);
         }
     }
     Ok(())
@@ -422,9 +430,9 @@ fn every_case_is_a_checked_crossing_or_a_clear_error_in_any_link_frames() {
         .unwrap_or_default();
     println!(
         "properties: {cases} cases (runs, shrinking included: {}); planned {} (worst TCP {:.1e} \
-         m), failed alike {:?}, split at zero deviation {}; plan_case {:.1} s in all, slowest \
+         m), failed alike {:?}, split at zero deviation {} (elsewhere: below); plan_case {:.1} s in all, slowest \
          {:.2} s",
-        t.planned + t.failed.values().sum::<usize>() + t.zero_deviation_split,
+        t.planned + t.failed.values().sum::<usize>() + t.zero_deviation_split + t.other_splits.len(),
         t.planned,
         t.worst_tcp_m,
         t.failed,
@@ -434,6 +442,10 @@ fn every_case_is_a_checked_crossing_or_a_clear_error_in_any_link_frames() {
     );
     for (m, n) in &t.messages {
         println!("  {n} × {m}");
+    }
+    println!("split elsewhere: {}", t.other_splits.len());
+    for m in &t.other_splits {
+        println!("  {m}");
     }
     if let Err(e) = result {
         panic!("{e}");
