@@ -3,7 +3,7 @@
 //! acceleration limits and series orders, on the three robots shipped (`urdf/ma1400.urdf`,
 //! `urdf/m710ic50e.urdf`, the vendor `tests/data/fanuc_m710ic50.urdf`) **re-expressed in random
 //! link frames and a random base placement** (tests/common/reframe.rs): the kinematics is the
-//! same, so the planned crossing must be the same.
+//! same, so the planned crossing should be the same.
 //!
 //! Property, for every case: the original and the re-expressed robot both either
 //!
@@ -15,6 +15,8 @@
 //!   the table written from it; or
 //! - fail with the same kind of typed error, whose message names something and has no `NaN`;
 //!
+//! where they disagree (a split: a decision exactly at a limit, taken by rounding), each side
+//! must pass on its own, and the split is counted and listed, not failed (DESIGN 17.1);
 //! and never panic or hang: each plan runs under a watchdog (tests/common/watchdog.rs) with a
 //! deadline of [`DEADLINE`], and its wall time is reported.
 //!
