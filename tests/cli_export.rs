@@ -6,8 +6,9 @@
 
 mod common;
 
+use common::Csv;
+
 use common::{wristcross, write_task};
-use std::path::Path;
 use tempfile::TempDir;
 use wristcross::exit_codes;
 
@@ -22,31 +23,6 @@ const NAMES: [&str; 6] = [
 
 /// Half a unit of the CSV's last decimal (ten decimals), and the rounding of a conversion.
 const CSV_HALF_UNIT: f64 = 0.5e-10;
-
-struct Csv {
-    header: Vec<String>,
-    rows: Vec<Vec<String>>,
-}
-
-impl Csv {
-    fn read(path: &Path) -> Csv {
-        let mut r = csv::Reader::from_path(path).unwrap();
-        let header = r.headers().unwrap().iter().map(String::from).collect();
-        let rows = r
-            .records()
-            .map(|x| x.unwrap().iter().map(String::from).collect())
-            .collect();
-        Csv { header, rows }
-    }
-    fn num(&self, row: usize, name: &str) -> f64 {
-        let c = self
-            .header
-            .iter()
-            .position(|h| h == name)
-            .unwrap_or_else(|| panic!("no column {name} in {:?}", self.header));
-        self.rows[row][c].parse().unwrap()
-    }
-}
 
 /// The task body shared by the tests: one MA1400 case over a short window, 10 ms samples.
 const BODY: &str = "window: 10\nsample_period: 0.01\ncases:\n  - {name: c, deflection: -8}\n";

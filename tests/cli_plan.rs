@@ -6,40 +6,14 @@
 
 mod common;
 
+use common::Csv;
+
 use common::{loop_of, wristcross, write_task};
 use std::collections::HashMap;
-use std::path::Path;
 use tempfile::TempDir;
 use wristcross::closed_loop::TiltCentre;
 use wristcross::exit_codes;
 use wristcross::joints::theta9_loop;
-
-/// A CSV file: header and rows of cells.
-struct Csv {
-    header: Vec<String>,
-    rows: Vec<Vec<String>>,
-}
-
-impl Csv {
-    fn read(path: &Path) -> Csv {
-        let mut r = csv::Reader::from_path(path).unwrap();
-        let header = r.headers().unwrap().iter().map(String::from).collect();
-        let rows = r
-            .records()
-            .map(|x| x.unwrap().iter().map(String::from).collect())
-            .collect();
-        Csv { header, rows }
-    }
-    fn col(&self, name: &str) -> usize {
-        self.header
-            .iter()
-            .position(|h| h == name)
-            .unwrap_or_else(|| panic!("no column {name} in {:?}", self.header))
-    }
-    fn num(&self, row: usize, name: &str) -> f64 {
-        self.rows[row][self.col(name)].parse().unwrap()
-    }
-}
 
 fn task(dir: &TempDir, body: &str) -> std::path::PathBuf {
     write_task(dir, "urdf/ma1400.urdf", body)

@@ -6,9 +6,10 @@
 
 mod common;
 
+use common::Csv;
+
 use common::{repo_file, wristcross, write_task, Rng};
 use nalgebra::{Point3, Vector3};
-use std::path::Path;
 use tempfile::TempDir;
 use wristcross::closed_loop::{LoopSetup, RobotModel, TiltCentre, DEFAULT_PIVOT_M};
 use wristcross::exit_codes;
@@ -476,33 +477,6 @@ fn a_tcp_posture_in_the_task_is_solved_then_joint5_moved() {
 }
 
 // ---- the UR5 sweep ----
-
-/// One CSV: header and rows.
-struct Csv {
-    header: Vec<String>,
-    rows: Vec<Vec<String>>,
-}
-
-impl Csv {
-    fn read(path: &Path) -> Csv {
-        let mut r = csv::Reader::from_path(path).unwrap();
-        let header = r.headers().unwrap().iter().map(String::from).collect();
-        let rows = r
-            .records()
-            .map(|x| x.unwrap().iter().map(String::from).collect())
-            .collect();
-        Csv { header, rows }
-    }
-    fn col(&self, name: &str) -> usize {
-        self.header
-            .iter()
-            .position(|h| h == name)
-            .unwrap_or_else(|| panic!("no column {name}"))
-    }
-    fn num(&self, row: usize, name: &str) -> f64 {
-        self.rows[row][self.col(name)].parse().unwrap()
-    }
-}
 
 #[test]
 fn the_ur5_at_a_bent_elbow_plans_every_deflection_without_reversal() {

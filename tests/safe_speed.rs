@@ -138,13 +138,22 @@ fn the_highest_safe_speed_is_safe_and_ten_percent_more_is_not_for_every_shipped_
                 rate[binding],
                 limits[binding]
             );
-            // the TCP moves at that speed (forward kinematics of the sampled angles; a chord
-            // of a 0.3 m circle over one sample is shorter than its arc by far less than 1e-6)
+            // the TCP moves at that speed (forward kinematics of the sampled angles): over one
+            // sample it covers the chord of an arc of radius r = the travel per radian of θ9,
+            // 2r·sin(vT/2r), or on a line seam vT itself
             let (vmax, vmin) = tcp_speed_range(robot, &at, period);
+            let r = at.tcp_travel_m_per_rad;
+            let arc = safe.speed_m_s * period;
+            let chord = if at.line {
+                arc
+            } else {
+                2.0 * r * (arc / (2.0 * r)).sin()
+            };
+            let want = chord / period;
             assert!(
-                (vmax - safe.speed_m_s).abs() <= 1e-6 * safe.speed_m_s.max(1.0)
-                    && (vmin - safe.speed_m_s).abs() <= 1e-6 * safe.speed_m_s.max(1.0),
-                "{what}: TCP at {vmin}..{vmax} m/s, asked {}",
+                (vmax - want).abs() <= 1e-6 * want.max(1.0)
+                    && (vmin - want).abs() <= 1e-6 * want.max(1.0),
+                "{what}: TCP at {vmin}..{vmax} m/s over a sample, {want} for the speed asked, {}",
                 safe.speed_m_s
             );
             assert!(

@@ -212,3 +212,38 @@ pub fn plan_task_cases(
         })
         .collect()
 }
+
+/// A CSV file as text cells: its header and rows (the outputs the CLI tests read back).
+pub struct Csv {
+    /// The column names.
+    pub header: Vec<String>,
+    /// The rows, cell by cell.
+    pub rows: Vec<Vec<String>>,
+}
+
+impl Csv {
+    /// Reads the CSV at `path`.
+    pub fn read(path: &Path) -> Csv {
+        let mut r =
+            csv::Reader::from_path(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        let header = r.headers().unwrap().iter().map(String::from).collect();
+        let rows = r
+            .records()
+            .map(|x| x.unwrap().iter().map(String::from).collect())
+            .collect();
+        Csv { header, rows }
+    }
+
+    /// The index of column `name`.
+    pub fn col(&self, name: &str) -> usize {
+        self.header
+            .iter()
+            .position(|h| h == name)
+            .unwrap_or_else(|| panic!("no column {name} in {:?}", self.header))
+    }
+
+    /// The number in row `row`, column `name`.
+    pub fn num(&self, row: usize, name: &str) -> f64 {
+        self.rows[row][self.col(name)].parse().unwrap()
+    }
+}
