@@ -13,13 +13,13 @@
 #   seam: {line: ...}  the TCP along a straight line, the tool direction constant:
 #     start, end       m: the trajectory runs from start to end
 #     tool_direction   optional: default the reference posture's tool direction
-# On a line θ9 is the TCP's travel (mm in the outputs), `traversal_rate` the TCP speed in m/s,
-# and `rate_limit` joint 4's turn per metre (rad/m); `acceleration_limit` is at 1 m/s.
+# On a line θ9 is the TCP's travel (mm in the outputs) and `rate_limit` joint 4's turn per
+# metre (rad/m); `acceleration_limit` is at 1 m/s. `speed` is the TCP's along every seam (m/s).
 # Every case reports its equivalent deflection: the paper's deflection with the same
 # least-maximum tool deviation (docs/DESIGN.md 15.4).
 
 robot: ../urdf/ma1400.urdf
-traversal_rate: 0.1
+speed: 0.02   # m/s: 20 mm/s, a welding speed
 rate_limit: 48
 acceleration_limit: 5000
 output: out/seams_ma1400
