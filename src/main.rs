@@ -133,6 +133,9 @@ struct BatchArgs {
     /// same inputs give byte-identical outputs.
     #[arg(long)]
     timings: bool,
+    /// Cases computed at once (default: one per core); the outputs are the same for any number.
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u16).range(1..))]
+    jobs: Option<u16>,
 }
 
 impl BatchArgs {
@@ -144,6 +147,7 @@ impl BatchArgs {
             tilt: self.tilt_about.map(tilt_centre),
             timings: self.timings,
             export: None,
+            jobs: self.jobs.map(usize::from),
         };
         Ok((self.task, overrides, terminal))
     }

@@ -142,6 +142,9 @@ pub struct Overrides {
     pub timings: bool,
     /// The trajectory export of `plan` (`plan --export`), overriding the task's `export`.
     pub export: Option<crate::report::trajectory::ExportFormat>,
+    /// Cases planned at once (`--jobs`, ≥ 1); `None`: one per core. The outputs do not depend
+    /// on it: each case is computed alone and the results are kept in task order.
+    pub jobs: Option<usize>,
 }
 
 /// A task as a batch command runs it: the task with the command line's overrides, its robot
@@ -156,6 +159,8 @@ pub struct Batch {
     pub reference: Vec<PaperRow>,
     /// Arm singularities near the reference postures (DESIGN 13.5), for standard error.
     pub warnings: Vec<PostureWarning>,
+    /// Cases run at once ([`Overrides::jobs`]).
+    pub jobs: Option<usize>,
 }
 
 impl Batch {
@@ -210,28 +215,44 @@ impl Batch {
             model,
             reference,
             warnings,
+            jobs: overrides.jobs,
         })
     }
 
-    /// Runs `f` on every case in task order, with the paper's row at its deflection;
-    /// `progress` is called after each case with (done, total).
-    pub fn run<T>(
+    /// Runs `f` on every case, with the paper's row at its deflection, [`Batch::jobs`] cases at
+    /// once (rayon); the results are in task order whatever the number of jobs. `progress` is
+    /// called after each case with (cases done, total), from the thread that did it.
+    pub fn run<T: Send>(
         &self,
-        mut f: impl FnMut(&Case, Option<PaperRow>) -> T,
-        mut progress: impl FnMut(usize, usize),
+        f: impl Fn(&Case, Option<PaperRow>) -> T + Sync,
+        progress: impl Fn(usize, usize) + Sync,
     ) -> Vec<T> {
+        use rayon::prelude::*;
+        use std::sync::atomic::{AtomicUsize, Ordering};
         let total = self.task.cases.len();
-        let mut out = Vec::with_capacity(total);
-        for (i, case) in self.task.cases.iter().enumerate() {
+        let done = AtomicUsize::new(0);
+        let one = |case: &Case| {
             // a seam has no deflection, and no row of the paper's tables
             let paper = match case.seam {
                 None => row_at(&self.reference, case.deflection_rad.to_degrees()).cloned(),
                 Some(_) => None,
             };
-            out.push(f(case, paper));
-            progress(i + 1, total);
+            let out = f(case, paper);
+            progress(done.fetch_add(1, Ordering::Relaxed) + 1, total);
+            out
+        };
+        let all = || self.task.cases.par_iter().map(one).collect();
+        match self.jobs {
+            Some(1) => self.task.cases.iter().map(one).collect(),
+            // a pool that cannot be built leaves rayon's global one (one thread per core)
+            n => match rayon::ThreadPoolBuilder::new()
+                .num_threads(n.unwrap_or(0))
+                .build()
+            {
+                Ok(pool) => pool.install(all),
+                Err(_) => all(),
+            },
         }
-        out
     }
 }
 
@@ -239,7 +260,7 @@ impl Batch {
 pub fn analyze(
     task_path: &Path,
     overrides: &Overrides,
-    progress: impl FnMut(usize, usize),
+    progress: impl Fn(usize, usize) + Sync,
 ) -> Result<AnalyzeReport, AnalyzeError> {
     let batch = Batch::load(task_path, overrides)?;
     let cases = batch.run(

@@ -542,7 +542,7 @@ pub fn check_limits(robot: &Robot, samples: &[TrajectorySample]) -> Vec<LimitVio
 pub fn plan(
     task_path: &Path,
     overrides: &PlanOverrides,
-    progress: impl FnMut(usize, usize),
+    progress: impl Fn(usize, usize) + Sync,
 ) -> Result<PlanReport, AnalyzeError> {
     let batch = Batch::load(task_path, overrides)?;
     let joint_map = batch.task.joint_map(&batch.model.robot.joint_names())?;
