@@ -147,6 +147,24 @@ fn ours(c: &Case, order: usize) -> Result<Trace, String> {
     trace_actual(&c.follower(order), &c.start, c.end_theta9(), 1).map_err(|e| e.to_string())
 }
 
+/// Our common task at order 10 with the path evaluated at 10 points a step (about 1 ms apart
+/// at C9 = 1 rad/s: some 105 steps a case) and each point's closure error computed by forward
+/// kinematics, as `trace --sub` does: the counterpart of a sampled output.
+fn ours_sampled(c: &Case) -> Result<Trace, String> {
+    trace_actual(&c.follower(10), &c.start, c.end_theta9(), 10).map_err(|e| e.to_string())
+}
+
+/// Our truncation tolerance of the coarser comparison (rad): closure errors nearer the
+/// paper's (1e-8 to 1e-6 m, DESIGN 11.8) than our default 1e-12 gives.
+const COARSE_TRUNCATION_RAD: f64 = 1e-9;
+
+/// Our common task at order 10 with [`COARSE_TRUNCATION_RAD`].
+fn ours_coarse(c: &Case) -> Result<Trace, String> {
+    let mut f = c.follower(10);
+    f.settings.truncation_tol_rad = COARSE_TRUNCATION_RAD;
+    trace_actual(&f, &c.start, c.end_theta9(), 1).map_err(|e| e.to_string())
+}
+
 /// Our crossing at `order`: locate, least maximum, plan, execute (as `benches/plan.rs`).
 fn crossing(c: &Case, order: usize) -> Result<(), String> {
     let f = Follower {
@@ -269,6 +287,10 @@ enum Corrector {
     /// so that the closure error after it is the target (error ∝ h⁶: the predictor's h³,
     /// squared by the iteration).
     OneIteration,
+    /// As `ToTolerance { delta: 1e-2 }` with every step at most [`K_SPACING_RAD`] of θ9: the
+    /// corrected points are a 1 ms sampling of the path (at C9 = 1 rad/s), as a controller
+    /// reads it.
+    Sampled,
     /// As `OneIteration`, and the predictor polynomial must also meet the closure error at
     /// mid-step (error ∝ h³ there): the path between step ends as accurate as our series
     /// gives it (the dense output a 1 ms sampling reads).
@@ -339,11 +361,22 @@ fn second_order(
             cap = if s > 0.0 { hi - q[J9] } else { q[J9] - lo };
         }
         let mut hs = h.min(cap);
+        if st.corrector == Corrector::Sampled {
+            // 1 mrad of θ9: in joint-4 parameter that is |C4/C9| mrad of θ4
+            hs = hs.min(match param {
+                Param::J9(_) => K_SPACING_RAD,
+                Param::J4(_) => K_SPACING_RAD * r.abs(),
+            });
+        }
         loop {
             let predicted: LoopPosture =
                 std::array::from_fn(|j| q[j] + c[j] * hs + 0.5 * cd[j] * hs * hs);
             let accept = match st.corrector {
-                Corrector::ToTolerance { delta } => {
+                Corrector::ToTolerance { .. } | Corrector::Sampled => {
+                    let delta = match st.corrector {
+                        Corrector::ToTolerance { delta } => delta,
+                        _ => 1e-2,
+                    };
                     newton(f, &predicted, &param.passive(), st.tol, 4).and_then(|(qc, it)| {
                         let err = (0..LOOP_JOINTS)
                             .map(|j| (qc[j] - predicted[j]).abs())
@@ -566,6 +599,72 @@ fn k_solver(tol: f64) -> k::JacobianIkSolver<f64> {
     k::JacobianIkSolver::new(tol, tol, 1.0, 50)
 }
 
+/// Runs the second-order follower with each corrector setting to the closure errors `tol`
+/// (per case), prints its figures (ends compared with ours, `ends`), and returns the fastest
+/// Newton-to-tolerance setting that completes every case on our branch.
+fn pc_sweep(cases: &[Case], tol: &[f64], ends: &[LoopPosture]) -> Corrector {
+    let n = cases.len();
+    eprintln!(
+        "corrector | ok | steps | rejected | Newton its | max closure | max closure mid-step | \
+         ms per case | worst end vs ours (rad)"
+    );
+    let mut best = (f64::INFINITY, Corrector::ToTolerance { delta: 1e-3 });
+    let mut variants: Vec<Corrector> = [3e-2, 1e-2, 3e-3, 1e-3, 3e-4]
+        .map(|delta| Corrector::ToTolerance { delta })
+        .to_vec();
+    variants.push(Corrector::Sampled);
+    variants.push(Corrector::OneIteration);
+    variants.push(Corrector::Dense);
+    for corrector in variants {
+        let (mut okc, mut steps, mut rej, mut its, mut cl, mut mid, mut t, mut dev) =
+            (0, 0, 0, 0, 0.0_f64, 0.0_f64, 0.0, 0.0_f64);
+        for (i, cs) in cases.iter().enumerate() {
+            let st = PcSettings {
+                corrector,
+                tol: tol[i],
+                measure_mid: true,
+            };
+            let f = cs.follower(10);
+            if let Ok(r) = second_order(&f, &cs.start, cs.end_theta9(), st) {
+                okc += 1;
+                steps += r.steps;
+                rej += r.rejected;
+                its += r.newton_iterations;
+                cl = cl.max(r.closure);
+                mid = mid.max(r.closure_mid);
+                dev = dev.max(
+                    (0..LOOP_JOINTS)
+                        .map(|j| (r.end[j] - ends[i][j]).abs())
+                        .fold(0.0, f64::max),
+                );
+                let st = PcSettings {
+                    measure_mid: false,
+                    ..st
+                };
+                t += time_of(|| second_order(&f, &cs.start, cs.end_theta9(), st));
+            }
+        }
+        let per = t / okc.max(1) as f64 * 1e3;
+        eprintln!(
+            "{corrector:?} | {okc:>2} | {steps:>6} | {rej:>5} | {its:>6} | {cl:.2e} | {mid:.2e} | \
+             {per:.4} | {dev:.1e}"
+        );
+        if okc == n
+            && dev < 1e-6
+            && per < best.0
+            && matches!(corrector, Corrector::ToTolerance { .. })
+        {
+            best = (per, corrector);
+        }
+    }
+    let fastest = best.1;
+    eprintln!(
+        "second order timed with {fastest:?} (the fastest Newton-to-tolerance setting that \
+         completes all {n} and ends where ours does) and with OneIteration"
+    );
+    fastest
+}
+
 // ---------------------------------------------------------------------------------------------
 
 fn time_of<T>(mut f: impl FnMut() -> T) -> f64 {
@@ -654,64 +753,9 @@ fn benches(c: &mut Criterion) {
         "\nsecond-order rates and their derivatives vs the series at order 2: largest \
          difference {worst_rel:.1e} (relative)"
     );
-    let tol = |i: usize| closure10[i].max(CLOSURE_FLOOR);
-    eprintln!(
-        "corrector | ok | steps | rejected | Newton its | max closure | max closure mid-step | \
-         ms per case | worst end vs ours (rad)"
-    );
-    let mut best = (f64::INFINITY, Corrector::ToTolerance { delta: 1e-3 });
-    let mut variants: Vec<Corrector> = [3e-2, 1e-2, 3e-3, 1e-3, 3e-4]
-        .map(|delta| Corrector::ToTolerance { delta })
-        .to_vec();
-    variants.push(Corrector::OneIteration);
-    variants.push(Corrector::Dense);
-    for corrector in variants {
-        let (mut okc, mut steps, mut rej, mut its, mut cl, mut mid, mut t, mut dev) =
-            (0, 0, 0, 0, 0.0_f64, 0.0_f64, 0.0, 0.0_f64);
-        for (i, cs) in cases.iter().enumerate() {
-            let st = PcSettings {
-                corrector,
-                tol: tol(i),
-                measure_mid: true,
-            };
-            let f = cs.follower(10);
-            if let Ok(r) = second_order(&f, &cs.start, cs.end_theta9(), st) {
-                okc += 1;
-                steps += r.steps;
-                rej += r.rejected;
-                its += r.newton_iterations;
-                cl = cl.max(r.closure);
-                mid = mid.max(r.closure_mid);
-                dev = dev.max(
-                    (0..LOOP_JOINTS)
-                        .map(|j| (r.end[j] - ends10[i][j]).abs())
-                        .fold(0.0, f64::max),
-                );
-                let st = PcSettings {
-                    measure_mid: false,
-                    ..st
-                };
-                t += time_of(|| second_order(&f, &cs.start, cs.end_theta9(), st));
-            }
-        }
-        let per = t / okc.max(1) as f64 * 1e3;
-        eprintln!(
-            "{corrector:?} | {okc:>2} | {steps:>6} | {rej:>5} | {its:>6} | {cl:.2e} | {mid:.2e} | \
-             {per:.4} | {dev:.1e}"
-        );
-        if okc == n
-            && dev < 1e-6
-            && per < best.0
-            && matches!(corrector, Corrector::ToTolerance { .. })
-        {
-            best = (per, corrector);
-        }
-    }
-    let fastest = best.1;
-    eprintln!(
-        "second order timed with {fastest:?} (the fastest Newton-to-tolerance setting that \
-         completes all {n} and ends where ours does) and with OneIteration"
-    );
+    let tol10: Vec<f64> = closure10.iter().map(|e| e.max(CLOSURE_FLOOR)).collect();
+    let tol = |i: usize| tol10[i];
+    let fastest = pc_sweep(&cases, &tol10, &ends10);
     // ours inside the steps: the series evaluated at mid-step (trace with 2 samples a step)
     let mut ours_mid = 0.0_f64;
     for cs in &cases {
@@ -722,11 +766,54 @@ fn benches(c: &mut Criterion) {
         }
     }
     eprintln!("ours at order 10, max closure at mid-step: {ours_mid:.2e}");
+    let (mut pts, mut cl, mut t) = (0, 0.0_f64, 0.0);
+    for cs in &cases {
+        if let Ok(tr) = ours_sampled(cs) {
+            pts += tr.samples.len();
+            cl = cl.max(trace_closure(&tr));
+            t += time_of(|| ours_sampled(cs));
+        }
+    }
+    eprintln!(
+        "ours at order 10 sampled 10 points a step: {:.0} points per case, max closure {cl:.2e}, \
+         {:.4} ms per case",
+        pts as f64 / n as f64,
+        t / n as f64 * 1e3
+    );
     eprintln!(
         "order-10 closure error per case (the peers' target): {:.1e} .. {:.1e}",
         closure10.iter().copied().fold(f64::INFINITY, f64::min),
         closure10.iter().copied().fold(0.0, f64::max)
     );
+
+    // the same comparison at a coarser closure error
+    eprintln!(
+        "\n== common task, order 10 at truncation tolerance {COARSE_TRUNCATION_RAD:e} rad, \
+         the second order to its closure error =="
+    );
+    let mut tol_coarse = vec![0.0; n];
+    let mut ends_coarse = vec![[0.0; 9]; n];
+    let (mut steps, mut t, mut mid) = (0, 0.0, 0.0_f64);
+    for (i, cs) in cases.iter().enumerate() {
+        let tr = ours_coarse(cs).expect("order 10, coarse");
+        steps += tr.steps;
+        tol_coarse[i] = trace_closure(&tr).max(CLOSURE_FLOOR);
+        ends_coarse[i] = tr.samples.last().map_or(cs.start, |s| s.q);
+        t += time_of(|| ours_coarse(cs));
+        let mut f = cs.follower(10);
+        f.settings.truncation_tol_rad = COARSE_TRUNCATION_RAD;
+        if let Ok(tr) = trace_actual(&f, &cs.start, cs.end_theta9(), 2) {
+            for smp in tr.samples.iter().filter(|x| !x.step_end) {
+                mid = mid.max(smp.closure.position_m.max(smp.closure.angle_rad));
+            }
+        }
+    }
+    eprintln!(
+        "ours: {steps} steps, max closure {:.2e} (mid-step {mid:.2e}), {:.4} ms per case",
+        tol_coarse.iter().copied().fold(0.0, f64::max),
+        t / n as f64 * 1e3
+    );
+    let fastest_coarse = pc_sweep(&cases, &tol_coarse, &ends_coarse);
 
     // the crossing at each order
     eprintln!("\n== crossing (locate + least max + plan + execute), {n} cases ==");
@@ -789,8 +876,19 @@ fn benches(c: &mut Criterion) {
                 },
             );
         }
+        g.bench_function(
+            format!("order 10, sampled 10 points a step ({n} cases)"),
+            |b| {
+                b.iter(|| {
+                    for cs in &cases {
+                        black_box(ours_sampled(cs).ok());
+                    }
+                })
+            },
+        );
         for (name, corrector) in [
             ("Newton to tolerance", fastest),
+            ("sampled", Corrector::Sampled),
             ("one iteration", Corrector::OneIteration),
             ("dense", Corrector::Dense),
         ] {
@@ -800,6 +898,40 @@ fn benches(c: &mut Criterion) {
                         let st = PcSettings {
                             corrector,
                             tol: tol(i),
+                            measure_mid: false,
+                        };
+                        let f = cs.follower(10);
+                        black_box(second_order(&f, &cs.start, cs.end_theta9(), st).ok());
+                    }
+                })
+            });
+        }
+        g.finish();
+    }
+    {
+        let mut g = c.benchmark_group("common task, coarse");
+        g.bench_function(
+            format!("order 10, truncation {COARSE_TRUNCATION_RAD:e} ({n} cases)"),
+            |b| {
+                b.iter(|| {
+                    for cs in &cases {
+                        black_box(ours_coarse(cs).ok());
+                    }
+                })
+            },
+        );
+        for (name, corrector) in [
+            ("Newton to tolerance", fastest_coarse),
+            ("sampled", Corrector::Sampled),
+            ("one iteration", Corrector::OneIteration),
+            ("dense", Corrector::Dense),
+        ] {
+            g.bench_function(format!("second order, {name} ({n} cases)"), |b| {
+                b.iter(|| {
+                    for (i, cs) in cases.iter().enumerate() {
+                        let st = PcSettings {
+                            corrector,
+                            tol: tol_coarse[i],
                             measure_mid: false,
                         };
                         let f = cs.follower(10);
@@ -846,9 +978,14 @@ fn benches(c: &mut Criterion) {
             g.bench_function(format!("{}: ours order 10", cs.label), |b| {
                 b.iter(|| black_box(ours(cs, 10).ok()))
             });
+            let pts = ours_sampled(cs).map_or(0, |t| t.samples.len());
+            g.bench_function(format!("{}: ours order 10, {pts} points", cs.label), |b| {
+                b.iter(|| black_box(ours_sampled(cs).ok()))
+            });
             let f = cs.follower(10);
             for (name, corrector) in [
                 ("Newton to tolerance", fastest),
+                ("sampled", Corrector::Sampled),
                 ("one iteration", Corrector::OneIteration),
                 ("dense", Corrector::Dense),
             ] {

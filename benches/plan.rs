@@ -3,9 +3,9 @@
 //! the least-maximum point, Sections 3.1-3.2), *plan* (intercepts, θ9sing, start points,
 //! limits and matching, Sections 3.3-3.4.3), *execute* (the maneuver, Section 3.5); the actual
 //! path before and after the maneuver is timed on its own. No classification, no sampling, no
-//! file output. Criterion times the whole batch; the per-stage mean and worst over the cases of
-//! a final pass are printed beside the paper's (Java, Intel i5 2.5 GHz): 0.038 / 0.514 /
-//! 0.431 ms, mean 0.983 ms, worst 1.335 ms.
+//! file output. Criterion times the whole batch; the per-stage mean and worst over the cases
+//! (each case's fastest of five final passes) are printed beside the paper's (Java, Intel i5
+//! 2.5 GHz): 0.038 / 0.514 / 0.431 ms, mean 0.983 ms, worst 1.335 ms.
 
 #![allow(missing_docs)]
 
@@ -72,7 +72,16 @@ fn benches(c: &mut Criterion) {
             .collect::<Vec<Times>>()
     };
     c.bench_function("plan 29 table cases", |b| b.iter(|| black_box(run())));
-    let times = run();
+    // per case, the pass of least total time out of five: one pass on a shared machine
+    // catches whatever else ran at that moment
+    let mut times = run();
+    for _ in 1..5 {
+        for (best, t) in times.iter_mut().zip(run()) {
+            if t[0] + t[1] + t[2] < best[0] + best[1] + best[2] {
+                *best = t;
+            }
+        }
+    }
     let n = times.len() as f64;
     let ms = |i: usize| {
         let mean = times.iter().map(|t| t[i]).sum::<f64>() / n * 1e3;
