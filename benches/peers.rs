@@ -11,8 +11,12 @@
 //!      the joint rates `C` and their derivatives `Ċ` from the loop's joint screws (first and
 //!      second order of Eq. (A3)-(A4) by hand), a Taylor predictor `θ + C h + Ċ h²/2`, and a
 //!      Newton corrector on the same passive joints, run to the **closure error our order-10
-//!      trace reached on that case** (the fairness condition); the step adapts to a target
-//!      predictor error and the same parameter switch as ours.
+//!      trace reached on that case** (the fairness condition), with the same parameter switch
+//!      as ours, in four ways ([`Corrector`]): Newton to the closure error at each step end
+//!      (step adapted to a target predictor error, swept), one Newton iteration a step (step
+//!      adapted to the closure error), steps of at most 1 mrad of θ9 (a 1 ms sampling), and
+//!      the closure error met also at mid-step by the predictor polynomial (dense output);
+//!    - the same at a coarser closure error ([`COARSE_TRUNCATION_RAD`] for our series).
 //! 2. **The crossing** (locate + plan + execute, as `benches/plan.rs`) at each order.
 //! 3. **The `k` crate's `JacobianIkSolver`** solving each point of the exact actual path — the
 //!    desired TCP frame `ClosedLoop::desired_frame(θ9)` (θ7 = 0) at Δθ9 = 1 mrad (the default
