@@ -109,6 +109,7 @@ fn cases() -> Vec<Case> {
                 deflection_rad: case.deflection_rad,
                 pivot_m: task.pivot_m,
                 tilt: task.tilt,
+                seam: None,
             });
             let f = Follower::new(&lp);
             let q0 = locate(&f).expect("locate");
@@ -557,7 +558,7 @@ fn k_points(c: &Case) -> Vec<f64> {
 fn k_track(c: &Case, ka: &KArm, solver: &k::JacobianIkSolver<f64>, measure: bool) -> KRun {
     use k::InverseKinematicsSolver;
     let points = k_points(c);
-    let start = physical_joints(&c.start);
+    let start = physical_joints(&c.start, c.lp.roll_sign());
     ka.arm.set_joint_positions_unchecked(&start);
     let inv = ka.offset.inverse();
     let mut run = KRun {

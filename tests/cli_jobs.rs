@@ -49,9 +49,15 @@ fn one_two_and_all_cores_give_byte_identical_outputs() {
                 "{command} {task} {args:?}"
             );
             for (name, bytes) in &one.0 {
-                assert!(other.0[name] == *bytes, "{command} {task} {args:?}: {name} differs");
+                assert!(
+                    other.0[name] == *bytes,
+                    "{command} {task} {args:?}: {name} differs"
+                );
             }
-            assert!(one.1 == other.1, "{command} {task} {args:?}: the table differs");
+            assert!(
+                one.1 == other.1,
+                "{command} {task} {args:?}: the table differs"
+            );
         }
     }
 }
