@@ -891,26 +891,7 @@ fn benches(c: &mut Criterion) {
                 })
             },
         );
-        for (name, corrector) in [
-            ("Newton to tolerance", fastest),
-            ("sampled", Corrector::Sampled),
-            ("one iteration", Corrector::OneIteration),
-            ("dense", Corrector::Dense),
-        ] {
-            g.bench_function(format!("second order, {name} ({n} cases)"), |b| {
-                b.iter(|| {
-                    for (i, cs) in cases.iter().enumerate() {
-                        let st = PcSettings {
-                            corrector,
-                            tol: tol(i),
-                            measure_mid: false,
-                        };
-                        let f = cs.follower(10);
-                        black_box(second_order(&f, &cs.start, cs.end_theta9(), st).ok());
-                    }
-                })
-            });
-        }
+        second_order_variants(&mut g, &cases, fastest, &tol10);
         g.finish();
     }
     {
@@ -925,26 +906,7 @@ fn benches(c: &mut Criterion) {
                 })
             },
         );
-        for (name, corrector) in [
-            ("Newton to tolerance", fastest_coarse),
-            ("sampled", Corrector::Sampled),
-            ("one iteration", Corrector::OneIteration),
-            ("dense", Corrector::Dense),
-        ] {
-            g.bench_function(format!("second order, {name} ({n} cases)"), |b| {
-                b.iter(|| {
-                    for (i, cs) in cases.iter().enumerate() {
-                        let st = PcSettings {
-                            corrector,
-                            tol: tol_coarse[i],
-                            measure_mid: false,
-                        };
-                        let f = cs.follower(10);
-                        black_box(second_order(&f, &cs.start, cs.end_theta9(), st).ok());
-                    }
-                })
-            });
-        }
+        second_order_variants(&mut g, &cases, fastest_coarse, &tol_coarse);
         g.finish();
     }
     {
@@ -1005,6 +967,37 @@ fn benches(c: &mut Criterion) {
             }
         }
         g.finish();
+    }
+}
+
+/// The four ways of using the second-order follower (docs/benchmarks.md), each case
+/// run to its closure error `tol[i]`; `fastest` is the swept Newton-to-tolerance setting.
+fn second_order_variants(
+    g: &mut criterion::BenchmarkGroup<'_, criterion::measurement::WallTime>,
+    cases: &[Case],
+    fastest: Corrector,
+    tol: &[f64],
+) {
+    let n = cases.len();
+    for (name, corrector) in [
+        ("Newton to tolerance", fastest),
+        ("sampled", Corrector::Sampled),
+        ("one iteration", Corrector::OneIteration),
+        ("dense", Corrector::Dense),
+    ] {
+        g.bench_function(format!("second order, {name} ({n} cases)"), |b| {
+            b.iter(|| {
+                for (i, cs) in cases.iter().enumerate() {
+                    let st = PcSettings {
+                        corrector,
+                        tol: tol[i],
+                        measure_mid: false,
+                    };
+                    let f = cs.follower(10);
+                    black_box(second_order(&f, &cs.start, cs.end_theta9(), st).ok());
+                }
+            })
+        });
     }
 }
 
