@@ -10,7 +10,6 @@ use crate::method::least_max::{least_max, LeastMax, STATIONARITY_TOL};
 use crate::method::locate::locate;
 use crate::method::model::{fit_model, ModelFit};
 use crate::method::singular::{located, side_singularity, Side, SideSingularity};
-use crate::method::trace::Trace;
 use serde::Serialize;
 use std::time::Instant;
 
@@ -51,8 +50,6 @@ pub struct CaseAnalysis {
     pub deflection_rad: f64,
     /// The least-maximum point.
     pub least_max: LeastMax,
-    /// The traced actual path segments.
-    pub segments: Vec<Trace>,
     /// The class.
     pub class: PathClass,
     /// Smallest singular value of the actual path's screw matrix met.
@@ -153,7 +150,6 @@ pub fn analyze_loop(
     Ok(CaseAnalysis {
         deflection_rad: f.lp.setup.deflection_rad,
         least_max: lm,
-        segments,
         class,
         min_sigma,
         peak_ratio_loop,
