@@ -19,7 +19,7 @@ use wristcross::closed_loop::{TiltCentre, DEFAULT_PIVOT_M};
 use wristcross::commands::analyze::{analyze, Overrides};
 use wristcross::commands::compare::compare;
 use wristcross::commands::inspect::{inspect, InspectOptions};
-use wristcross::commands::plan::plan;
+use wristcross::commands::plan::{plan_streamed, CaseFiles, CaseFilesError};
 use wristcross::commands::trace::{trace, PathKind, TraceOptions};
 use wristcross::commands::CommandError;
 use wristcross::exit_codes;
@@ -453,7 +453,12 @@ fn run_plan(
     plot: bool,
 ) -> Result<(), CommandError> {
     let (bar, update) = progress_bar();
-    let report = plan(task, overrides, |done, total| update(&bar, done, total))?;
+    // each case's trajectory (and export) is written as soon as it is planned; its samples are
+    // kept only for the figures
+    let files = CaseFiles { keep: plot };
+    let mut report = plan_streamed(task, overrides, files, |done, total| {
+        update(&bar, done, total)
+    })?;
     if let Some(b) = bar {
         b.finish_and_clear();
     }
@@ -461,18 +466,15 @@ fn run_plan(
         note(&w.to_string());
     }
     // files first, then the terminal
+    match report.files_error.take() {
+        Some(CaseFilesError::Report(e)) => return Err(e.into()),
+        Some(CaseFilesError::Output(e)) => return Err(e.into()),
+        None => {}
+    }
     let dir = &report.task.output;
     create_dir(dir)?;
-    for c in &report.cases {
-        if let Ok(p) = &c.outcome {
-            let path = dir.join(format!("{}.csv", c.case.name));
-            write_atomic(&path, report.trajectory_csv(p)?.as_bytes())?;
-        }
-    }
-    let exports = report.exports()?;
-    for (name, text) in &exports {
-        write_atomic(&dir.join(name), text.as_bytes())?;
-    }
+    let planned = report.cases.len() - report.failures();
+    let exports = if report.export.is_some() { planned } else { 0 };
     let path = terminal.csv_path(dir, "summary.csv")?;
     write_atomic(&path, report.summary_csv()?.as_bytes())?;
     let figures = if plot {
@@ -494,8 +496,8 @@ fn run_plan(
     } else {
         String::new()
     };
-    if !exports.is_empty() {
-        figures_note = format!("{figures_note}, {} trajectory exports", exports.len());
+    if exports > 0 {
+        figures_note = format!("{figures_note}, {exports} trajectory exports");
     }
     note(&format!(
         "wrote {} and {} trajectories{figures_note} in {}",

@@ -215,8 +215,13 @@ pub struct CasePlan {
     pub plan: ManeuverPlan,
     /// The executed crossing.
     pub crossing: Crossing,
-    /// The sampled trajectory, joints 4 and 6 shifted by whole turns into their URDF ranges.
+    /// The sampled trajectory, joints 4 and 6 shifted by whole turns into their URDF ranges;
+    /// empty once written by a streaming `plan` ([`CasePlan::slim`]).
     pub samples: Vec<TrajectorySample>,
+    /// How many samples the trajectory has (kept when the samples are dropped).
+    pub sample_count: usize,
+    /// The trajectory's duration: the time of its last sample (s).
+    pub duration_s: f64,
     /// URDF joint limits the trajectory exceeds.
     pub violations: Vec<LimitViolation>,
     /// Largest |C4/C9| of the maneuver's samples.
@@ -252,6 +257,15 @@ pub struct CasePlan {
 }
 
 impl CasePlan {
+    /// Drops what only the trajectory files and figures need (the samples, the executed steps
+    /// and their series, the traced actual path), keeping every value of the summary: what a
+    /// streaming `plan` keeps of a case once its files are written.
+    pub fn slim(&mut self) {
+        self.samples = Vec::new();
+        self.crossing.steps = Vec::new();
+        self.actual_path = Vec::new();
+    }
+
     /// The least-maximum deviation θ7* (rad).
     pub fn deviation(&self) -> f64 {
         self.least_max.q[J7]
@@ -297,6 +311,8 @@ pub struct PlanReport {
     pub joint_map: JointMap,
     /// Arm singularities near the reference postures (DESIGN 13.5), for standard error.
     pub warnings: Vec<crate::task::PostureWarning>,
+    /// The first case file a streaming `plan` could not write ([`plan_streamed`]).
+    pub files_error: Option<CaseFilesError>,
 }
 
 impl PlanReport {
@@ -408,6 +424,8 @@ pub fn plan_case(model: &RobotModel, task: &Task, case: &Case) -> Result<CasePla
     let peak_rates = peak_rates_per_theta9(&crossing);
     let highest_safe = highest_safe_speed(&model.robot, &peak_rates, travel);
     Ok(CasePlan {
+        sample_count: samples.len(),
+        duration_s: samples.last().map_or(0.0, |s| s.time_s),
         line: lp.joint9_prismatic(),
         span,
         equivalent_deflection_rad,
@@ -538,23 +556,96 @@ pub fn check_limits(robot: &Robot, samples: &[TrajectorySample]) -> Vec<LimitVio
     out
 }
 
-/// Runs `plan` on a task file; `progress` is called after each case with (done, total).
+/// A case's files that could not be made or written by a streaming `plan`.
+#[derive(Debug, thiserror::Error)]
+pub enum CaseFilesError {
+    /// A file could not be rendered.
+    #[error(transparent)]
+    Report(#[from] ReportError),
+    /// A file could not be written.
+    #[error(transparent)]
+    Output(#[from] crate::output::OutputError),
+}
+
+/// How a streaming `plan` treats each case's files ([`plan_streamed`]).
+#[derive(Clone, Copy, Debug)]
+pub struct CaseFiles {
+    /// Keep each case's samples, steps and actual path once its files are written (for the
+    /// figures of `--plot`); otherwise they are dropped ([`CasePlan::slim`]), so that memory
+    /// does not grow with the trajectories of a large batch.
+    pub keep: bool,
+}
+
+/// Runs `plan` on a task file, holding every case's results; `progress` is called after each
+/// case with (done, total).
 pub fn plan(
     task_path: &Path,
     overrides: &PlanOverrides,
     progress: impl Fn(usize, usize) + Sync,
 ) -> Result<PlanReport, AnalyzeError> {
+    run_plan(task_path, overrides, None, progress)
+}
+
+/// Runs `plan` on a task file and writes each planned case's trajectory CSV (and export) into
+/// the task's output directory, created if need be, as soon as the case is planned, each file
+/// atomically ([`crate::output::write_atomic`]); then, unless `files.keep`, drops the case's
+/// samples. The first file that could not be written is in [`PlanReport::files_error`]; the
+/// other cases are planned and written all the same.
+pub fn plan_streamed(
+    task_path: &Path,
+    overrides: &PlanOverrides,
+    files: CaseFiles,
+    progress: impl Fn(usize, usize) + Sync,
+) -> Result<PlanReport, AnalyzeError> {
+    run_plan(task_path, overrides, Some(files), progress)
+}
+
+fn run_plan(
+    task_path: &Path,
+    overrides: &PlanOverrides,
+    files: Option<CaseFiles>,
+    progress: impl Fn(usize, usize) + Sync,
+) -> Result<PlanReport, AnalyzeError> {
     let batch = Batch::load(task_path, overrides)?;
     let joint_map = batch.task.joint_map(&batch.model.robot.joint_names())?;
     let export = overrides.export.or(batch.task.export);
-    let cases = batch.run(
-        |case, paper| PlanCaseResult {
-            case: case.clone(),
-            outcome: plan_case(&batch.model, &batch.task, case),
-            paper,
+    let dir = &batch.task.output;
+    let mut files_error = None;
+    if files.is_some() {
+        if let Err(source) = std::fs::create_dir_all(dir) {
+            files_error = Some(CaseFilesError::Output(crate::output::OutputError::Write {
+                path: dir.clone(),
+                source,
+            }));
+        }
+    }
+    let robot = &batch.model.robot;
+    let results = batch.run(
+        |case, paper| {
+            let mut outcome = plan_case(&batch.model, &batch.task, case);
+            let mut written = Ok(());
+            if let (Some(f), Ok(p)) = (files, outcome.as_mut()) {
+                written = write_case_files(dir, robot, &joint_map, export, &case.name, p);
+                if !f.keep {
+                    p.slim();
+                }
+            }
+            let result = PlanCaseResult {
+                case: case.clone(),
+                outcome,
+                paper,
+            };
+            (result, written)
         },
         progress,
     );
+    let mut cases = Vec::with_capacity(results.len());
+    for (c, written) in results {
+        if let (Err(e), None) = (written, &files_error) {
+            files_error = Some(e);
+        }
+        cases.push(c);
+    }
     Ok(PlanReport {
         task: batch.task,
         robot: batch.model.robot.clone(),
@@ -564,7 +655,37 @@ pub fn plan(
         export,
         joint_map,
         warnings: batch.warnings,
+        files_error,
     })
+}
+
+/// The trajectory CSV of a planned case of `robot`.
+pub fn trajectory_csv(robot: &Robot, p: &CasePlan) -> Result<String, ReportError> {
+    let names = robot.joint_names();
+    to_csv(
+        &TrajectoryRow::header(&names, p.line),
+        &TrajectoryRow::rows(robot, &p.samples, p.line),
+    )
+}
+
+/// Writes a planned case's files into `dir`: `<case>.csv`, and its export where one is asked
+/// for.
+fn write_case_files(
+    dir: &Path,
+    robot: &Robot,
+    joint_map: &JointMap,
+    export: Option<ExportFormat>,
+    name: &str,
+    p: &CasePlan,
+) -> Result<(), CaseFilesError> {
+    let csv = trajectory_csv(robot, p)?;
+    crate::output::write_atomic(&dir.join(format!("{name}.csv")), csv.as_bytes())?;
+    if let Some(format) = export {
+        let t = JointTrajectory::new(&robot.joint_names(), &p.samples, joint_map);
+        let file = trajectory::file_name(name, joint_map, format);
+        crate::output::write_atomic(&dir.join(file), t.render(format)?.as_bytes())?;
+    }
+    Ok(())
 }
 
 impl PlanReport {
@@ -587,11 +708,7 @@ impl PlanReport {
 
     /// The trajectory CSV of one planned case.
     pub fn trajectory_csv(&self, p: &CasePlan) -> Result<String, ReportError> {
-        let names = self.robot.joint_names();
-        to_csv(
-            &TrajectoryRow::header(&names, p.line),
-            &TrajectoryRow::rows(&self.robot, &p.samples, p.line),
-        )
+        trajectory_csv(&self.robot, p)
     }
 
     /// The results as JSON: the paper-sign, degree view of every case (non-finite values as
