@@ -185,6 +185,7 @@ fn outputs_clean(task: &Task, model: &RobotModel, outcome: Result<CasePlan, Stri
         export: None,
         joint_map: wristcross::report::trajectory::JointMap::identity(),
         warnings: Vec::new(),
+        files_error: None,
     };
     let Ok(p) = &report.cases[0].outcome else {
         return false;
