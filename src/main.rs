@@ -197,6 +197,10 @@ enum Command {
         /// conventions), overriding the task's `export`.
         #[arg(long, value_enum, value_name = "FORMAT")]
         export: Option<ExportArg>,
+        /// Write `summary.csv` only: every trajectory is planned, sampled and checked against
+        /// the URDF's limits as usual, but not written (for large sweeps).
+        #[arg(long, conflicts_with_all = ["plot", "export"])]
+        summary_only: bool,
     },
     /// Compare the analysis of tasks carrying a `reference` (the paper's Tables 2/3) with the
     /// paper, row by row, under both deflection constructions; prints Markdown.
@@ -294,13 +298,14 @@ fn run(command: Command) -> Result<(), CommandError> {
             batch,
             plot,
             export,
+            summary_only,
         } => {
             let (task, mut overrides, terminal) = batch.split()?;
             overrides.export = export.map(|e| match e {
                 ExportArg::Json => ExportFormat::Json,
                 ExportArg::Yaml => ExportFormat::Yaml,
             });
-            run_plan(&task, &overrides, &terminal, plot)
+            run_plan(&task, &overrides, &terminal, plot, !summary_only)
         }
         Command::Compare { tasks } => {
             let report = compare(&tasks)?;
@@ -451,11 +456,15 @@ fn run_plan(
     overrides: &Overrides,
     terminal: &Terminal,
     plot: bool,
+    trajectories: bool,
 ) -> Result<(), CommandError> {
     let (bar, update) = progress_bar();
     // each case's trajectory (and export) is written as soon as it is planned; its samples are
     // kept only for the figures
-    let files = CaseFiles { keep: plot };
+    let files = CaseFiles {
+        write: trajectories,
+        keep: plot,
+    };
     let mut report = plan_streamed(task, overrides, files, |done, total| {
         update(&bar, done, total)
     })?;
@@ -473,7 +482,11 @@ fn run_plan(
     }
     let dir = &report.task.output;
     create_dir(dir)?;
-    let planned = report.cases.len() - report.failures();
+    let planned = if trajectories {
+        report.cases.len() - report.failures()
+    } else {
+        0
+    };
     let exports = if report.export.is_some() { planned } else { 0 };
     let path = terminal.csv_path(dir, "summary.csv")?;
     write_atomic(&path, report.summary_csv()?.as_bytes())?;
@@ -502,7 +515,7 @@ fn run_plan(
     note(&format!(
         "wrote {} and {} trajectories{figures_note} in {}",
         path.display(),
-        report.cases.len() - report.failures(),
+        planned,
         dir.display()
     ));
     let failures = report

@@ -70,3 +70,14 @@ fn zero_jobs_is_refused() {
         .assert()
         .code(2);
 }
+
+/// `plan --summary-only` writes `summary.csv` alone, the same bytes as a full run's.
+#[test]
+fn summary_only_writes_the_same_summary_and_no_trajectory() {
+    let task = "tasks/table3_m710ic50e.yaml";
+    let (full, _) = run("plan", task, &[]);
+    let (summary, _) = run("plan", task, &["--summary-only"]);
+    assert_eq!(summary.keys().collect::<Vec<_>>(), ["summary.csv"]);
+    assert!(summary["summary.csv"] == full["summary.csv"]);
+    assert!(full.len() > 1);
+}

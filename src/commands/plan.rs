@@ -570,6 +570,9 @@ pub enum CaseFilesError {
 /// How a streaming `plan` treats each case's files ([`plan_streamed`]).
 #[derive(Clone, Copy, Debug)]
 pub struct CaseFiles {
+    /// Write each case's trajectory CSV (and export); `false` (`plan --summary-only`): the
+    /// trajectories are planned, sampled and checked, then dropped unwritten.
+    pub write: bool,
     /// Keep each case's samples, steps and actual path once its files are written (for the
     /// figures of `--plot`); otherwise they are dropped ([`CasePlan::slim`]), so that memory
     /// does not grow with the trajectories of a large batch.
@@ -625,7 +628,9 @@ fn run_plan(
             let mut outcome = plan_case(&batch.model, &batch.task, case);
             let mut written = Ok(());
             if let (Some(f), Ok(p)) = (files, outcome.as_mut()) {
-                written = write_case_files(dir, robot, &joint_map, export, &case.name, p);
+                if f.write {
+                    written = write_case_files(dir, robot, &joint_map, export, &case.name, p);
+                }
                 if !f.keep {
                     p.slim();
                 }
