@@ -363,8 +363,15 @@ pub fn plan_case(model: &RobotModel, task: &Task, case: &Case) -> Result<CasePla
             last: out(span.last),
         });
     };
-    // the searches look at least as far as the paper's window would (DESIGN 15.2)
-    let window = half.max(task.window_rad * task.pivot_m / lp.tcp_travel_per_theta9(lm.q[J9]));
+    // the searches look at least as far as the paper's window would (DESIGN 15.2): its TCP
+    // travel, window·pivot, in this loop's θ9 (where the TCP travels at all)
+    let travel = lp.tcp_travel_per_theta9(lm.q[J9]);
+    let paper_window = task.window_rad * task.pivot_m / travel;
+    let window = if paper_window.is_finite() {
+        half.max(paper_window)
+    } else {
+        half
+    };
     let plan = plan_maneuver(&near, &lm, &limits, window)?;
     let (start, end) = (plan.start_theta9_rad(), plan.end_theta9_rad());
     if !span.holds(start) || !span.holds(end) {
@@ -383,7 +390,6 @@ pub fn plan_case(model: &RobotModel, task: &Task, case: &Case) -> Result<CasePla
     let actual = actual_path_class(&near, &lm, half).map_err(|e| e.in_stage(Stage::ActualPath))?;
     times.classify_s = t.elapsed().as_secs_f64();
 
-    let travel = lp.tcp_travel_per_theta9(lm.q[J9]);
     let c9 = match task.speed_m_s {
         None => task.traversal_rate_rad_s,
         // below a micrometre per radian the TCP is on joint 9's axis (to rounding)
@@ -731,25 +737,6 @@ impl PlanReport {
     /// conventions of the task (DESIGN 14.3, 14.4).
     pub fn joint_trajectory(&self, p: &CasePlan) -> JointTrajectory {
         JointTrajectory::new(&self.robot.joint_names(), &p.samples, &self.joint_map)
-    }
-
-    /// The trajectory exports of every planned case as (file name, text), when an export is
-    /// asked for: `<case>.trajectory_urdf.<ext>`, or `…_controller.<ext>` with a `controller`
-    /// map.
-    pub fn exports(&self) -> Result<Vec<(String, String)>, ReportError> {
-        let Some(format) = self.export else {
-            return Ok(Vec::new());
-        };
-        let mut out = Vec::new();
-        for c in &self.cases {
-            if let Ok(p) = &c.outcome {
-                out.push((
-                    trajectory::file_name(&c.case.name, &self.joint_map, format),
-                    self.joint_trajectory(p).render(format)?,
-                ));
-            }
-        }
-        Ok(out)
     }
 
     /// The figures of every planned case (`plan --plot`): (case name, figure). Line seams are
