@@ -35,7 +35,7 @@ pub struct CaseFigure {
     pub name: String,
     /// Robot name (the URDF's).
     pub robot: String,
-    /// Tool deflection (deg).
+    /// Tool deflection (deg); for a seam its equivalent deflection (DESIGN 15.4).
     pub deflection_deg: f64,
     /// Class of the actual path.
     pub class: PathClass,
@@ -315,7 +315,11 @@ impl CaseFigure {
         CaseFigure {
             name: c.case.name.clone(),
             robot: robot.to_string(),
-            deflection_deg: deg(c.case.deflection_rad),
+            // a seam is drawn at its equivalent deflection (DESIGN 15.4), as in the sweep
+            deflection_deg: match c.case.seam {
+                None => deg(c.case.deflection_rad),
+                Some(_) => p.equivalent_deflection_rad.map_or(f64::NAN, deg),
+            },
             class: p.class,
             deviation_deg: deg(p.deviation()),
             limit_c4_per_c9: ratio_paper(m.peak_ratio()),
