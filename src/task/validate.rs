@@ -96,10 +96,13 @@ impl Checker<'_> {
         }
     }
 
-    /// A point (m) or direction of three finite numbers.
+    /// A point (m) or direction of three finite numbers; a number that is not finite is
+    /// reported at its own place (`field[i]`).
     fn vector(&self, segs: &[Seg], v: [f64; 3]) -> Result<Vector3<f64>, TaskError> {
-        for x in v {
-            self.finite(segs, x)?;
+        for (i, x) in v.iter().enumerate() {
+            let mut at = segs.to_vec();
+            at.push(Seg::Index(i));
+            self.finite(&at, *x)?;
         }
         Ok(Vector3::new(v[0], v[1], v[2]))
     }
@@ -357,17 +360,8 @@ impl Checker<'_> {
                 ))
             }
             (None, Some(tcp), Some(direction)) => {
-                for (i, v) in tcp.iter().enumerate() {
-                    let mut at = sub("tcp");
-                    at.push(Seg::Index(i));
-                    self.finite(&at, *v)?;
-                }
-                for (i, v) in direction.iter().enumerate() {
-                    let mut at = sub("direction");
-                    at.push(Seg::Index(i));
-                    self.finite(&at, *v)?;
-                }
-                let d = nalgebra::Vector3::from(direction);
+                self.vector(&sub("tcp"), tcp)?;
+                let d = self.vector(&sub("direction"), direction)?;
                 let n = d.norm();
                 if !n.is_finite() || n <= 1e-9 {
                     return Err(self.bad_posture(
