@@ -35,7 +35,8 @@ use criterion::{criterion_group, criterion_main, Criterion};
 use nalgebra::{Isometry3, Matrix6, Vector6};
 use std::hint::black_box;
 use std::time::{Duration, Instant};
-use wristcross::closed_loop::{physical_joints, ClosedLoop, LoopPosture, LoopSetup, RobotModel};
+use wristcross::closed_loop::{physical_joints, ClosedLoop, LoopPosture, RobotModel};
+use wristcross::commands::plan::case_setup;
 use wristcross::follow::{FollowSettings, Follower};
 use wristcross::joints::{theta9_paper, ACTUAL_BY_J4, ACTUAL_BY_J9, J4, J9, LOOP_JOINTS};
 use wristcross::method::least_max::{least_max, STATIONARITY_TOL};
@@ -105,12 +106,7 @@ fn cases() -> Vec<Case> {
         let model =
             RobotModel::load(&task.robot, task.tip.as_deref(), task.tool_length_m).expect("robot");
         for case in &task.cases {
-            let lp = model.closed_loop(LoopSetup {
-                deflection_rad: case.deflection_rad,
-                pivot_m: task.pivot_m,
-                tilt: task.tilt,
-                seam: None,
-            });
+            let lp = model.closed_loop(case_setup(&task, case));
             let f = Follower::new(&lp);
             let q0 = locate(&f).expect("locate");
             let lm = least_max(&f, &q0, STATIONARITY_TOL).expect("least maximum");

@@ -12,7 +12,8 @@
 use criterion::{criterion_group, criterion_main, Criterion};
 use std::hint::black_box;
 use std::time::Instant;
-use wristcross::closed_loop::{ClosedLoop, LoopSetup, RobotModel};
+use wristcross::closed_loop::{ClosedLoop, RobotModel};
+use wristcross::commands::plan::case_setup;
 use wristcross::follow::{FollowSettings, Follower};
 use wristcross::joints::J9;
 use wristcross::method::least_max::{least_max, STATIONARITY_TOL};
@@ -33,12 +34,7 @@ fn benches(c: &mut Criterion) {
         let model =
             RobotModel::load(&task.robot, task.tip.as_deref(), task.tool_length_m).expect("robot");
         for case in &task.cases {
-            let lp = model.closed_loop(LoopSetup {
-                deflection_rad: case.deflection_rad,
-                pivot_m: task.pivot_m,
-                tilt: task.tilt,
-                seam: None,
-            });
+            let lp = model.closed_loop(case_setup(&task, case));
             let limits = ManeuverLimits {
                 rate_ratio: case.rate_limit,
                 acceleration_rad_s2: case.acceleration_limit_rad_s2,
