@@ -91,8 +91,8 @@ pub fn order_is_followable(order: usize) -> bool {
 /// The result of one step.
 #[derive(Clone, Debug)]
 pub struct Step {
-    /// The expansion at the start of the step, boxed: it is some 20 kB (coefficient arrays
-    /// sized for the highest order), and steps are moved and collected by the hundred.
+    /// The expansion at the start of the step, boxed: it is some 2 kB (rate coefficients sized
+    /// for the highest order), and steps are moved and collected by the hundred.
     pub expansion: Box<Expansion>,
     /// The posture at the start.
     pub start: LoopPosture,

@@ -32,7 +32,7 @@ use crate::closed_loop::LoopPosture;
 use crate::error::SeriesError;
 use crate::joints::{theta9_paper, JointSet, J1, J7, J9, LOOP_JOINTS};
 use crate::screw::Screw;
-use nalgebra::{Matrix3, Matrix6, Vector3, Vector6, LU};
+use nalgebra::{Matrix3, Vector3};
 
 /// Highest order supported (of tasks and options too).
 pub const MAX_ORDER: usize = 24;
@@ -141,12 +141,12 @@ pub struct Expansion {
     pub order: usize,
     /// Rate coefficients `C[j][k]`, `k < p`.
     pub c: [[f64; K]; N],
-    /// Virtual displacement rate coefficients `C_V[r][j][k]`, `k ≤ p`.
-    pub cv: [[[f64; K]; N]; MAX_GUIDED],
+    /// The virtual displacements' rates at the start of the step, `C_V[r][j][0]` (their higher
+    /// coefficients and the guiding coefficients `γ[r][k]` live only while expanding: every
+    /// step is expanded anew, and the expansion is moved and kept by the hundred).
+    pub cv0: [[f64; N]; MAX_GUIDED],
     /// Number of virtual displacements.
     pub virtual_count: usize,
-    /// The guiding coefficients `γ[r][k]`.
-    pub gamma: [[f64; K]; MAX_GUIDED],
 }
 
 impl Expansion {
@@ -193,11 +193,6 @@ impl Expansion {
             }
         }
     }
-
-    /// The virtual rate of joint `j` in virtual displacement `r` at `h`.
-    pub fn virtual_rate(&self, r: usize, j: usize, h: f64) -> f64 {
-        horner(&self.cv[r][j][..=self.order], h)
-    }
 }
 
 /// Evaluates `Σ c[k] xᵏ`.
@@ -205,9 +200,15 @@ pub fn horner(c: &[f64], x: f64) -> f64 {
     c.iter().rev().fold(0.0, |acc, &a| acc * x + a)
 }
 
-/// LU factorisation of the passive joints' screw matrix, checked for singularity.
+/// LU factorisation (partial pivoting) of the passive joints' 6×6 screw matrix, checked for
+/// singularity. Hand-written on plain arrays: it is solved once per series order and virtual
+/// displacement, the innermost linear algebra of every step.
 struct PassiveSolver {
-    lu: LU<f64, nalgebra::U6, nalgebra::U6>,
+    /// The factors: `U` on and above the diagonal, the multipliers of `L` (unit diagonal)
+    /// below, of the row-permuted matrix.
+    lu: [[f64; 6]; 6],
+    /// Row `i` of the permuted matrix is row `perm[i]` of the original.
+    perm: [usize; 6],
     index: [usize; 6],
 }
 
@@ -232,12 +233,49 @@ impl PassiveSolver {
         if n != 6 {
             return Err(SeriesError::PassiveCount { count: n });
         }
-        let a = Matrix6::from_fn(|r, c| t0[index[c]].to_vector()[r]);
-        let lu = a.lu();
-        let u = lu.u();
-        let diag = u.diagonal().abs();
-        let scale = a.abs().max().max(1e-300);
-        let pivot = diag.min() / scale;
+        // a[r][c]: component r of passive joint c's screw
+        let mut a = [[0.0; 6]; 6];
+        for (c, &j) in index.iter().enumerate() {
+            let s = &t0[j];
+            let col = [s.w.x, s.w.y, s.w.z, s.v.x, s.v.y, s.v.z];
+            for r in 0..6 {
+                a[r][c] = col[r];
+            }
+        }
+        let scale = a
+            .iter()
+            .flatten()
+            .fold(0.0_f64, |m, x| m.max(x.abs()))
+            .max(1e-300);
+        let mut perm = [0, 1, 2, 3, 4, 5];
+        let mut smallest = f64::INFINITY;
+        for i in 0..6 {
+            // partial pivoting: the largest remaining entry of column i
+            let mut p = i;
+            for r in i + 1..6 {
+                if a[r][i].abs() > a[p][i].abs() {
+                    p = r;
+                }
+            }
+            if p != i {
+                a.swap(p, i);
+                perm.swap(p, i);
+            }
+            let d = a[i][i];
+            smallest = smallest.min(d.abs());
+            if d == 0.0 || !d.is_finite() {
+                smallest = if d.is_nan() { f64::NAN } else { 0.0 };
+                break;
+            }
+            for r in i + 1..6 {
+                let l = a[r][i] / d;
+                a[r][i] = l;
+                for c in i + 1..6 {
+                    a[r][c] -= l * a[i][c];
+                }
+            }
+        }
+        let pivot = smallest / scale;
         if pivot.is_nan() || pivot <= PIVOT_TOLERANCE {
             return Err(SeriesError::SingularPassive {
                 joints: JointSet(index),
@@ -245,14 +283,32 @@ impl PassiveSolver {
                 theta9_deg: theta9_paper(theta9).to_degrees(),
             });
         }
-        Ok(PassiveSolver { lu, index })
+        Ok(PassiveSolver { lu: a, perm, index })
     }
 
     /// The passive rates `x` with `Σ xᵢ T_pᵢ = −rhs`, scattered into a 9-vector.
     #[inline]
     fn solve_into(&self, rhs: &Screw, out: &mut [f64; N]) {
-        let b = -rhs.to_vector();
-        let x = self.lu.solve(&b).unwrap_or_else(Vector6::zeros);
+        let b = [-rhs.w.x, -rhs.w.y, -rhs.w.z, -rhs.v.x, -rhs.v.y, -rhs.v.z];
+        let mut x = [0.0; 6];
+        for i in 0..6 {
+            x[i] = b[self.perm[i]];
+        }
+        // L y = P b (unit lower), then U x = y
+        for i in 1..6 {
+            let mut s = x[i];
+            for c in 0..i {
+                s -= self.lu[i][c] * x[c];
+            }
+            x[i] = s;
+        }
+        for i in (0..6).rev() {
+            let mut s = x[i];
+            for c in i + 1..6 {
+                s -= self.lu[i][c] * x[c];
+            }
+            x[i] = s / self.lu[i][i];
+        }
         for (i, &j) in self.index.iter().enumerate() {
             out[j] = x[i];
         }
@@ -294,26 +350,49 @@ pub fn expand(start: &StepStart, roles: &Roles, order: usize) -> Result<Expansio
             max: MAX_GUIDED,
         });
     }
+    // the screw and twist series are needed only while expanding: sized to the order, so that
+    // an order-10 expansion clears and touches a tenth of what an order-24 one needs
+    match order {
+        0..=10 => expand_to::<12>(start, roles, order, nu),
+        11..=16 => expand_to::<18>(start, roles, order, nu),
+        _ => expand_to::<K>(start, roles, order, nu),
+    }
+}
+
+/// [`expand`] with the screw series held to `KK > order + 1` coefficients.
+fn expand_to<const KK: usize>(
+    start: &StepStart,
+    roles: &Roles,
+    order: usize,
+    nu: usize,
+) -> Result<Expansion, SeriesError> {
     let t0 = start.screws;
     let passive: [bool; N] = std::array::from_fn(|j| roles.joints[j] == Role::Passive);
     let solver = PassiveSolver::new(&t0, &passive, start.theta9)?;
+    // joint 6p's series is carried only when a virtual displacement is driven by it
+    let uses_6p = roles
+        .virtuals
+        .iter()
+        .any(|vd| vd.driver == VirtualDriver::Joint6p);
 
     let mut e = Expansion {
         order,
         c: [[0.0; K]; N],
-        cv: [[[0.0; K]; N]; MAX_GUIDED],
+        cv0: [[0.0; N]; MAX_GUIDED],
         virtual_count: nu,
-        gamma: [[0.0; K]; MAX_GUIDED],
     };
+    // virtual displacement rate coefficients C_V[r][j][k], k ≤ p
+    let mut cv = [[[0.0; KK]; N]; MAX_GUIDED];
     // the screw series T[j][k], k ≤ p: needed only while expanding
-    let mut t = [[Screw::ZERO; K]; N];
+    // (joints 1 and 9 are grounded: their screws keep T[0], every higher term is zero)
+    let mut t = [[Screw::ZERO; KK]; N];
     for j in 0..N {
         t[j][0] = t0[j];
     }
-    let mut t6p = [Screw::ZERO; K];
+    let mut t6p = [Screw::ZERO; KK];
     t6p[0] = start.screw_6p;
-    // link twists T_C[i][k] of the link before joint i (i = 0..N; index N is the closing link)
-    let mut tc = [[Screw::ZERO; K]; N + 1];
+    // link twists T_C[i][k] of the link before joint i (i = 0..N-1)
+    let mut tc = [[Screw::ZERO; KK]; N];
 
     // --- constants of the guided displacement, once per expansion (A7, A8, A9, A12)
     let mut c_gamma = [[0.0; MAX_GUIDED]; N];
@@ -368,7 +447,8 @@ pub fn expand(start: &StepStart, roles: &Roles, order: usize) -> Result<Expansio
                 cv0[d] = 1.0;
             }
             for j in 0..N {
-                e.cv[v][j][0] = cv0[j];
+                cv[v][j][0] = cv0[j];
+                e.cv0[v][j] = cv0[j];
             }
             // C_γV (A12): A C_γV + Σ C_Vi[0] T_γi = 0
             for r in 0..nu {
@@ -389,13 +469,36 @@ pub fn expand(start: &StepStart, roles: &Roles, order: usize) -> Result<Expansio
         }
     }
 
+    // the joints whose rates a virtual displacement can move (passive or its driver): the
+    // others are locked in it, with zero virtual rates throughout
+    let mut v_moving = [[false; N]; MAX_GUIDED];
+    for (v, vd) in roles.virtuals.iter().enumerate() {
+        v_moving[v] = vd.passive;
+        if let VirtualDriver::Joint(d) = vd.driver {
+            v_moving[v][d] = true;
+        }
+    }
+
     for k in 0..order {
+        // the known part of each joint's term k of Cⱼ Tⱼ, Σ_{m<k} Tⱼ[k−m] Cⱼ[m] (zero for the
+        // grounded joints), shared by (A3)-(A4) and the link twists (A8)
+        let mut conv = [Screw::ZERO; N];
+        if k > 0 {
+            for j in 0..N {
+                if grounded(j) {
+                    continue;
+                }
+                let mut s = t[j][k] * e.c[j][0];
+                for m in 1..k {
+                    s += t[j][k - m] * e.c[j][m];
+                }
+                conv[j] = s;
+            }
+        }
         // (A3), (A4): T_BC of the closing link, from coefficients already known
         let mut t_bc = if k == 0 { start.t_bc0 } else { Screw::ZERO };
         for j in 0..N {
-            for m in 0..k {
-                t_bc += t[j][k - m] * e.c[j][m];
-            }
+            t_bc += conv[j];
         }
         // baseline rates C_β[k] (A7)
         let mut rhs = t_bc;
@@ -416,15 +519,10 @@ pub fn expand(start: &StepStart, roles: &Roles, order: usize) -> Result<Expansio
         }
         // baseline link twists T_βC[i][k] (A8) and screws T_β[i][k+1] (A9)
         let mut acc = Screw::ZERO;
-        let mut t_beta_c = [Screw::ZERO; N + 1];
-        for i in 0..=N {
+        let mut t_beta_c = [Screw::ZERO; N];
+        for i in 0..N {
             t_beta_c[i] = acc;
-            if i < N {
-                acc += t0[i] * c_beta[i];
-                for m in 0..k {
-                    acc += t[i][k - m] * e.c[i][m];
-                }
-            }
+            acc += t0[i] * c_beta[i] + conv[i];
         }
         let inv = 1.0 / (k + 1) as f64;
         let mut t_beta_next = [Screw::ZERO; N];
@@ -438,11 +536,14 @@ pub fn expand(start: &StepStart, roles: &Roles, order: usize) -> Result<Expansio
             }
             t_beta_next[i] = s * inv;
         }
-        let mut t6p_beta_next = t_beta_c[J7].lie(&t6p[0]);
-        for m in 0..k {
-            t6p_beta_next += tc[J7][m].lie(&t6p[k - m]);
+        let mut t6p_beta_next = Screw::ZERO;
+        if uses_6p {
+            t6p_beta_next = t_beta_c[J7].lie(&t6p[0]);
+            for m in 0..k {
+                t6p_beta_next += tc[J7][m].lie(&t6p[k - m]);
+            }
+            t6p_beta_next = t6p_beta_next * inv;
         }
-        t6p_beta_next = t6p_beta_next * inv;
 
         // guiding coefficients γ[k] from the side conditions (A10)-(A12)
         let mut gamma = [0.0; MAX_GUIDED];
@@ -454,9 +555,12 @@ pub fn expand(start: &StepStart, roles: &Roles, order: usize) -> Result<Expansio
                 // Σ_i Σ_{m=0..k} C_Vi[m] T̃_i[k+1-m], with T̃_i[k+1] = T_βi[k+1]
                 let mut rhs = Screw::ZERO;
                 for i in 0..N {
-                    rhs += t_beta_next[i] * e.cv[v][i][0];
+                    if grounded(i) || !v_moving[v][i] {
+                        continue;
+                    }
+                    rhs += t_beta_next[i] * cv[v][i][0];
                     for m in 1..=k {
-                        rhs += t[i][k + 1 - m] * e.cv[v][i][m];
+                        rhs += t[i][k + 1 - m] * cv[v][i][m];
                     }
                 }
                 if vd.driver == VirtualDriver::Joint6p {
@@ -472,7 +576,7 @@ pub fn expand(start: &StepStart, roles: &Roles, order: usize) -> Result<Expansio
                     SideCondition::Hold => 0.0,
                     SideCondition::Restore { over } => {
                         if k == 0 {
-                            -e.cv[v][z][0] / over
+                            -cv[v][z][0] / over
                         } else {
                             0.0
                         }
@@ -494,11 +598,8 @@ pub fn expand(start: &StepStart, roles: &Roles, order: usize) -> Result<Expansio
                     for r in 0..nu {
                         g += c_gamma_v[v][j][r] * gamma[r];
                     }
-                    e.cv[v][j][k + 1] = cbv[v][j] + g * inv;
+                    cv[v][j][k + 1] = cbv[v][j] + g * inv;
                 }
-            }
-            for r in 0..nu {
-                e.gamma[r][k] = gamma[r];
             }
         }
         // the actual coefficients (A6), (A8), (A9)
@@ -509,7 +610,7 @@ pub fn expand(start: &StepStart, roles: &Roles, order: usize) -> Result<Expansio
             }
             e.c[j][k] = c_beta[j] + g;
         }
-        for i in 0..=N {
+        for i in 0..N {
             let mut s = t_beta_c[i];
             for r in 0..nu {
                 s += t_gamma_c[i][r] * gamma[r];
@@ -526,11 +627,13 @@ pub fn expand(start: &StepStart, roles: &Roles, order: usize) -> Result<Expansio
             }
             t[i][k + 1] = s;
         }
-        let mut s = t6p_beta_next;
-        for r in 0..nu {
-            s += t_gamma_6p[r] * (gamma[r] * inv);
+        if uses_6p {
+            let mut s = t6p_beta_next;
+            for r in 0..nu {
+                s += t_gamma_6p[r] * (gamma[r] * inv);
+            }
+            t6p[k + 1] = s;
         }
-        t6p[k + 1] = s;
     }
     Ok(e)
 }

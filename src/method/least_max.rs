@@ -70,7 +70,7 @@ pub fn least_max(f: &Follower, start: &LoopPosture, tol: f64) -> Result<LeastMax
     for steps in 0..f.settings.max_steps {
         let st = f.step_start(&q, over);
         let e = expand(&st, &least_max_roles(over), f.settings.order)?;
-        let residual = (0..3).map(|r| e.cv[r][J7][0].abs()).fold(0.0, f64::max);
+        let residual = (0..3).map(|r| e.cv0[r][J7].abs()).fold(0.0, f64::max);
         let closure = f.lp.closure_error(&q);
         if residual < tol && closure.below(CLOSED_AT_LEAST_MAX) {
             return Ok(LeastMax { q, residual, steps });
