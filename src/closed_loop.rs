@@ -429,7 +429,13 @@ impl ClosedLoop {
 
     /// The loop closure error at `q`.
     pub fn closure_error(&self, q: &LoopPosture) -> ClosureError {
-        let r = self.residual(q);
+        self.closure_error_of(&self.chain_frame(q), q[J9])
+    }
+
+    /// [`ClosedLoop::closure_error`] of the chain frame `w` against the desired frame at
+    /// `theta9` (rad, loop sign).
+    pub fn closure_error_of(&self, w: &Isometry3<f64>, theta9: f64) -> ClosureError {
+        let r = w.inverse() * self.desired_frame(theta9);
         ClosureError {
             position_m: r.translation.vector.norm(),
             angle_rad: r.rotation.angle(),
@@ -450,9 +456,30 @@ impl ClosedLoop {
     /// the robot (joint 6 the combined axis), joints 7 and 8 through the TCP, joint 9 the fixed
     /// tool-motion line. When the loop is closed, `Σ Cⱼ Tⱼ = 0` for feasible rates (Eq. (A4)).
     pub fn joint_screws(&self, q: &LoopPosture) -> [Screw; LOOP_JOINTS] {
-        let rq = robot_part(q);
-        let s = self.robot.joint_screws(&rq);
-        let x = self.robot.tcp_frame(&rq);
+        self.geometry(q).screws
+    }
+
+    /// The loop's joint screws, joint 6p and the chain frame at `q`, from one pass of forward
+    /// kinematics ([`ClosedLoop::joint_screws`], [`ClosedLoop::joint_6p`],
+    /// [`ClosedLoop::chain_frame`]): what every step of the path follower starts from.
+    pub fn geometry(&self, q: &LoopPosture) -> LoopGeometry {
+        let (s, x) = self.robot.screws_and_tcp(&robot_part(q));
+        let w7 = x.rotation * self.e7;
+        let w6 = x.rotation * self.e8;
+        let tcp = Point3::from(x.translation.vector);
+        LoopGeometry {
+            screws: self.screws_from(&s, &x, q),
+            screw_6p: Screw::line(&tcp, &w7.cross(&w6)),
+            chain_frame: x * self.virtual_wrist(q[J7], q[J8]),
+        }
+    }
+
+    fn screws_from(
+        &self,
+        s: &[Screw; DOF],
+        x: &Isometry3<f64>,
+        q: &LoopPosture,
+    ) -> [Screw; LOOP_JOINTS] {
         let tcp = Point3::from(x.translation.vector);
         let w7 = x.rotation * self.e7;
         let w8 = x.rotation * (rotation_about(&self.e7, q[J7]) * self.e8);
@@ -468,6 +495,17 @@ impl ClosedLoop {
             self.j9,
         ]
     }
+}
+
+/// The loop at one posture ([`ClosedLoop::geometry`]).
+#[derive(Clone, Copy, Debug)]
+pub struct LoopGeometry {
+    /// The nine joint screws (root frame).
+    pub screws: [Screw; LOOP_JOINTS],
+    /// Joint 6p's screw (Section 3.2).
+    pub screw_6p: Screw,
+    /// The frame carried by joints 1-8.
+    pub chain_frame: Isometry3<f64>,
 }
 
 /// Joints 1-6 of a loop posture (θ6 combined).

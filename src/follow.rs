@@ -125,7 +125,11 @@ impl<'a> Follower<'a> {
     /// The closure residual as a spatial twist `ε`: the displacement that carries the chain
     /// frame onto the desired frame, `D W⁻¹`, to first order (rad, m).
     pub fn residual_twist(&self, q: &LoopPosture) -> Screw {
-        let w = self.lp.chain_frame(q);
+        self.twist_to_desired(&self.lp.chain_frame(q), q)
+    }
+
+    /// [`Follower::residual_twist`] from the chain frame `w` at `q`.
+    fn twist_to_desired(&self, w: &nalgebra::Isometry3<f64>, q: &LoopPosture) -> Screw {
         let d = self.lp.desired_frame(q[J9]);
         let e = d * w.inverse();
         Screw::new(e.rotation.scaled_axis(), e.translation.vector)
@@ -133,11 +137,11 @@ impl<'a> Follower<'a> {
 
     /// The screws of the loop, joint 6p and the corrector term at `q`.
     pub fn step_start(&self, q: &LoopPosture, h_plan: f64) -> StepStart {
-        let screws = self.lp.joint_screws(q);
-        let eps = self.residual_twist(q);
+        let g = self.lp.geometry(q);
+        let eps = self.twist_to_desired(&g.chain_frame, q);
         StepStart {
-            screws,
-            screw_6p: self.lp.joint_6p(q),
+            screws: g.screws,
+            screw_6p: g.screw_6p,
             t_bc0: if h_plan > 0.0 {
                 eps * (-1.0 / h_plan)
             } else {
@@ -260,12 +264,13 @@ impl<'a> Follower<'a> {
     ) -> Result<LoopPosture, SeriesError> {
         let mut q = *q;
         for _ in 0..50 {
-            let e = self.lp.closure_error(&q);
+            let g = self.lp.geometry(&q);
+            let e = self.lp.closure_error_of(&g.chain_frame, q[J9]);
             if e.below(CLOSED_TO_ROUNDING) {
                 return Ok(q);
             }
-            let eps = self.residual_twist(&q);
-            let s = self.lp.joint_screws(&q);
+            let eps = self.twist_to_desired(&g.chain_frame, &q);
+            let s = g.screws;
             let a = Matrix6::from_fn(|r, c| s[passive[c]].to_vector()[r]);
             let Some(dx) = a.lu().solve(&eps.to_vector()) else {
                 // no step is possible from here: the iterations left could not move q

@@ -114,13 +114,19 @@ impl Robot {
 
     /// The joint screws `Tᵢ = (ωᵢ; rᵢ × ωᵢ)` at posture `q`, in the root frame (Appendix A).
     pub fn joint_screws(&self, q: &[f64; DOF]) -> [Screw; DOF] {
+        self.screws_and_tcp(q).0
+    }
+
+    /// [`Robot::joint_screws`] and [`Robot::tcp_frame`] from one pass along the chain (the
+    /// path follower needs both at every step).
+    pub fn screws_and_tcp(&self, q: &[f64; DOF]) -> ([Screw; DOF], Isometry3<f64>) {
         let mut out = [Screw::ZERO; DOF];
         let mut acc = Isometry3::identity();
         for i in 0..DOF {
             out[i] = self.joints[i].axis_at_zero.transformed(&acc);
             acc *= self.joints[i].axis_at_zero.exp_line(q[i]);
         }
-        out
+        (out, acc * self.tcp_at_zero)
     }
 
     /// The robot Jacobian with the joint screws as columns: the TCP link's twist is
