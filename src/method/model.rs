@@ -54,7 +54,10 @@ pub fn fit_model(segments: &[Trace], lm: &LoopPosture, window: f64) -> Option<Mo
     let consider = |offset: f64, best: &mut Option<(f64, Vector4<f64>, f64)>| {
         let offset = canonical_offset(offset);
         if let Some((x, rms)) = fit_model_at(segments, lm[J4] + offset, s_ref, window) {
-            if best.as_ref().is_none_or(|b| rms < b.2) {
+            if best
+                .as_ref()
+                .is_none_or(|b| better_fit(offset, rms, b.0, b.2))
+            {
                 *best = Some((offset, x, rms));
             }
         }
@@ -108,6 +111,25 @@ pub fn fit_model(segments: &[Trace], lm: &LoopPosture, window: f64) -> Option<Mo
         max_traced,
         agreement: agree as f64 / n as f64,
     })
+}
+
+/// Relative difference of RMS residuals below which two fits count as equally good
+/// ([`better_fit`]): far above the rounding of the sums (1e-14), far below any difference a
+/// reader of the table would see.
+pub const FIT_TIE: f64 = 1e-9;
+
+/// Whether the fit at `offset` with residual `rms` beats the one at `best_offset` with
+/// `best_rms`. A path symmetric about θ4ref fits equally well at `±offset` (with `ds` negated),
+/// and rounding alone then decided which one a run reported (DESIGN 7.11): residuals within
+/// [`FIT_TIE`] are a tie, broken by the smaller |offset|, then the non-negative one.
+pub fn better_fit(offset: f64, rms: f64, best_offset: f64, best_rms: f64) -> bool {
+    if rms < best_rms * (1.0 - FIT_TIE) {
+        return true;
+    }
+    if rms > best_rms * (1.0 + FIT_TIE) {
+        return false;
+    }
+    (offset.abs(), -offset) < (best_offset.abs(), -best_offset)
 }
 
 /// Linear least squares of `s = s0 + d0 tan θ + dc sin θ + ds sin θ tan θ` with
@@ -191,6 +213,21 @@ mod tests {
             // a whole number of half-turns away
             let k = (x - c) / PI;
             assert!((k - k.round()).abs() < 1e-12, "{x} -> {c}");
+        }
+    }
+
+    #[test]
+    fn equal_fits_prefer_the_smaller_then_the_positive_offset() {
+        use super::{better_fit, FIT_TIE};
+        // a clearly smaller residual wins wherever it is
+        assert!(better_fit(-0.5, 1.0, 0.1, 1.0 + 10.0 * FIT_TIE));
+        assert!(!better_fit(0.1, 1.0 + 10.0 * FIT_TIE, -0.5, 1.0));
+        // within the tie band: the smaller |offset|, then the non-negative one, whichever comes
+        // first and whichever of the two residuals rounding made smaller
+        for (a, b) in [(1.0, 1.0 + 0.1 * FIT_TIE), (1.0 + 0.1 * FIT_TIE, 1.0)] {
+            assert!(better_fit(0.0113, a, -0.0113, b));
+            assert!(!better_fit(-0.0113, a, 0.0113, b));
+            assert!(better_fit(-0.01, a, 0.02, b));
         }
     }
 
