@@ -209,6 +209,9 @@ struct PassiveSolver {
     lu: [[f64; 6]; 6],
     /// Row `i` of the permuted matrix is row `perm[i]` of the original.
     perm: [usize; 6],
+    /// `A⁻¹`, from the factors: the solves per expansion (one per order and virtual
+    /// displacement) are then independent dot products instead of serial substitutions.
+    inverse: [[f64; 6]; 6],
     index: [usize; 6],
 }
 
@@ -283,13 +286,25 @@ impl PassiveSolver {
                 theta9_deg: theta9_paper(theta9).to_degrees(),
             });
         }
-        Ok(PassiveSolver { lu: a, perm, index })
+        let mut solver = PassiveSolver {
+            lu: a,
+            perm,
+            inverse: [[0.0; 6]; 6],
+            index,
+        };
+        for c in 0..6 {
+            let mut e = [0.0; 6];
+            e[c] = 1.0;
+            let x = solver.lu_solve(&e);
+            for r in 0..6 {
+                solver.inverse[r][c] = x[r];
+            }
+        }
+        Ok(solver)
     }
 
-    /// The passive rates `x` with `Σ xᵢ T_pᵢ = −rhs`, scattered into a 9-vector.
-    #[inline]
-    fn solve_into(&self, rhs: &Screw, out: &mut [f64; N]) {
-        let b = [-rhs.w.x, -rhs.w.y, -rhs.w.z, -rhs.v.x, -rhs.v.y, -rhs.v.z];
+    /// `x` with `A x = b`, by the factors.
+    fn lu_solve(&self, b: &[f64; 6]) -> [f64; 6] {
         let mut x = [0.0; 6];
         for i in 0..6 {
             x[i] = b[self.perm[i]];
@@ -309,8 +324,20 @@ impl PassiveSolver {
             }
             x[i] = s / self.lu[i][i];
         }
+        x
+    }
+
+    /// The passive rates `x` with `Σ xᵢ T_pᵢ = −rhs`, scattered into a 9-vector.
+    #[inline]
+    fn solve_into(&self, rhs: &Screw, out: &mut [f64; N]) {
+        let b = [rhs.w.x, rhs.w.y, rhs.w.z, rhs.v.x, rhs.v.y, rhs.v.z];
         for (i, &j) in self.index.iter().enumerate() {
-            out[j] = x[i];
+            let row = &self.inverse[i];
+            let mut s = 0.0;
+            for c in 0..6 {
+                s += row[c] * b[c];
+            }
+            out[j] = -s;
         }
     }
 }
