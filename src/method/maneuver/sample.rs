@@ -10,6 +10,7 @@ use super::execute::{Crossing, Segment};
 use crate::closed_loop::{physical_joints, LoopPosture};
 use crate::joints::{ratio_paper, theta9_paper, J4, J6, J8, J9};
 use crate::robot::DOF;
+use crate::series::Expansion;
 
 /// One sample of the trajectory.
 #[derive(Clone, Copy, Debug)]
@@ -155,22 +156,38 @@ pub fn peak_rates_per_theta9(crossing: &Crossing) -> [PeakRate; DOF] {
         per_theta9: 0.0,
         theta9_paper_rad: f64::NAN,
     }; DOF];
+    // joint 9 turns at ±1 per unit τ, so |dθj/dτ| is |dθj/dθ9|
+    let per = |e: &Expansion, j: usize, tau: f64| -> f64 {
+        if j == J6 {
+            (e.rate(J6, tau) + crossing.roll_sign * e.rate(J8, tau)).abs()
+        } else {
+            e.rate(j, tau).abs()
+        }
+    };
+    let usable = |h: f64| !h.is_nan() && h > 0.0;
+    // a floor under each joint's peak, from the step ends: a step whose rate series is bounded
+    // below it (Σ|cₖ|hᵏ) cannot hold the peak, and its scan is skipped (the result is the same)
+    let mut floor = [0.0_f64; DOF];
+    for s in &crossing.steps {
+        let (e, h) = (&s.step.expansion, s.step.h);
+        if usable(h) {
+            for (j, f) in floor.iter_mut().enumerate() {
+                *f = f.max(per(e, j, 0.0)).max(per(e, j, h));
+            }
+        }
+    }
     for s in &crossing.steps {
         let e = &s.step.expansion;
         let h = s.step.h;
-        if h.is_nan() || h <= 0.0 {
+        if !usable(h) {
             continue;
         }
-        // joint 9 turns at ±1 per unit τ, so |dθj/dτ| is |dθj/dθ9|
-        let per = |j: usize, tau: f64| -> f64 {
-            if j == J6 {
-                (e.rate(J6, tau) + crossing.roll_sign * e.rate(J8, tau)).abs()
-            } else {
-                e.rate(j, tau).abs()
-            }
-        };
+        let per = |j: usize, tau: f64| per(e, j, tau);
         let n = PEAK_SCAN_POINTS;
         for (j, best) in out.iter_mut().enumerate() {
+            if rate_bound(e, j, crossing.roll_sign, h) < floor[j] {
+                continue;
+            }
             let at = |k: usize| h * k as f64 / n as f64;
             let (mut kmax, mut vmax) = (0, per(j, 0.0));
             for k in 1..=n {
@@ -191,6 +208,25 @@ pub fn peak_rates_per_theta9(crossing: &Crossing) -> [PeakRate; DOF] {
         }
     }
     out
+}
+
+/// An upper bound of |dθj/dτ| over a step `[0, h]`: `Σ |cₖ| hᵏ` of the rate series (of joint
+/// 6 plus `roll_sign` times joint 8 for the physical joint 6).
+fn rate_bound(e: &Expansion, j: usize, roll_sign: f64, h: f64) -> f64 {
+    let p = e.order;
+    let coefficient = |k: usize| {
+        if j == J6 {
+            e.c[J6][k] + roll_sign * e.c[J8][k]
+        } else {
+            e.c[j][k]
+        }
+    };
+    let mut bound = 0.0;
+    for k in (0..p).rev() {
+        bound = bound * h + coefficient(k).abs();
+    }
+    // a margin for the rounding of the bound and of the evaluated rates
+    bound * (1.0 + 1e-12)
 }
 
 /// The maximum of `f` on `[a, b]` by golden-section search (to 1e-13 of the interval), with
