@@ -181,6 +181,9 @@ pub fn first_root_in(f: &[f64], limit: f64) -> Option<f64> {
     let sign0 = f[0].signum();
     let value0 = f[0].abs();
     let degree = f.len() - 1;
+    if certainly_no_root(f, limit) {
+        return None;
+    }
     let mut t = 0.0;
     for _ in 0..MAX_STEPS {
         let g = if t == 0.0 {
@@ -218,6 +221,20 @@ pub fn first_root_in(f: &[f64], limit: f64) -> Option<f64> {
         t = next;
     }
     sample_then_bisect(f, t, limit)
+}
+
+/// Whether `f` certainly has no root on `[0, limit]`: `|f[0]|` exceeds `Σ_{i≥1} |f[i]| limitⁱ`
+/// by more than the rounding of both sides. Most steps of a path hold no event, and this
+/// settles them without the bound iteration, which would end in the same `None` (its steps
+/// stay below the first root, and there is none before `limit`).
+fn certainly_no_root(f: &[f64], limit: f64) -> bool {
+    let mut rest = 0.0;
+    for &c in f[1..].iter().rev() {
+        rest = (rest + c.abs()) * limit;
+    }
+    let f0 = f[0].abs();
+    let noise = 4.0 * (f.len() + 1) as f64 * EPS * (f0 + rest);
+    rest.is_finite() && f0 - rest > noise
 }
 
 /// Everything [`t_zero_bound`] works out, including the root of the bound function in case e
@@ -1075,6 +1092,26 @@ mod tests {
         // Condition number of the root 1 here is ~2·(2.001/0.001)·1 ≈ 4e3, so ~1e-12
         // relative is what the coefficients themselves determine.
         assert!((r - 1.0).abs() <= 1e-11, "{r}");
+    }
+
+    #[test]
+    fn the_no_root_shortcut_never_hides_a_root() {
+        let mut rng = Lcg(0x5eed_0f_0007);
+        let mut settled = 0;
+        for _ in 0..20_000 {
+            let (f, _roots, first) = random_poly(&mut rng);
+            let limit = 20.0 * rng.uniform() * rng.uniform();
+            if super::certainly_no_root(&f, limit) {
+                settled += 1;
+                assert!(first.is_none_or(|r| r > limit), "{f:?} on [0, {limit}]");
+            }
+        }
+        // it must also fire: short limits before a root are the common case on a path
+        assert!(settled > 1000, "only {settled} settled");
+        // exactly at a root, and just past it, it does not fire
+        assert!(!super::certainly_no_root(&[-1.0, 1.0], 1.0));
+        assert!(!super::certainly_no_root(&[-1.0, 1.0], 1.0 - 1e-15));
+        assert!(super::certainly_no_root(&[-1.0, 1.0], 0.999));
     }
 
     /// `2 Π_{j≠*} (r + |r_j|)/|r − r_j|`: the relative condition number of the root `r` of
