@@ -1096,7 +1096,7 @@ mod tests {
 
     #[test]
     fn the_no_root_shortcut_never_hides_a_root() {
-        let mut rng = Lcg(0x5eed_0f_0007);
+        let mut rng = Lcg(0x005e_ed0f_0007);
         let mut settled = 0;
         for _ in 0..20_000 {
             let (f, _roots, first) = random_poly(&mut rng);

@@ -11,7 +11,7 @@ mod common;
 use wristcross::closed_loop::{ClosedLoop, LoopSetup, RobotModel, TiltCentre, DEFAULT_PIVOT_M};
 use wristcross::commands::analyze::{analyze, Overrides};
 use wristcross::follow::Follower;
-use wristcross::joints::{angle_diff, J7};
+use wristcross::joints::{angle_diff, J7, J9};
 use wristcross::method::classes::{actual_path_class, class_boundaries, path_class, PathClass};
 use wristcross::method::least_max::{least_max_of, zero_deviation_deflection, Saddle};
 use wristcross::method::limits::halving_limit;
@@ -292,4 +292,51 @@ fn the_class_does_not_depend_on_the_window() {
         classes.iter().all(|c| *c == PathClass::Reversal),
         "{classes:?}"
     );
+}
+
+/// The bounded search for the smallest σ of the actual path (`smallest_actual_path_sigma`,
+/// which skips points whose lower bound ‖M⁻²‖_F^(−1/2) cannot beat the best) returns exactly
+/// the point-by-point minimum of `actual_path_sigma`, and the first point reaching it, on
+/// through, s-curve and reversal paths of both robots.
+#[test]
+fn smallest_sigma_equals_the_point_by_point_minimum() {
+    use wristcross::method::least_max::{least_max, STATIONARITY_TOL};
+    use wristcross::method::locate::locate;
+    use wristcross::method::singular::{actual_path_sigma, located, smallest_actual_path_sigma};
+    use wristcross::method::trace::actual_path_segments;
+    for (urdf, deflections) in [
+        ("urdf/ma1400.urdf", [-8.0, -1.0, 0.5, 4.0]),
+        ("urdf/m710ic50e.urdf", [-4.0, 1.0, 2.0, 8.0]),
+    ] {
+        let m = model(urdf);
+        for d in deflections {
+            let lp = make_loop(&m, f64::to_radians(d));
+            let f = Follower::new(&lp);
+            let lm = least_max(&f, &locate(&f).expect("locate"), STATIONARITY_TOL).expect("lm");
+            let near = located(&f, &lm);
+            let w = WINDOW_DEG.to_radians();
+            let segs = actual_path_segments(&near, lm.q[J9] - w, lm.q[J9] + w, 2).expect("trace");
+            let points: Vec<_> = segs
+                .iter()
+                .flat_map(|s| {
+                    s.samples
+                        .iter()
+                        .filter(|x| x.step_end)
+                        .map(|x| x.q)
+                        .chain(s.events.iter().map(|e| e.q))
+                })
+                .collect();
+            assert!(points.len() > 10, "{urdf} {d}°: {} points", points.len());
+            let mut brute = (f64::INFINITY, points[0]);
+            for q in &points {
+                let s = actual_path_sigma(&near, q);
+                if s < brute.0 {
+                    brute = (s, *q);
+                }
+            }
+            let fast = smallest_actual_path_sigma(&near, points.iter().copied()).expect("some");
+            assert_eq!(fast.0, brute.0, "{urdf} {d}°");
+            assert_eq!(fast.1, brute.1, "{urdf} {d}°");
+        }
+    }
 }

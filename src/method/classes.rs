@@ -16,7 +16,7 @@ use crate::follow::Follower;
 use crate::joints::{J7, J9};
 use crate::method::least_max::{least_max, LeastMax, STATIONARITY_TOL};
 use crate::method::locate::locate;
-use crate::method::singular::{actual_path_sigma, located, BIFURCATION_SIGMA};
+use crate::method::singular::{located, smallest_actual_path_sigma, BIFURCATION_SIGMA};
 use crate::method::trace::{actual_path_segments, EventKind, Exit, Trace};
 use serde::Serialize;
 
@@ -77,23 +77,14 @@ pub fn actual_path_class(
         }
         Err(e) => return Err(e),
     };
-    let mut min_sigma = f64::INFINITY;
-    let mut at = lm.q;
-    for seg in &segments {
-        let points = seg
-            .samples
+    let points = segments.iter().flat_map(|seg| {
+        seg.samples
             .iter()
             .filter(|s| s.step_end)
             .map(|s| s.q)
-            .chain(seg.events.iter().map(|e| e.q));
-        for q in points {
-            let sigma = actual_path_sigma(f, &q);
-            if sigma < min_sigma {
-                min_sigma = sigma;
-                at = q;
-            }
-        }
-    }
+            .chain(seg.events.iter().map(|e| e.q))
+    });
+    let (min_sigma, at) = smallest_actual_path_sigma(f, points).unwrap_or((f64::INFINITY, lm.q));
     let peak_ratio_loop = segments
         .iter()
         .map(|s| s.peak_ratio())

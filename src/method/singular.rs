@@ -120,11 +120,73 @@ pub fn side_singularity(
 /// Smallest singular value of the 6×7 matrix of joint screws 1-6 and 9 at `q`: zero where the
 /// actual path meets a true singularity.
 pub fn actual_path_sigma(f: &Follower, q: &LoopPosture) -> f64 {
+    sigma_of(&actual_path_gram(f, q))
+}
+
+/// The Gram matrix `Σ v vᵀ` of joint screws 1-6 and 9 at `q`: its smallest eigenvalue is
+/// [`actual_path_sigma`] squared.
+fn actual_path_gram(f: &Follower, q: &LoopPosture) -> Matrix6<f64> {
     let s = f.lp.joint_screws(q);
     let mut m = Matrix6::<f64>::zeros();
     for &c in &ACTUAL_PATH_SCREWS {
         let v = s[c].to_vector();
         m += v * v.transpose();
     }
-    m.symmetric_eigenvalues().min().max(0.0).sqrt()
+    m
+}
+
+fn sigma_of(gram: &Matrix6<f64>) -> f64 {
+    gram.symmetric_eigenvalues().min().max(0.0).sqrt()
+}
+
+/// The smallest [`actual_path_sigma`] over `points` and the first point where it is reached.
+///
+/// Each Gram matrix `M` bounds its smallest eigenvalue from below cheaply:
+/// `λmin ≥ ‖M⁻²‖_F^(−1/2)` (as `‖M⁻²‖_F² = Σ λᵢ⁻⁴ ≥ λmin⁻⁴`; within a factor 6^(1/4) of it),
+/// from a Cholesky factorisation (0 when it fails). The eigenvalues are then computed in the order of
+/// that lower bound, and the search stops at the first point whose bound is not below the
+/// smallest σ² found: the others cannot be smaller. The result equals the point-by-point
+/// minimum (ties go to the earlier point).
+pub fn smallest_actual_path_sigma(
+    f: &Follower,
+    points: impl Iterator<Item = LoopPosture>,
+) -> Option<(f64, LoopPosture)> {
+    let mut cands: Vec<(f64, usize, LoopPosture, Matrix6<f64>)> = points
+        .enumerate()
+        .map(|(i, q)| {
+            let m = actual_path_gram(f, &q);
+            let lower = match m.cholesky() {
+                Some(c) => {
+                    let inv = c.inverse();
+                    let norm = (inv * inv).norm();
+                    if norm.is_finite() && norm > 0.0 {
+                        // a relative margin for the rounding of the factorisation
+                        norm.sqrt().recip() * (1.0 - 1e-9)
+                    } else {
+                        0.0
+                    }
+                }
+                None => 0.0,
+            };
+            (lower, i, q, m)
+        })
+        .collect();
+    cands.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+    let mut best: Option<(f64, usize, LoopPosture)> = None;
+    for (lower, i, q, m) in cands {
+        if let Some((sigma, _, _)) = best {
+            if lower.max(0.0).sqrt() > sigma {
+                break;
+            }
+        }
+        let sigma = sigma_of(&m);
+        let better = match best {
+            None => true,
+            Some((b, bi, _)) => sigma < b || (sigma == b && i < bi),
+        };
+        if better {
+            best = Some((sigma, i, q));
+        }
+    }
+    best.map(|(s, _, q)| (s, q))
 }
