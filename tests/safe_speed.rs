@@ -178,13 +178,19 @@ fn the_highest_safe_speed_is_safe_and_ten_percent_more_is_not_for_every_shipped_
                 fd[binding],
                 limits[binding]
             );
-            assert!(
-                over.violations
-                    .iter()
-                    .any(|v| v.kind == "velocity" && v.joint == safe.joint),
-                "{what}: {:?}",
-                over.violations
-            );
+            let v = over
+                .violations
+                .iter()
+                .find(|v| v.kind == "velocity" && v.joint == safe.joint)
+                .unwrap_or_else(|| panic!("{what}: {:?}", over.violations));
+            // the count reported is that of the trajectory's own samples beyond the limit
+            // (as a reader of the CSV counts them), not of the step ends checked beside them
+            let beyond = over
+                .samples
+                .iter()
+                .filter(|s| s.rates_rad_s[binding].abs() > limits[binding] * (1.0 + 1e-9))
+                .count();
+            assert_eq!(v.samples, beyond, "{what}: {v}");
             checked += 1;
         }
         assert!(planned > 0, "{}: no case planned", path.display());

@@ -168,7 +168,8 @@ pub struct LimitViolation {
     pub value: f64,
     /// The limit exceeded (rad or rad/s).
     pub limit: f64,
-    /// How many samples are beyond it.
+    /// How many of the trajectory's regular samples (the CSV's rows) are beyond it; 0 when
+    /// only a maneuver step end between two samples is.
     pub samples: usize,
 }
 
@@ -181,9 +182,13 @@ impl std::fmt::Display for LimitViolation {
         };
         write!(
             f,
-            "{} {} {:.4}{unit} beyond its limit {:.4}{unit} at t = {:.4} s ({} samples)",
-            self.joint, self.kind, v, l, self.time_s, self.samples
-        )
+            "{} {} {:.4}{unit} beyond its limit {:.4}{unit} at t = {:.4} s ",
+            self.joint, self.kind, v, l, self.time_s
+        )?;
+        match self.samples {
+            0 => write!(f, "(between samples, at a maneuver step end)"),
+            n => write!(f, "({n} samples)"),
+        }
     }
 }
 
@@ -409,7 +414,7 @@ pub fn plan_case(model: &RobotModel, task: &Task, case: &Case) -> Result<CasePla
     shift_wrist_rolls(&model.robot, &mut samples, &mut ends);
     let mut checked: Vec<TrajectorySample> = samples.iter().chain(&ends).copied().collect();
     checked.sort_by(|a, b| a.time_s.total_cmp(&b.time_s));
-    let violations = check_limits(&model.robot, &checked);
+    let violations = check_limits(&model.robot, &checked, &samples);
     let avoid = checked.iter().filter(|s| s.segment == Segment::Avoid);
     let peak_ratio_reached = avoid.clone().map(|s| s.c4_per_c9.abs()).fold(0.0, f64::max);
     let peak_deviation_reached = checked.iter().map(|s| s.q[J7].abs()).fold(0.0, f64::max);
@@ -525,38 +530,69 @@ pub fn shift_wrist_rolls(
     }
 }
 
-/// The URDF position and velocity limits exceeded by the samples: the first sample beyond each
-/// limit, per joint and kind.
-pub fn check_limits(robot: &Robot, samples: &[TrajectorySample]) -> Vec<LimitViolation> {
+/// Relative tolerance of [`check_limits`]: a joint planned to run *at* its velocity limit (the
+/// maneuver's constant-rate phase at the rate limit, when the traversal rate is chosen from the
+/// URDF's velocity limit) lands on it only to rounding, and a sample 1e-15 over it is not a
+/// violation. Positions are given the same slack relative to max(1, |limit|) rad.
+pub const LIMIT_CHECK_SLACK: f64 = 1e-9;
+
+/// The URDF position and velocity limits exceeded (by more than [`LIMIT_CHECK_SLACK`]) at the
+/// `checked` points, time-ordered (the regular samples and the maneuver's step ends): the first
+/// point beyond each limit, per joint and kind, with the number of the regular `samples` (the
+/// trajectory CSV's rows) beyond it. The step ends find peaks between samples; they are not
+/// counted, since how many there are follows the step control, not the trajectory.
+pub fn check_limits(
+    robot: &Robot,
+    checked: &[TrajectorySample],
+    samples: &[TrajectorySample],
+) -> Vec<LimitViolation> {
     let mut out: Vec<LimitViolation> = Vec::new();
-    let mut note = |joint: &str, kind: &'static str, t: f64, value: f64, limit: f64| {
-        if let Some(v) = out.iter_mut().find(|v| v.joint == joint && v.kind == kind) {
-            v.samples += 1;
-        } else {
-            out.push(LimitViolation {
-                joint: joint.to_string(),
-                kind,
-                time_s: t,
-                value,
-                limit,
-                samples: 1,
-            });
+    for s in checked {
+        for (joint, kind, value, limit) in beyond_limits(robot, s) {
+            if !out.iter().any(|v| v.joint == joint && v.kind == kind) {
+                out.push(LimitViolation {
+                    joint: joint.to_string(),
+                    kind,
+                    time_s: s.time_s,
+                    value,
+                    limit,
+                    samples: 0,
+                });
+            }
         }
-    };
+    }
     for s in samples {
-        for j in 0..DOF {
-            let jt = &robot.joints[j];
-            let x = s.joints_rad[j];
-            if let Some(lo) = jt.limits.lower.filter(|&lo| x < lo) {
-                note(&jt.name, "position", s.time_s, x, lo);
+        for (joint, kind, _, _) in beyond_limits(robot, s) {
+            if let Some(v) = out.iter_mut().find(|v| v.joint == joint && v.kind == kind) {
+                v.samples += 1;
             }
-            if let Some(hi) = jt.limits.upper.filter(|&hi| x > hi) {
-                note(&jt.name, "position", s.time_s, x, hi);
-            }
-            let r = s.rates_rad_s[j];
-            if let Some(v) = jt.limits.velocity.filter(|&v| r.abs() > v) {
-                note(&jt.name, "velocity", s.time_s, r, v.copysign(r));
-            }
+        }
+    }
+    out
+}
+
+/// The limits one sample is beyond: (joint, kind, value, limit).
+fn beyond_limits<'r>(
+    robot: &'r Robot,
+    s: &TrajectorySample,
+) -> Vec<(&'r str, &'static str, f64, f64)> {
+    let slack = |limit: f64| LIMIT_CHECK_SLACK * limit.abs().max(1.0);
+    let mut out = Vec::new();
+    for (jt, (&x, &r)) in robot
+        .joints
+        .iter()
+        .zip(s.joints_rad.iter().zip(&s.rates_rad_s))
+    {
+        let name = jt.name.as_str();
+        if let Some(lo) = jt.limits.lower.filter(|&lo| x < lo - slack(lo)) {
+            out.push((name, "position", x, lo));
+        }
+        if let Some(hi) = jt.limits.upper.filter(|&hi| x > hi + slack(hi)) {
+            out.push((name, "position", x, hi));
+        }
+        let over = |v: f64| r.abs() > v * (1.0 + LIMIT_CHECK_SLACK);
+        if let Some(v) = jt.limits.velocity.filter(|&v| over(v)) {
+            out.push((name, "velocity", r, v.copysign(r)));
         }
     }
     out
