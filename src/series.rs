@@ -203,6 +203,7 @@ pub fn horner(c: &[f64], x: f64) -> f64 {
 /// LU factorisation (partial pivoting) of the passive joints' 6×6 screw matrix, checked for
 /// singularity. Hand-written on plain arrays: it is solved once per series order and virtual
 /// displacement, the innermost linear algebra of every step.
+#[derive(Clone)]
 struct PassiveSolver {
     /// The factors: `U` on and above the diagonal, the multipliers of `L` (unit diagonal)
     /// below, of the row-permuted matrix.
@@ -462,7 +463,13 @@ fn expand_to<const KK: usize>(
             t_gamma_6p[r] = t_gamma_c[J7][r].lie(&start.screw_6p);
         }
         for (v, vd) in roles.virtuals.iter().enumerate() {
-            let s = PassiveSolver::new(&t0, &vd.passive, start.theta9)?;
+            // the same passive set factorises the same matrix: the least-maximum search's three
+            // virtual displacements share the expansion's own passive joints
+            let s = if vd.passive == passive {
+                solver.clone()
+            } else {
+                PassiveSolver::new(&t0, &vd.passive, start.theta9)?
+            };
             // C_V[0]: unit rate of the driver, locked others, passive solved
             let drive = match vd.driver {
                 VirtualDriver::Joint(d) => t0[d],

@@ -548,7 +548,7 @@ pub fn check_limits(
 ) -> Vec<LimitViolation> {
     let mut out: Vec<LimitViolation> = Vec::new();
     for s in checked {
-        for (joint, kind, value, limit) in beyond_limits(robot, s) {
+        beyond_limits(robot, s, |joint, kind, value, limit| {
             if !out.iter().any(|v| v.joint == joint && v.kind == kind) {
                 out.push(LimitViolation {
                     joint: joint.to_string(),
@@ -559,25 +559,25 @@ pub fn check_limits(
                     samples: 0,
                 });
             }
-        }
+        });
     }
     for s in samples {
-        for (joint, kind, _, _) in beyond_limits(robot, s) {
+        beyond_limits(robot, s, |joint, kind, _, _| {
             if let Some(v) = out.iter_mut().find(|v| v.joint == joint && v.kind == kind) {
                 v.samples += 1;
             }
-        }
+        });
     }
     out
 }
 
-/// The limits one sample is beyond: (joint, kind, value, limit).
-fn beyond_limits<'r>(
-    robot: &'r Robot,
+/// Calls `out(joint, kind, value, limit)` for each limit one sample is beyond.
+fn beyond_limits(
+    robot: &Robot,
     s: &TrajectorySample,
-) -> Vec<(&'r str, &'static str, f64, f64)> {
+    mut out: impl FnMut(&str, &'static str, f64, f64),
+) {
     let slack = |limit: f64| LIMIT_CHECK_SLACK * limit.abs().max(1.0);
-    let mut out = Vec::new();
     for (jt, (&x, &r)) in robot
         .joints
         .iter()
@@ -585,17 +585,16 @@ fn beyond_limits<'r>(
     {
         let name = jt.name.as_str();
         if let Some(lo) = jt.limits.lower.filter(|&lo| x < lo - slack(lo)) {
-            out.push((name, "position", x, lo));
+            out(name, "position", x, lo);
         }
         if let Some(hi) = jt.limits.upper.filter(|&hi| x > hi + slack(hi)) {
-            out.push((name, "position", x, hi));
+            out(name, "position", x, hi);
         }
         let over = |v: f64| r.abs() > v * (1.0 + LIMIT_CHECK_SLACK);
         if let Some(v) = jt.limits.velocity.filter(|&v| over(v)) {
-            out.push((name, "velocity", r, v.copysign(r)));
+            out(name, "velocity", r, v.copysign(r));
         }
     }
-    out
 }
 
 /// A case's files that could not be made or written by a streaming `plan`.
