@@ -105,16 +105,37 @@ pub fn side_singularity(
     side: Side,
     window: f64,
 ) -> Result<Option<SideSingularity>, SeriesError> {
+    Ok(side_singularity_traced(f, lm, side, window)?.map(|(s, _)| s))
+}
+
+/// [`side_singularity`] with the step ends of the actual path traced from the intercept
+/// towards the feature, in path order (the intercept first): θ9 is monotone along them up to
+/// the first turning point, which ends the trace.
+pub fn side_singularity_traced(
+    f: &Follower,
+    lm: &LoopPosture,
+    side: Side,
+    window: f64,
+) -> Result<Option<(SideSingularity, Vec<LoopPosture>)>, SeriesError> {
     let Some(Intercept { q, ratio_loop }) = find_intercept(f, lm, side, window)? else {
         return Ok(None);
     };
     let toward = lm[J9] - side.outward_loop() * window;
     let tr = trace_actual_to_event(f, &q, toward)?;
-    Ok(Some(SideSingularity {
-        intercept: q,
-        ratio_loop,
-        event: tr.events.iter().find(|e| e.is_singular_feature()).copied(),
-    }))
+    let path = tr
+        .samples
+        .iter()
+        .filter(|s| s.step_end)
+        .map(|s| s.q)
+        .collect();
+    Ok(Some((
+        SideSingularity {
+            intercept: q,
+            ratio_loop,
+            event: tr.events.iter().find(|e| e.is_singular_feature()).copied(),
+        },
+        path,
+    )))
 }
 
 /// Smallest singular value of the 6×7 matrix of joint screws 1-6 and 9 at `q`: zero where the

@@ -39,7 +39,7 @@ use crate::joints::Theta9Display;
 use crate::joints::{angle_diff, ADJUSTED, J4, J7, J9, ROBOT};
 use crate::method::least_max::LeastMax;
 use crate::method::limits::halving_limit;
-use crate::method::singular::{side_singularity, Side, SideSingularity};
+use crate::method::singular::{side_singularity_traced, Side, SideSingularity};
 use crate::method::trace::{actual_path_by_j9, EventKind};
 use crate::series::{expand, Roles, MAX_ORDER};
 
@@ -231,10 +231,11 @@ pub fn locate_side(
             initial,
         });
     }
-    let s = side_singularity(f, &lm.q, side, window)?.ok_or(PlanError::NoIntercept {
-        side: side_name(side),
-        window: Theta9Display::new(f.lp.joint9_prismatic(), window),
-    })?;
+    let (s, traced) =
+        side_singularity_traced(f, &lm.q, side, window)?.ok_or(PlanError::NoIntercept {
+            side: side_name(side),
+            window: Theta9Display::new(f.lp.joint9_prismatic(), window),
+        })?;
     let (sing, peak) = match s.event {
         Some(e) if e.kind == EventKind::Turning => (e.q[J9], f64::INFINITY),
         Some(e) => (e.q[J9], e.ratio.abs()),
@@ -248,8 +249,13 @@ pub fn locate_side(
     };
     let target = edge + out * START_SEPARATION_RAD;
     let near = with_singular_point(f, edge, lm.q[J4]);
-    let steps = near.move_joint_to(&s.intercept, &Roles::with_passive(&ROBOT), J9, target)?;
-    let initial = near.correct(&last(&s.intercept, steps), &ROBOT)?;
+    // the trace from the intercept has already followed the actual path past the start point
+    // (θ9 monotone up to its first turning point): the move starts from its last step end
+    // short of the target instead of from the intercept, and lands, after the Newton
+    // correction, on the same point of the same branch
+    let from = closest_short_of(&traced, s.intercept, target);
+    let steps = near.move_joint_to(&from, &Roles::with_passive(&ROBOT), J9, target)?;
+    let initial = near.correct(&last(&from, steps), &ROBOT)?;
     Ok(SideStart {
         side,
         intercept: Some(s),
@@ -257,6 +263,24 @@ pub fn locate_side(
         actual_peak: peak,
         initial,
     })
+}
+
+/// Of the postures `path` (θ9 monotone, starting at `first`), the last one that has not passed
+/// θ9 = `target` (rad, loop sign) coming from `first`; `first` itself when the path starts
+/// beyond the target or does not head towards it.
+fn closest_short_of(path: &[LoopPosture], first: LoopPosture, target: f64) -> LoopPosture {
+    let toward = (target - first[J9]).signum();
+    let mut best = first;
+    for q in path {
+        let ahead = toward * (q[J9] - best[J9]);
+        let short = toward * (target - q[J9]);
+        if ahead > 0.0 && short >= 0.0 {
+            best = *q;
+        } else if short < 0.0 {
+            break;
+        }
+    }
+    best
 }
 
 /// A follower whose actual-path steps are limited to 0.3 of the distance to θ9 = `edge`
@@ -653,4 +677,32 @@ pub fn plan_maneuver(
         after_mean: ranges[1].mean,
         after_natural: ranges[1].natural,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::closest_short_of;
+    use crate::closed_loop::LoopPosture;
+    use crate::joints::J9;
+
+    fn at(theta9: f64) -> LoopPosture {
+        let mut q = [0.0; 9];
+        q[J9] = theta9;
+        q
+    }
+
+    #[test]
+    fn the_move_starts_from_the_last_traced_point_short_of_the_target() {
+        let path: Vec<LoopPosture> = [0.0, 0.1, 0.25, 0.4, 0.6].map(at).to_vec();
+        // heading up: the last point not past 0.3 is 0.25; exactly on it counts as short
+        assert_eq!(closest_short_of(&path, path[0], 0.3)[J9], 0.25);
+        assert_eq!(closest_short_of(&path, path[0], 0.4)[J9], 0.4);
+        // the target behind the intercept: the move starts from the intercept
+        assert_eq!(closest_short_of(&path, path[0], -0.2)[J9], 0.0);
+        // heading down along a decreasing path
+        let down: Vec<LoopPosture> = [0.0, -0.2, -0.5].map(at).to_vec();
+        assert_eq!(closest_short_of(&down, down[0], -0.3)[J9], -0.2);
+        // an empty trace leaves the intercept
+        assert_eq!(closest_short_of(&[], at(0.7), 0.3)[J9], 0.7);
+    }
 }
