@@ -4,7 +4,7 @@
 //! points at the same θ9 (DESIGN 7.11). Angles in radians; s and θ9 in the paper's sign.
 
 use crate::closed_loop::LoopPosture;
-use crate::joints::{angle_diff, theta9_paper, J4, J9};
+use crate::joints::{theta9_paper, J4, J9};
 use crate::method::trace::Trace;
 use nalgebra::{Matrix4, Vector4};
 use serde::Serialize;
@@ -50,10 +50,11 @@ pub fn fit_model(segments: &[Trace], lm: &LoopPosture, window: f64) -> Option<Mo
     let s_ref = theta9_paper(lm[J9]);
     // the θ4 offset enters nonlinearly: scan it on a 5° grid over ±90°, then refine twice
     // around the best (0.5°, then 0.05°)
+    let points = model_points(segments, s_ref, window);
     let mut best: Option<(f64, Vector4<f64>, f64)> = None;
     let consider = |offset: f64, best: &mut Option<(f64, Vector4<f64>, f64)>| {
         let offset = canonical_offset(offset);
-        if let Some((x, rms)) = fit_model_at(segments, lm[J4] + offset, s_ref, window) {
+        if let Some((x, rms)) = fit_model_at(&points, lm[J4] + offset) {
             if best
                 .as_ref()
                 .is_none_or(|b| better_fit(offset, rms, b.0, b.2))
@@ -132,41 +133,53 @@ pub fn better_fit(offset: f64, rms: f64, best_offset: f64, best_rms: f64) -> boo
     (offset.abs(), -offset) < (best_offset.abs(), -best_offset)
 }
 
+/// The traced samples the model describes, as `(sin θ4, cos θ4, s)`: the inner third of the
+/// window in `s = θ9 − θ9ref` (paper sign), where Fig. 7(b) fits it locally. The sine and
+/// cosine are taken once; each offset of the scan turns them by the angle-addition formulas.
+fn model_points(segments: &[Trace], s_ref: f64, window: f64) -> Vec<(f64, f64, f64)> {
+    segments
+        .iter()
+        .flat_map(|seg| seg.samples.iter())
+        .filter_map(|smp| {
+            let s = theta9_paper(smp.q[J9]) - s_ref;
+            (s.abs() <= window / 3.0).then(|| {
+                let (sin, cos) = smp.q[J4].sin_cos();
+                (sin, cos, s)
+            })
+        })
+        .collect()
+}
+
 /// Linear least squares of `s = s0 + d0 tan θ + dc sin θ + ds sin θ tan θ` with
-/// `θ = θ4 − theta4_ref`; the coefficients `(d0, dc, ds, s0)` and the RMS residual.
-fn fit_model_at(
-    segments: &[Trace],
-    theta4_ref: f64,
-    s_ref: f64,
-    window: f64,
-) -> Option<(Vector4<f64>, f64)> {
+/// `θ = θ4 − theta4_ref`, over the [`model_points`] away from the poles of tan θ
+/// (|cos θ| ≥ 0.17); the coefficients `(d0, dc, ds, s0)` and the RMS residual.
+fn fit_model_at(points: &[(f64, f64, f64)], theta4_ref: f64) -> Option<(Vector4<f64>, f64)> {
+    let (sr, cr) = theta4_ref.sin_cos();
     let mut ata = Matrix4::<f64>::zeros();
     let mut atb = Vector4::<f64>::zeros();
-    let mut pts = Vec::new();
-    for seg in segments {
-        for smp in seg.samples.iter() {
-            let th = angle_diff(smp.q[J4], theta4_ref);
-            let s = theta9_paper(smp.q[J9]) - s_ref;
-            // the model describes the singular region (Fig. 7(b) fits it locally): the inner
-            // third of the window, away from the poles of tan θ
-            if th.cos().abs() < 0.17 || s.abs() > window / 3.0 {
-                continue;
-            }
-            let row = Vector4::new(th.tan(), th.sin(), th.sin() * th.tan(), 1.0);
-            ata += row * row.transpose();
-            atb += row * s;
-            pts.push((row, s));
+    let mut rows = Vec::with_capacity(points.len());
+    for &(sa, ca, s) in points {
+        // θ = θ4 − θ4ref: sin θ = sin θ4 cos θ4ref − cos θ4 sin θ4ref, and so on
+        let sin = sa * cr - ca * sr;
+        let cos = ca * cr + sa * sr;
+        if cos.abs() < 0.17 {
+            continue;
         }
+        let tan = sin / cos;
+        let row = Vector4::new(tan, sin, sin * tan, 1.0);
+        ata += row * row.transpose();
+        atb += row * s;
+        rows.push((row, s));
     }
-    if pts.len() < 8 {
+    if rows.len() < 8 {
         return None;
     }
     let x = ata.lu().solve(&atb)?;
-    let rms = (pts
+    let rms = (rows
         .iter()
         .map(|(r, s)| (r.dot(&x) - s).powi(2))
         .sum::<f64>()
-        / pts.len() as f64)
+        / rows.len() as f64)
         .sqrt();
     Some((x, rms))
 }
