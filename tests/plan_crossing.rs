@@ -493,3 +493,33 @@ fn vendor_m710ic50_plans_with_its_roll_and_each_branch_once() {
         );
     }
 }
+
+/// At order 4 the least-maximum search on the MA1400 is forced to ever shorter steps (its
+/// restoring length follows them). It must stop at the first step below `follow::MIN_STEP`
+/// with that reason, not creep on to steps of 1e-83 and non-finite angles (issue 12).
+#[test]
+fn order_4_least_maximum_stops_at_the_step_floor() {
+    use wristcross::error::SeriesError;
+    use wristcross::follow::{FollowSettings, MIN_STEP};
+    for d in [-8.0, -1.0, 4.0] {
+        let lp = make_loop("urdf/ma1400.urdf", d, TiltCentre::Tcp);
+        let f = Follower {
+            lp: &lp,
+            settings: FollowSettings {
+                order: 4,
+                ..FollowSettings::default()
+            },
+        };
+        let q0 = locate(&f).expect("locate");
+        match least_max(&f, &q0, STATIONARITY_TOL) {
+            Err(SeriesError::StepTooSmall { step, .. }) => {
+                assert!(
+                    step < MIN_STEP && step > MIN_STEP * 1e-3,
+                    "{d}°: step {step}"
+                )
+            }
+            Ok(lm) => panic!("{d}°: order 4 reached a least maximum {}", lm.q[J7]),
+            Err(e) => panic!("{d}°: {e}"),
+        }
+    }
+}

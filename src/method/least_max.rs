@@ -15,7 +15,7 @@
 
 use crate::closed_loop::{LoopPosture, CLOSED_AT_LEAST_MAX};
 use crate::error::{Move, SeriesError};
-use crate::follow::Follower;
+use crate::follow::{Follower, MIN_STEP};
 use crate::joints::{theta9_paper, ADJUSTED, J4, J5, J6, J7, J9, LEAST_MAX};
 use crate::method::locate::locate;
 use crate::series::{expand, Role, Roles, SideCondition, VirtualDisplacement, VirtualDriver};
@@ -76,6 +76,16 @@ pub fn least_max(f: &Follower, start: &LoopPosture, tol: f64) -> Result<LeastMax
             return Ok(LeastMax { q, residual, steps });
         }
         let mut h = f.allowed_step(&e, over);
+        // the restoring length follows the steps (`over` = 2h), so a series that forces ever
+        // shorter steps would shrink the cap with them, past any floor the cap-relative test
+        // of `series_step` keeps: a step below MIN_STEP is refused here outright (at order 4 on
+        // the MA1400 it went down to 1e-83 before the angles became non-finite)
+        if h < MIN_STEP {
+            return Err(SeriesError::StepTooSmall {
+                step: h,
+                theta9_deg: theta9_paper(q[J9]).to_degrees(),
+            });
+        }
         let step = f.finish_step(&q, e, &mut h)?;
         q = step.end;
         // restore over the next step length the series allows (at most 1)
