@@ -366,8 +366,10 @@ fn numbers_beyond_the_method_are_refused_not_carried_into_nan() {
         .code(exit_codes::BAD_INPUT);
     let stderr = String::from_utf8_lossy(&a.get_output().stderr).into_owned();
     assert!(stderr.contains("--ratio: 1e308"), "{stderr}");
-    // a deflection the series cannot carry: the case fails at the step where the numbers stop
-    // being finite, with that said; no NaN reaches the outputs
+    // a deflection the series cannot carry: the least-maximum search's steps shrink, and the
+    // case fails at the first one below the 1e-10 floor, with that said, before any number
+    // stops being finite (it once crept on until the angles were NaN); no NaN reaches the
+    // outputs
     let dir = TempDir::new().unwrap();
     let path = write_task(
         &dir,
@@ -385,9 +387,15 @@ fn numbers_beyond_the_method_are_refused_not_carried_into_nan() {
         .assert()
         .code(exit_codes::CASES_FAILED);
     let stderr = String::from_utf8_lossy(&a.get_output().stderr).into_owned();
-    assert!(stderr.contains("non-finite joint angles"), "{stderr}");
+    assert!(
+        stderr.contains("least-maximum deviation")
+            && stderr.contains("the series allows only a step of"),
+        "{stderr}"
+    );
     let (_, rows) = strict(&out.join("analysis.csv"));
     assert_eq!(rows.len(), 1);
+    let text = std::fs::read_to_string(out.join("analysis.csv")).unwrap();
+    assert!(!text.to_lowercase().contains("nan"), "{text}");
 }
 
 #[test]
