@@ -200,18 +200,14 @@ pub fn horner(c: &[f64], x: f64) -> f64 {
     c.iter().rev().fold(0.0, |acc, &a| acc * x + a)
 }
 
-/// LU factorisation (partial pivoting) of the passive joints' 6×6 screw matrix, checked for
-/// singularity. Hand-written on plain arrays: it is solved once per series order and virtual
-/// displacement, the innermost linear algebra of every step.
+/// The inverse of the passive joints' 6×6 screw matrix, from an LU factorisation with partial
+/// pivoting checked for singularity. Hand-written on plain arrays: it is applied once per
+/// series order and virtual displacement, the innermost linear algebra of every step, and as
+/// an inverse each application is six independent dot products instead of serial
+/// substitutions.
 #[derive(Clone)]
 struct PassiveSolver {
-    /// The factors: `U` on and above the diagonal, the multipliers of `L` (unit diagonal)
-    /// below, of the row-permuted matrix.
-    lu: [[f64; 6]; 6],
-    /// Row `i` of the permuted matrix is row `perm[i]` of the original.
-    perm: [usize; 6],
-    /// `A⁻¹`, from the factors: the solves per expansion (one per order and virtual
-    /// displacement) are then independent dot products instead of serial substitutions.
+    /// `A⁻¹`: row `i` gives passive joint `index[i]`.
     inverse: [[f64; 6]; 6],
     index: [usize; 6],
 }
@@ -287,45 +283,16 @@ impl PassiveSolver {
                 theta9_deg: theta9_paper(theta9).to_degrees(),
             });
         }
-        let mut solver = PassiveSolver {
-            lu: a,
-            perm,
-            inverse: [[0.0; 6]; 6],
-            index,
-        };
+        let mut inverse = [[0.0; 6]; 6];
         for c in 0..6 {
             let mut e = [0.0; 6];
             e[c] = 1.0;
-            let x = solver.lu_solve(&e);
+            let x = lu_solve(&a, &perm, &e);
             for r in 0..6 {
-                solver.inverse[r][c] = x[r];
+                inverse[r][c] = x[r];
             }
         }
-        Ok(solver)
-    }
-
-    /// `x` with `A x = b`, by the factors.
-    fn lu_solve(&self, b: &[f64; 6]) -> [f64; 6] {
-        let mut x = [0.0; 6];
-        for i in 0..6 {
-            x[i] = b[self.perm[i]];
-        }
-        // L y = P b (unit lower), then U x = y
-        for i in 1..6 {
-            let mut s = x[i];
-            for c in 0..i {
-                s -= self.lu[i][c] * x[c];
-            }
-            x[i] = s;
-        }
-        for i in (0..6).rev() {
-            let mut s = x[i];
-            for c in i + 1..6 {
-                s -= self.lu[i][c] * x[c];
-            }
-            x[i] = s / self.lu[i][i];
-        }
-        x
+        Ok(PassiveSolver { inverse, index })
     }
 
     /// The passive rates `x` with `Σ xᵢ T_pᵢ = −rhs`, scattered into a 9-vector.
@@ -341,6 +308,32 @@ impl PassiveSolver {
             out[j] = -s;
         }
     }
+}
+
+/// `x` with `A x = b` from the LU factors of the row-permuted `A` (`U` on and above the
+/// diagonal, the multipliers of the unit-diagonal `L` below; row `i` of the permuted matrix is
+/// row `perm[i]` of `A`).
+fn lu_solve(lu: &[[f64; 6]; 6], perm: &[usize; 6], b: &[f64; 6]) -> [f64; 6] {
+    let mut x = [0.0; 6];
+    for i in 0..6 {
+        x[i] = b[perm[i]];
+    }
+    // L y = P b (unit lower), then U x = y
+    for i in 1..6 {
+        let mut s = x[i];
+        for c in 0..i {
+            s -= lu[i][c] * x[c];
+        }
+        x[i] = s;
+    }
+    for i in (0..6).rev() {
+        let mut s = x[i];
+        for c in i + 1..6 {
+            s -= lu[i][c] * x[c];
+        }
+        x[i] = s / lu[i][i];
+    }
+    x
 }
 
 /// Everything the expansion needs about the loop at the start of the step.
@@ -379,7 +372,7 @@ pub fn expand(start: &StepStart, roles: &Roles, order: usize) -> Result<Expansio
         });
     }
     // the screw and twist series are needed only while expanding: sized to the order, so that
-    // an order-10 expansion clears and touches a tenth of what an order-24 one needs
+    // an order-10 expansion clears and touches 12 coefficients a series, not the 26 of order 24
     match order {
         0..=10 => expand_to::<12>(start, roles, order, nu),
         11..=16 => expand_to::<18>(start, roles, order, nu),
