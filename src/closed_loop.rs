@@ -442,26 +442,21 @@ impl ClosedLoop {
         }
     }
 
-    /// Joint 6p of Section 3.2 at `q`: axis `ω7 × ω6` through the TCP, fixed in the tool link.
-    /// It substitutes for joint 6 in the virtual displacement where θ7 is small and the virtual
-    /// wrist (joints 6, 7, 8) is near its own singularity.
-    pub fn joint_6p(&self, q: &LoopPosture) -> Screw {
-        let x = self.robot.tcp_frame(&robot_part(q));
-        let w7 = x.rotation * self.e7;
-        let w6 = x.rotation * self.e8;
-        Screw::line(&Point3::from(x.translation.vector), &w7.cross(&w6))
-    }
-
     /// The nine joint screws of the loop at `q`, in the root frame (Appendix A): joints 1-6 from
     /// the robot (joint 6 the combined axis), joints 7 and 8 through the TCP, joint 9 the fixed
     /// tool-motion line. When the loop is closed, `Σ Cⱼ Tⱼ = 0` for feasible rates (Eq. (A4)).
     pub fn joint_screws(&self, q: &LoopPosture) -> [Screw; LOOP_JOINTS] {
-        self.geometry(q).screws
+        let (s, x) = self.robot.screws_and_tcp(&robot_part(q));
+        self.screws_from(&s, &x, q)
     }
 
-    /// The loop's joint screws, joint 6p and the chain frame at `q`, from one pass of forward
-    /// kinematics ([`ClosedLoop::joint_screws`], [`ClosedLoop::joint_6p`],
-    /// [`ClosedLoop::chain_frame`]): what every step of the path follower starts from.
+    /// The loop's joint screws ([`ClosedLoop::joint_screws`]), joint 6p and the chain frame
+    /// ([`ClosedLoop::chain_frame`]) at `q`, from one pass of forward kinematics: what every
+    /// step of the path follower starts from.
+    ///
+    /// Joint 6p of Section 3.2: axis `ω7 × ω6` through the TCP, fixed in the tool link. It
+    /// substitutes for joint 6 in the virtual displacement where θ7 is small and the virtual
+    /// wrist (joints 6, 7, 8) is near its own singularity.
     pub fn geometry(&self, q: &LoopPosture) -> LoopGeometry {
         let (s, x) = self.robot.screws_and_tcp(&robot_part(q));
         let w7 = x.rotation * self.e7;
