@@ -412,12 +412,12 @@ pub fn plan_case(model: &RobotModel, task: &Task, case: &Case) -> Result<CasePla
     // rates change course and may peak between two samples
     let mut ends = maneuver_step_ends(&crossing, c9);
     shift_wrist_rolls(&model.robot, &mut samples, &mut ends);
-    let mut checked: Vec<TrajectorySample> = samples.iter().chain(&ends).copied().collect();
-    checked.sort_by(|a, b| a.time_s.total_cmp(&b.time_s));
-    let violations = check_limits(&model.robot, &checked, &samples);
-    let avoid = checked.iter().filter(|s| s.segment == Segment::Avoid);
+    let violations = check_limits(&model.robot, &samples, &ends);
+    // the peaks over both, in any order
+    let checked = || samples.iter().chain(&ends);
+    let avoid = checked().filter(|s| s.segment == Segment::Avoid);
     let peak_ratio_reached = avoid.clone().map(|s| s.c4_per_c9.abs()).fold(0.0, f64::max);
-    let peak_deviation_reached = checked.iter().map(|s| s.q[J7].abs()).fold(0.0, f64::max);
+    let peak_deviation_reached = checked().map(|s| s.q[J7].abs()).fold(0.0, f64::max);
     let peak_acceleration_reached = avoid
         .map(|s| s.joint4_acceleration_rad_s2.abs())
         .fold(0.0, f64::max);
@@ -536,38 +536,41 @@ pub fn shift_wrist_rolls(
 /// violation. Positions are given the same slack relative to max(1, |limit|) rad.
 pub const LIMIT_CHECK_SLACK: f64 = 1e-9;
 
-/// The URDF position and velocity limits exceeded (by more than [`LIMIT_CHECK_SLACK`]) at the
-/// `checked` points, time-ordered (the regular samples and the maneuver's step ends): the first
-/// point beyond each limit, per joint and kind, with the number of the regular `samples` (the
-/// trajectory CSV's rows) beyond it. The step ends find peaks between samples; they are not
-/// counted, since how many there are follows the step control, not the trajectory.
+/// The URDF position and velocity limits exceeded (by more than [`LIMIT_CHECK_SLACK`]) by the
+/// trajectory's regular `samples` (the CSV's rows) or at the maneuver's step `ends`: the first
+/// point in time beyond each limit, per joint and kind, in that order, with the number of
+/// regular samples beyond it. The step ends find peaks between samples; they are not counted, since how many
+/// there are follows the step control, not the trajectory.
 pub fn check_limits(
     robot: &Robot,
-    checked: &[TrajectorySample],
     samples: &[TrajectorySample],
+    ends: &[TrajectorySample],
 ) -> Vec<LimitViolation> {
     let mut out: Vec<LimitViolation> = Vec::new();
-    for s in checked {
-        beyond_limits(robot, s, |joint, kind, value, limit| {
-            if !out.iter().any(|v| v.joint == joint && v.kind == kind) {
-                out.push(LimitViolation {
-                    joint: joint.to_string(),
-                    kind,
-                    time_s: s.time_s,
-                    value,
-                    limit,
-                    samples: 0,
-                });
-            }
-        });
+    for (points, regular) in [(samples, true), (ends, false)] {
+        for s in points {
+            beyond_limits(robot, s, |joint, kind, value, limit| {
+                match out.iter_mut().find(|v| v.joint == joint && v.kind == kind) {
+                    Some(v) => {
+                        v.samples += usize::from(regular);
+                        if s.time_s < v.time_s {
+                            (v.time_s, v.value, v.limit) = (s.time_s, value, limit);
+                        }
+                    }
+                    None => out.push(LimitViolation {
+                        joint: joint.to_string(),
+                        kind,
+                        time_s: s.time_s,
+                        value,
+                        limit,
+                        samples: usize::from(regular),
+                    }),
+                }
+            });
+        }
     }
-    for s in samples {
-        beyond_limits(robot, s, |joint, kind, _, _| {
-            if let Some(v) = out.iter_mut().find(|v| v.joint == joint && v.kind == kind) {
-                v.samples += 1;
-            }
-        });
-    }
+    // in the order they first happen
+    out.sort_by(|a, b| a.time_s.total_cmp(&b.time_s));
     out
 }
 
