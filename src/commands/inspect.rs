@@ -3,8 +3,7 @@
 
 use crate::error::RobotError;
 use crate::robot::posture::{
-    arm_measures, check_limits, named_posture, reference_near, singularity_warnings, ArmMeasures,
-    PostureError,
+    arm_measures, reference_from_angles, singularity_warnings, ArmMeasures, PostureError,
 };
 use crate::robot::{urdf::load_robot_rooted, Robot};
 use crate::wrist::{detect, Tolerance, WristGeometry};
@@ -171,13 +170,7 @@ pub fn inspect(opts: &InspectOptions) -> Result<InspectReport, InspectError> {
     let tol = Tolerance::default();
     let wrist = detect(&robot, tol);
     let reference = match &opts.posture {
-        Some(angles) => {
-            let pairs: Vec<(&str, f64)> = angles.iter().map(|(n, a)| (n.as_str(), *a)).collect();
-            let q = named_posture(&robot, &pairs)?;
-            let r = reference_near(&robot, &q, tol.angle_rad)?;
-            check_limits(&robot, &r)?;
-            Some(r)
-        }
+        Some(angles) => Some(reference_from_angles(&robot, angles)?),
         None => wrist.reference_posture(),
     };
     let virtual_loop = match (opts.deflection_rad, reference) {

@@ -185,18 +185,10 @@ pub fn trace(opts: &TraceOptions) -> Result<TraceReport, TraceError> {
         opts.tool_length_m,
     )?;
     let reference = match &opts.posture {
-        Some(angles) => {
-            use crate::robot::posture::{check_limits, named_posture, reference_near};
-            let pairs: Vec<(&str, f64)> = angles.iter().map(|(n, a)| (n.as_str(), *a)).collect();
-            let q = named_posture(&model.robot, &pairs)?;
-            let r = reference_near(
-                &model.robot,
-                &q,
-                crate::wrist::Tolerance::default().angle_rad,
-            )?;
-            check_limits(&model.robot, &r)?;
-            Some(r)
-        }
+        Some(angles) => Some(crate::robot::posture::reference_from_angles(
+            &model.robot,
+            angles,
+        )?),
         None => None,
     };
     let lp = model.loop_at(reference.as_ref(), setup);

@@ -264,6 +264,26 @@ pub fn reference_near(
     Ok(r)
 }
 
+/// The reference posture from a guess `q` (DESIGN 13.3): joint 5 moved to ω4 ∥ ω6
+/// ([`reference_near`], within the wrist-detection tolerance), and the result checked against
+/// the URDF limits ([`check_limits`]). The one path from a given posture to a reference, for
+/// the task's `posture:` and the `--posture` of `inspect` and `trace`.
+pub fn reference_posture(robot: &Robot, q: &[f64; DOF]) -> Result<[f64; DOF], PostureError> {
+    let r = reference_near(robot, q, crate::wrist::Tolerance::default().angle_rad)?;
+    check_limits(robot, &r)?;
+    Ok(r)
+}
+
+/// [`reference_posture`] from angles (rad) by URDF joint name or `j1` … `j6`
+/// ([`named_posture`]; the others at 0): the `--posture` option.
+pub fn reference_from_angles(
+    robot: &Robot,
+    angles: &[(String, f64)],
+) -> Result<[f64; DOF], PostureError> {
+    let pairs: Vec<(&str, f64)> = angles.iter().map(|(n, a)| (n.as_str(), *a)).collect();
+    reference_posture(robot, &named_posture(robot, &pairs)?)
+}
+
 /// Every joint of `q` within its URDF position limits (with [`LIMIT_SLACK_RAD`]); the first
 /// beyond them is the error.
 pub fn check_limits(robot: &Robot, q: &[f64; DOF]) -> Result<(), PostureError> {

@@ -6,10 +6,9 @@ use super::error::place;
 use super::{PostureKind, PostureSpec, Task, TaskError};
 use crate::closed_loop::RobotModel;
 use crate::robot::posture::{
-    check_limits, named_posture, reference_near, singularity_warnings, solve_tcp, PostureError,
+    named_posture, reference_posture, singularity_warnings, solve_tcp, PostureError,
 };
 use crate::robot::DOF;
-use crate::wrist::Tolerance;
 use nalgebra::{Point3, Vector3};
 
 /// A warning about a reference posture (DESIGN 13.5), printed on standard error by `plan` and
@@ -71,10 +70,7 @@ pub fn resolve(
             .map_err(|e| err(&spec.field, spec.at, e))?
         }
     };
-    let reference = reference_near(robot, &q, Tolerance::default().angle_rad)
-        .map_err(|e| err(&spec.field, spec.at, e))?;
-    check_limits(robot, &reference).map_err(|e| err(&spec.field, spec.at, e))?;
-    Ok(reference)
+    reference_posture(robot, &q).map_err(|e| err(&spec.field, spec.at, e))
 }
 
 /// Fills in [`super::Case::reference_rad`] of every case with a posture, solving each distinct
