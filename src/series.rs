@@ -505,6 +505,14 @@ fn expand_to<const KK: usize>(
             v_moving[v][d] = true;
         }
     }
+    // the joints whose screw series is needed beyond T[0]: a screw enters the expansion only
+    // multiplied by its joint's rates, actual or virtual, so a grounded joint (constant screw)
+    // or a joint locked in the step and in every virtual displacement (all its rates zero:
+    // θ7 and θ8 on the actual path) carries none, and its terms are left zero
+    let carried: [bool; N] = std::array::from_fn(|j| {
+        !grounded(j)
+            && (roles.joints[j] != Role::LOCKED || v_moving[..nu].iter().any(|m| m[j]))
+    });
 
     for k in 0..order {
         // the known part of each joint's term k of Cⱼ Tⱼ, Σ_{m<k} Tⱼ[k−m] Cⱼ[m] (zero for the
@@ -512,7 +520,7 @@ fn expand_to<const KK: usize>(
         let mut conv = [Screw::ZERO; N];
         if k > 0 {
             for j in 0..N {
-                if grounded(j) {
+                if !carried[j] {
                     continue;
                 }
                 let mut s = t[j][k] * e.c[j][0];
@@ -554,7 +562,7 @@ fn expand_to<const KK: usize>(
         let inv = 1.0 / (k + 1) as f64;
         let mut t_beta_next = [Screw::ZERO; N];
         for i in 0..N {
-            if grounded(i) {
+            if !carried[i] {
                 continue;
             }
             let mut s = t_beta_c[i].lie(&t0[i]);
@@ -645,7 +653,7 @@ fn expand_to<const KK: usize>(
             tc[i][k] = s;
         }
         for i in 0..N {
-            if grounded(i) {
+            if !carried[i] {
                 continue;
             }
             let mut s = t_beta_next[i];

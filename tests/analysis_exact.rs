@@ -122,7 +122,7 @@ fn m710ic50e_bifurcations_and_their_postures() {
     let lp = make_loop(&m, b[0].deflection);
     let f = Follower::new(&lp);
     let lm = least_max_of(&f, Saddle::Reference).unwrap();
-    let path = actual_path_class(&f, &lm, WINDOW_DEG.to_radians()).unwrap();
+    let path = actual_path_class(&f, &lm, WINDOW_DEG.to_radians(), 1).unwrap();
     let q = lp
         .physical_joints(&path.closest_to_singular)
         .map(f64::to_degrees);
@@ -146,7 +146,7 @@ fn m710ic50e_bifurcations_and_their_postures() {
     let far = make_loop(&m, 14f64.to_radians());
     let ff = Follower::new(&far);
     let lm_far = least_max_of(&ff, Saddle::Reference).unwrap();
-    let p_far = actual_path_class(&ff, &lm_far, WINDOW_DEG.to_radians()).unwrap();
+    let p_far = actual_path_class(&ff, &lm_far, WINDOW_DEG.to_radians(), 1).unwrap();
     assert!(p_far.min_sigma > 10.0 * path.min_sigma && p_far.min_sigma > BIFURCATION_SIGMA);
 }
 

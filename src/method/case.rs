@@ -8,7 +8,7 @@ use crate::joints::{ratio_paper, theta9_paper, J4, J7, J9};
 use crate::method::classes::{actual_path_class, ActualPath, PathClass, ZERO_DEVIATION};
 use crate::method::least_max::{least_max, LeastMax, STATIONARITY_TOL};
 use crate::method::locate::locate;
-use crate::method::model::{fit_model, ModelFit};
+use crate::method::model::{fit_model, ModelFit, MODEL_SAMPLES_PER_STEP};
 use crate::method::singular::{located, side_singularity, Side, SideSingularity};
 use serde::Serialize;
 use std::time::Instant;
@@ -119,7 +119,7 @@ pub fn analyze_loop(
     let located = located(f, &lm);
     let t = Instant::now();
     let w = settings.window_rad;
-    let path = actual_path_class(&located, &lm, w).map_err(|e| e.in_stage(Stage::ActualPath))?;
+    let path = actual_path_class(&located, &lm, w, MODEL_SAMPLES_PER_STEP).map_err(|e| e.in_stage(Stage::ActualPath))?;
     let ActualPath {
         segments,
         class,

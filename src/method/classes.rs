@@ -52,15 +52,22 @@ impl std::fmt::Display for PathClass {
     }
 }
 
-/// Stage 3: the actual path over θ9ref ± `window`, its class, the smallest singular value
-/// of its screw matrix and its peak C4/C9.
+/// Stage 3: the actual path over θ9ref ± `window` (rad), its class, the smallest singular
+/// value of its screw matrix and its peak C4/C9, with `samples_per_step` samples of each step
+/// in [`ActualPath::segments`] (its end included).
+///
+/// The class, the smallest singular value and the peak C4/C9 read the step ends and the
+/// located events only (an interior extremum of C4/C9 is an inflection event), so they do not
+/// depend on `samples_per_step`: `plan` takes 1, the Section 4.1.1 model fit of `analyze`,
+/// which is fitted to the samples, 2.
 pub fn actual_path_class(
     f: &Follower,
     lm: &LeastMax,
     window: f64,
+    samples_per_step: usize,
 ) -> Result<ActualPath, SeriesError> {
     let (lo, hi) = (lm.q[J9] - window, lm.q[J9] + window);
-    let segments = match actual_path_segments(f, lo, hi, 2) {
+    let segments = match actual_path_segments(f, lo, hi, samples_per_step) {
         Ok(s) => s,
         // at zero deviation the least-maximum point is on the actual path and is a true
         // singularity: a trace that meets it exactly cannot pass in either parameterisation
@@ -104,7 +111,7 @@ pub fn actual_path_class(
 pub fn path_class(f: &Follower, window: f64) -> Result<PathClass, SeriesError> {
     let q0 = locate(f)?;
     let lm = least_max(f, &q0, STATIONARITY_TOL)?;
-    Ok(actual_path_class(&located(f, &lm), &lm, window)?.class)
+    Ok(actual_path_class(&located(f, &lm), &lm, window, 1)?.class)
 }
 
 /// The actual path of one case over the analysis window.

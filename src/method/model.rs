@@ -45,6 +45,11 @@ pub fn canonical_offset(offset: f64) -> f64 {
     (offset + h).rem_euclid(std::f64::consts::PI) - h
 }
 
+/// Samples per series step of the traced actual path that the fit is made to (the step end and
+/// its midpoint): the fit weighs the path by its samples, so this is part of the model's
+/// definition.
+pub const MODEL_SAMPLES_PER_STEP: usize = 2;
+
 /// Least-squares fit of Eqs. (4)-(5) and root counts of Eq. (6) (Section 4.1.1).
 pub fn fit_model(segments: &[Trace], lm: &LoopPosture, window: f64) -> Option<ModelFit> {
     let s_ref = theta9_paper(lm[J9]);

@@ -149,14 +149,17 @@ impl Trace {
         self.events.iter().filter(|e| e.kind == kind).count()
     }
 
-    /// The signed C4/C9 of largest magnitude over the samples and events; infinite where the
-    /// segment has a turning point (C9 = 0: no finite rate limit follows it).
+    /// The signed C4/C9 of largest magnitude over the step ends and events; infinite where the
+    /// segment has a turning point (C9 = 0: no finite rate limit follows it). Samples inside a
+    /// step add nothing: C4/C9 is extremal inside a step only where d²θ4/dθ9² = 0 (joint 9 the
+    /// parameter) or d²θ9/dθ4² = 0 (joint 4), which are the located inflection events.
     pub fn peak_ratio(&self) -> f64 {
         if self.count(EventKind::Turning) > 0 {
             return f64::INFINITY;
         }
         self.samples
             .iter()
+            .filter(|s| s.step_end)
             .map(|s| s.c4_per_c9)
             .chain(self.events.iter().map(|e| e.ratio))
             .filter(|r| r.is_finite())
@@ -238,21 +241,25 @@ fn first_exit(e: &Expansion, q0: &LoopPosture, h: f64, lo: f64, hi: f64) -> Opti
     }
 }
 
+/// `sub` samples of `step`: `sub − 1` inside it, then its end, whose closure error the step
+/// has already measured ([`Step::closure`], the same forward kinematics at the same posture).
 fn push_samples(f: &Follower, out: &mut Vec<Sample>, step: &Step, sub: usize) {
-    for i in 1..=sub {
+    for i in 1..sub {
         let t = step.h * i as f64 / sub as f64;
-        let q = if i == sub {
-            step.end
-        } else {
-            step.expansion.angles_at(&step.start, t)
-        };
+        let q = step.expansion.angles_at(&step.start, t);
         out.push(Sample {
             q,
             c4_per_c9: ratio(&step.expansion, t),
             closure: f.lp.closure_error(&q),
-            step_end: i == sub,
+            step_end: false,
         });
     }
+    out.push(Sample {
+        q: step.end,
+        c4_per_c9: ratio(&step.expansion, step.h),
+        closure: step.closure,
+        step_end: true,
+    });
 }
 
 /// Traces the actual path from `start` (on it, θ7 = 0) towards `theta9_end` (rad, loop
