@@ -138,17 +138,14 @@ impl<'a> Follower<'a> {
     /// The screws of the loop, joint 6p and the corrector term at `q`.
     pub fn step_start(&self, q: &LoopPosture, h_plan: f64) -> StepStart {
         let g = self.lp.geometry(q);
-        let eps = self.twist_to_desired(&g.chain_frame, q);
         StepStart {
             screws: g.screws,
             screw_6p: g.screw_6p,
-            t_bc0: if h_plan > 0.0 {
-                eps * (-1.0 / h_plan)
-            } else {
-                Screw::ZERO
-            },
+            residual: self.twist_to_desired(&g.chain_frame, q),
+            t_bc0: Screw::ZERO,
             theta9: q[J9],
         }
+        .planned_over(h_plan)
     }
 
     /// The step length allowed by the series (truncation and 1-rad rule), at most `cap`.

@@ -343,10 +343,28 @@ pub struct StepStart {
     pub screws: [Screw; N],
     /// Joint 6p's screw at `t = 0` (used only by virtual displacements driven by 6p).
     pub screw_6p: Screw,
-    /// The closure residual fed back as `T_BC[0]` (Eq. (A4)): zero for an exact loop.
+    /// The closure residual ε: the twist from the chain frame to the desired frame (m, rad).
+    pub residual: Screw,
+    /// The residual fed back as `T_BC[0]` (Eq. (A4)), `−ε / h_plan` removing it over the
+    /// planned step `h_plan`; zero for an exact loop or without a plan.
     pub t_bc0: Screw,
     /// θ9 at the start (rad, loop sign), for messages.
     pub theta9: f64,
+}
+
+impl StepStart {
+    /// The same start with the residual removed over `h_plan` instead (the loop's geometry
+    /// does not depend on the plan, so a step re-planned at another length reuses it).
+    pub fn planned_over(self, h_plan: f64) -> StepStart {
+        StepStart {
+            t_bc0: if h_plan > 0.0 {
+                self.residual * (-1.0 / h_plan)
+            } else {
+                Screw::ZERO
+            },
+            ..self
+        }
+    }
 }
 
 /// Whether joint `i` (0-based) is fixed to ground at either end of the loop (joints 1 and 9):
@@ -510,8 +528,7 @@ fn expand_to<const KK: usize>(
     // or a joint locked in the step and in every virtual displacement (all its rates zero:
     // θ7 and θ8 on the actual path) carries none, and its terms are left zero
     let carried: [bool; N] = std::array::from_fn(|j| {
-        !grounded(j)
-            && (roles.joints[j] != Role::LOCKED || v_moving[..nu].iter().any(|m| m[j]))
+        !grounded(j) && (roles.joints[j] != Role::LOCKED || v_moving[..nu].iter().any(|m| m[j]))
     });
 
     for k in 0..order {

@@ -392,7 +392,8 @@ pub fn plan_case(model: &RobotModel, task: &Task, case: &Case) -> Result<CasePla
     let crossing = execute_crossing(&near, &plan, span).map_err(|e| e.in_stage(Stage::Execute))?;
     times.execute_s = t.elapsed().as_secs_f64();
     let t = Instant::now();
-    let actual = actual_path_class(&near, &lm, half, 1).map_err(|e| e.in_stage(Stage::ActualPath))?;
+    let actual =
+        actual_path_class(&near, &lm, half, 1).map_err(|e| e.in_stage(Stage::ActualPath))?;
     times.classify_s = t.elapsed().as_secs_f64();
 
     let c9 = match task.speed_m_s {

@@ -119,7 +119,8 @@ pub fn analyze_loop(
     let located = located(f, &lm);
     let t = Instant::now();
     let w = settings.window_rad;
-    let path = actual_path_class(&located, &lm, w, MODEL_SAMPLES_PER_STEP).map_err(|e| e.in_stage(Stage::ActualPath))?;
+    let path = actual_path_class(&located, &lm, w, MODEL_SAMPLES_PER_STEP)
+        .map_err(|e| e.in_stage(Stage::ActualPath))?;
     let ActualPath {
         segments,
         class,

@@ -445,7 +445,7 @@ pub fn trace_adjusted(
         // again: repeat until the step the series allows is the restoring length
         let mut e = e;
         for _ in 0..8 {
-            let st = f.step_start(&q, h);
+            let st = st.planned_over(h);
             e = expand(&st, &adjusted_roles(&q, rate, ratio, h), f.settings.order)?;
             let h2 = f.allowed_step(&e, h);
             if h2 >= h * (1.0 - 1e-12) {

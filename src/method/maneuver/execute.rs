@@ -149,14 +149,15 @@ fn run_phase(
         // step taken: planned at the cap first, which is the step taken whenever the cap binds
         // (one expansion), else shortened to what the series allows and expanded again
         let mut h = cap;
-        let mut e = expand(&f.step_start(q, h), &roles(q, h), f.settings.order)?;
+        let start = f.step_start(q, h);
+        let mut e = expand(&start, &roles(q, h), f.settings.order)?;
         for _ in 0..8 {
             let h2 = f.series_step(&e, h, q)?;
             if h2 >= h * (1.0 - 1e-12) {
                 break;
             }
             h = h2;
-            e = expand(&f.step_start(q, h), &roles(q, h), f.settings.order)?;
+            e = expand(&start.planned_over(h), &roles(q, h), f.settings.order)?;
         }
         let mut step = f.finish_step(q, e, &mut h)?;
         if (theta9_to - step.end[J9]).abs() < 1e-12 {
