@@ -432,3 +432,39 @@ fn the_shipped_seam_task_plans_every_case_and_says_what_each_column_holds() {
         }
     }
 }
+
+/// An arc whose pivot axis passes through the reference TCP has no point nearest the TCP to
+/// start from and no direction to aim the tool along (DESIGN 15.1): `plan` refuses it with the
+/// task file, the line and the field, exit 2 and nothing written, where it used to plan a
+/// circle of radius zero with the tool along an arbitrary normal of the axis. An axis 1 mm
+/// away is accepted as a seam (it may still fail its case as too short a circle).
+#[test]
+fn an_arc_whose_pivot_axis_meets_the_reference_tcp_is_refused() {
+    use predicates::prelude::*;
+    let model = RobotModel::load(&repo_file(ROBOTS[0]), None, 0.0).unwrap();
+    let tcp = model.robot.tcp_point(&model.reference);
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("out");
+    let arc = |offset: f64| {
+        format!(
+            "output: {:?}\ncases:\n  - name: on_axis\n    seam: {{arc: {{pivot_point: {}, \
+             pivot_direction: [0, 0, 1]}}}}\n",
+            out.display().to_string(),
+            v3(&Vector3::new(tcp.x + offset, tcp.y, tcp.z - 0.3)),
+        )
+    };
+    let path = write_task(&dir, ROBOTS[0], &arc(0.0));
+    common::wristcross()
+        .args(["plan", "--summary-only"])
+        .arg(&path)
+        .assert()
+        .code(wristcross::exit_codes::BAD_INPUT)
+        .stderr(predicate::str::contains("task.yaml:5:31:"))
+        .stderr(predicate::str::contains("cases[0].seam.arc.pivot_point"))
+        .stderr(predicate::str::contains("from the reference TCP"));
+    assert!(!out.exists(), "nothing is written for a refused task");
+    let path = write_task(&dir, ROBOTS[0], &arc(1e-3));
+    let text = std::fs::read_to_string(&path).unwrap();
+    let mut task = parse_task(&text, &path).unwrap();
+    wristcross::task::resolve_postures(&mut task, &model).expect("an axis 1 mm away is a seam");
+}

@@ -274,6 +274,9 @@ pub struct CaseSeam {
     pub seam: crate::closed_loop::Seam,
     /// The part of the seam the trajectory covers.
     pub span: SeamSpan,
+    /// Where the seam's `pivot_point` (arc) or `start` (line) is in the task file, for the
+    /// checks made once the reference posture is known.
+    pub at: Option<Position>,
 }
 
 /// Which part of a seam the trajectory covers.

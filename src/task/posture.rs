@@ -4,7 +4,7 @@
 
 use super::error::place;
 use super::{PostureKind, PostureSpec, Task, TaskError};
-use crate::closed_loop::RobotModel;
+use crate::closed_loop::{RobotModel, Seam};
 use crate::robot::posture::{
     named_posture, reference_posture, singularity_warnings, solve_tcp, PostureError,
 };
@@ -118,5 +118,57 @@ pub fn resolve_postures(
     for (case, r) in task.cases.iter_mut().zip(resolved) {
         case.reference_rad = r;
     }
+    for (i, case) in task.cases.iter().enumerate() {
+        check_arc_reaches_tcp(task, model, i, case)?;
+    }
     Ok(warnings)
+}
+
+/// Least distance of the reference TCP from an arc seam's pivot axis (m): nearer, the point
+/// of the circle nearest the TCP, where θ9 = 0 and the tool aims at the pivot, is undefined
+/// (DESIGN 15.1), the radius defaulted from it would be zero, and the tool's direction on the
+/// seam would be an arbitrary normal of the axis.
+pub const MIN_PIVOT_DISTANCE_M: f64 = 1e-6;
+
+/// Refuses an arc seam whose pivot axis passes through the case's reference TCP
+/// ([`MIN_PIVOT_DISTANCE_M`]), at the seam's `pivot_point`.
+fn check_arc_reaches_tcp(
+    task: &Task,
+    model: &RobotModel,
+    i: usize,
+    case: &super::Case,
+) -> Result<(), TaskError> {
+    let Some(super::CaseSeam {
+        seam: Seam::Arc {
+            pivot_point,
+            pivot_direction,
+            ..
+        },
+        at,
+        ..
+    }) = case.seam
+    else {
+        return Ok(());
+    };
+    let reference = case.reference_rad.unwrap_or(model.reference);
+    let tcp = model.robot.tcp_point(&reference);
+    let a = pivot_direction.normalize();
+    let to_tcp = tcp - pivot_point;
+    let distance = (to_tcp - a * to_tcp.dot(&a)).norm();
+    if distance >= MIN_PIVOT_DISTANCE_M {
+        return Ok(());
+    }
+    Err(TaskError::OutOfRange {
+        path: task.file.clone(),
+        at,
+        field: format!("cases[{i}].seam.arc.pivot_point"),
+        value: format!(
+            "a pivot axis {distance:.3e} m from the reference TCP ({:.6}, {:.6}, {:.6}) m",
+            tcp.x, tcp.y, tcp.z
+        ),
+        expected: format!(
+            "an axis at least {MIN_PIVOT_DISTANCE_M:e} m from the reference TCP: the arc is \
+             the TCP's circle about it, from the circle's point nearest the TCP"
+        ),
+    })
 }

@@ -178,6 +178,7 @@ impl Checker<'_> {
                         radius_m,
                     },
                     span,
+                    at: self.at(&at("arc", "pivot_point")),
                 })
             }
             (None, Some(l)) => {
@@ -201,6 +202,7 @@ impl Checker<'_> {
                         tool_direction,
                     },
                     span: SeamSpan::Points { end: l.end },
+                    at: self.at(&at("line", "start")),
                 })
             }
             (a, _) => Err(self.one_of(
