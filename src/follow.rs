@@ -23,7 +23,7 @@ use crate::closed_loop::{
     CLOSED_AFTER_STEP, CLOSED_TO_ROUNDING,
 };
 use crate::error::{Move, SeriesError};
-use crate::joints::{theta9_paper, JointSet, J9, LOOP_JOINTS};
+use crate::joints::{JointSet, Theta9At, J9, LOOP_JOINTS};
 use crate::screw::Screw;
 use crate::series::{expand, Expansion, Role, Roles, StepStart, DEFAULT_ORDER, MAX_ORDER};
 use nalgebra::Matrix6;
@@ -135,6 +135,12 @@ impl<'a> Follower<'a> {
         Screw::new(e.rotation.scaled_axis(), e.translation.vector)
     }
 
+    /// θ9 = `theta9` (rad or m, loop sign) as error messages give it: paper sign, with the unit
+    /// of this loop's joint 9.
+    pub fn theta9_at(&self, theta9: f64) -> Theta9At {
+        Theta9At::of(self.lp.joint9_prismatic(), theta9)
+    }
+
     /// The screws of the loop, joint 6p and the corrector term at `q`.
     pub fn step_start(&self, q: &LoopPosture, h_plan: f64) -> StepStart {
         let g = self.lp.geometry(q);
@@ -143,7 +149,7 @@ impl<'a> Follower<'a> {
             screw_6p: g.screw_6p,
             residual: self.twist_to_desired(&g.chain_frame, q),
             t_bc0: Screw::ZERO,
-            theta9: q[J9],
+            theta9: self.theta9_at(q[J9]),
         }
         .planned_over(h_plan)
     }
@@ -188,7 +194,7 @@ impl<'a> Follower<'a> {
         if h < MIN_STEP && cap > MIN_STEP {
             return Err(SeriesError::StepTooSmall {
                 step: h,
-                theta9_deg: theta9_paper(q[J9]).to_degrees(),
+                theta9: self.theta9_at(q[J9]),
             });
         }
         Ok(h)
@@ -224,7 +230,7 @@ impl<'a> Follower<'a> {
             if !end.iter().all(|x| x.is_finite()) {
                 return Err(SeriesError::NonFinite {
                     step: *h,
-                    theta9_deg: theta9_paper(q[J9]).to_degrees(),
+                    theta9: self.theta9_at(q[J9]),
                 });
             }
             let closure = self.lp.closure_error(&end);
@@ -246,7 +252,7 @@ impl<'a> Follower<'a> {
             angle_deg: closure.angle_rad.to_degrees(),
             limit_m: limit.position_m,
             step: *h,
-            theta9_deg: theta9_paper(q[J9]).to_degrees(),
+            theta9: self.theta9_at(q[J9]),
         })
     }
 
@@ -276,7 +282,7 @@ impl<'a> Follower<'a> {
                 } else {
                     Err(SeriesError::SingularCorrector {
                         joints: JointSet(*passive),
-                        theta9_deg: theta9_paper(q[J9]).to_degrees(),
+                        theta9: self.theta9_at(q[J9]),
                         position_m: e.position_m,
                         angle_deg: e.angle_rad.to_degrees(),
                     })
@@ -334,7 +340,7 @@ impl<'a> Follower<'a> {
                 target_rad: target,
             },
             steps: self.settings.max_steps,
-            theta9_deg: theta9_paper(q[J9]).to_degrees(),
+            theta9: self.theta9_at(q[J9]),
         })
     }
 
@@ -408,7 +414,7 @@ impl<'a> Follower<'a> {
         Err(SeriesError::TooManySteps {
             what: Move::FindZero { joint, d },
             steps: self.settings.max_steps,
-            theta9_deg: theta9_paper(q[J9]).to_degrees(),
+            theta9: self.theta9_at(q[J9]),
         })
     }
 }

@@ -30,7 +30,7 @@
 
 use crate::closed_loop::LoopPosture;
 use crate::error::SeriesError;
-use crate::joints::{theta9_paper, JointSet, J1, J7, J9, LOOP_JOINTS};
+use crate::joints::{JointSet, Theta9At, J1, J7, J9, LOOP_JOINTS};
 use crate::screw::Screw;
 use nalgebra::{Matrix3, Vector3};
 
@@ -216,7 +216,7 @@ struct PassiveSolver {
 const PIVOT_TOLERANCE: f64 = 1e-10;
 
 impl PassiveSolver {
-    fn new(t0: &[Screw; N], passive: &[bool; N], theta9: f64) -> Result<Self, SeriesError> {
+    fn new(t0: &[Screw; N], passive: &[bool; N], theta9: Theta9At) -> Result<Self, SeriesError> {
         let mut index = [0; 6];
         let mut n = 0;
         for (j, &p) in passive.iter().enumerate() {
@@ -280,7 +280,7 @@ impl PassiveSolver {
             return Err(SeriesError::SingularPassive {
                 joints: JointSet(index),
                 pivot,
-                theta9_deg: theta9_paper(theta9).to_degrees(),
+                theta9,
             });
         }
         let mut inverse = [[0.0; 6]; 6];
@@ -348,8 +348,8 @@ pub struct StepStart {
     /// The residual fed back as `T_BC[0]` (Eq. (A4)), `−ε / h_plan` removing it over the
     /// planned step `h_plan`; zero for an exact loop or without a plan.
     pub t_bc0: Screw,
-    /// θ9 at the start (rad, loop sign), for messages.
-    pub theta9: f64,
+    /// θ9 at the start, for messages.
+    pub theta9: Theta9At,
 }
 
 impl StepStart {
@@ -641,7 +641,7 @@ fn expand_to<const KK: usize>(
             }
             let sub = mat.fixed_view::<3, 3>(0, 0).into_owned();
             let solved = solve_small(&sub, &b, nu).ok_or(SeriesError::SingularGuide {
-                theta9_deg: theta9_paper(start.theta9).to_degrees(),
+                theta9: start.theta9,
             })?;
             gamma[..nu].copy_from_slice(&solved[..nu]);
             for v in 0..nu {

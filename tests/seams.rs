@@ -468,3 +468,35 @@ fn an_arc_whose_pivot_axis_meets_the_reference_tcp_is_refused() {
     let mut task = parse_task(&text, &path).unwrap();
     wristcross::task::resolve_postures(&mut task, &model).expect("an axis 1 mm away is a seam");
 }
+
+/// On a line seam θ9 is a length: a case that fails inside the series engine says where in
+/// millimetres, not in degrees (DESIGN 15.3). The case: a line along the reference tool
+/// direction through the reference TCP, where the least-maximum search's passive joints
+/// (1, 2, 3, 7, 8 and the sliding joint 9) are singular at θ9 = 0.
+#[test]
+fn a_line_seam_failing_in_the_series_names_theta9_in_millimetres() {
+    let model = RobotModel::load(&repo_file(ROBOTS[0]), None, 0.0).unwrap();
+    let x = model.robot.tcp_frame(&model.reference);
+    let tcp = Point3::from(x.translation.vector);
+    let w6 = x.rotation * Vector3::z();
+    let body = format!(
+        "cases:\n  - name: along_tool\n    seam: {{line: {{start: {}, end: {}}}}}\n",
+        v3(&(tcp - w6 * 0.2).coords),
+        v3(&(tcp + w6 * 0.2).coords),
+    );
+    let dir = tempfile::tempdir().unwrap();
+    let path = write_task(&dir, ROBOTS[0], &body);
+    let text = std::fs::read_to_string(&path).unwrap();
+    let task = parse_task(&text, &path).unwrap();
+    let e = plan_case(&model, &task, &task.cases[0])
+        .expect_err("a line along the tool axis")
+        .to_string();
+    let at = e
+        .split("θ9 = ")
+        .nth(1)
+        .unwrap_or_else(|| panic!("no θ9 in: {e}"));
+    let value = at.split_whitespace().next().unwrap();
+    assert!(value.parse::<f64>().is_ok(), "{e}");
+    assert!(at[value.len()..].starts_with(" mm"), "{e}");
+    assert!(!at.starts_with(&format!("{value}°")), "{e}");
+}

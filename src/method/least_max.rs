@@ -16,7 +16,7 @@
 use crate::closed_loop::{LoopPosture, CLOSED_AT_LEAST_MAX};
 use crate::error::{Move, SeriesError};
 use crate::follow::{Follower, MIN_STEP};
-use crate::joints::{theta9_paper, ADJUSTED, J4, J5, J6, J7, J9, LEAST_MAX};
+use crate::joints::{ADJUSTED, J4, J5, J6, J7, J9, LEAST_MAX};
 use crate::method::locate::locate;
 use crate::series::{expand, Role, Roles, SideCondition, VirtualDisplacement, VirtualDriver};
 
@@ -83,7 +83,7 @@ pub fn least_max(f: &Follower, start: &LoopPosture, tol: f64) -> Result<LeastMax
         if h < MIN_STEP {
             return Err(SeriesError::StepTooSmall {
                 step: h,
-                theta9_deg: theta9_paper(q[J9]).to_degrees(),
+                theta9: f.theta9_at(q[J9]),
             });
         }
         let step = f.finish_step(&q, e, &mut h)?;
@@ -94,7 +94,7 @@ pub fn least_max(f: &Follower, start: &LoopPosture, tol: f64) -> Result<LeastMax
     Err(SeriesError::TooManySteps {
         what: Move::LeastMax,
         steps: f.settings.max_steps,
-        theta9_deg: theta9_paper(q[J9]).to_degrees(),
+        theta9: f.theta9_at(q[J9]),
     })
 }
 

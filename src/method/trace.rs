@@ -15,9 +15,7 @@
 use crate::closed_loop::{physical_joints, ClosureError, LoopPosture};
 use crate::error::{Move, SeriesError};
 use crate::follow::{Follower, Step};
-use crate::joints::{
-    angle_diff, theta9_paper, ACTUAL_BY_J4, ACTUAL_BY_J9, ADJUSTED, J4, J6, J7, J9,
-};
+use crate::joints::{angle_diff, ACTUAL_BY_J4, ACTUAL_BY_J9, ADJUSTED, J4, J6, J7, J9};
 use crate::method::locate::actual_path_points;
 use crate::method::singular::step_fraction_cap;
 use crate::series::{
@@ -381,7 +379,7 @@ fn trace_actual_with(
             return Err(SeriesError::TooManySteps {
                 what: Move::ActualPathSpinning,
                 steps,
-                theta9_deg: theta9_paper(q[J9]).to_degrees(),
+                theta9: f.theta9_at(q[J9]),
             });
         }
         let out_hi = q[J9] >= hi - tiny;
@@ -399,7 +397,7 @@ fn trace_actual_with(
     Err(SeriesError::TooManySteps {
         what: Move::ActualPath,
         steps,
-        theta9_deg: theta9_paper(q[J9]).to_degrees(),
+        theta9: f.theta9_at(q[J9]),
     })
 }
 
@@ -462,7 +460,7 @@ pub fn trace_adjusted(
     Err(SeriesError::TooManySteps {
         what: Move::AdjustedPath,
         steps,
-        theta9_deg: theta9_paper(q[J9]).to_degrees(),
+        theta9: f.theta9_at(q[J9]),
     })
 }
 

@@ -139,11 +139,12 @@ fn check_arc_reaches_tcp(
     case: &super::Case,
 ) -> Result<(), TaskError> {
     let Some(super::CaseSeam {
-        seam: Seam::Arc {
-            pivot_point,
-            pivot_direction,
-            ..
-        },
+        seam:
+            Seam::Arc {
+                pivot_point,
+                pivot_direction,
+                ..
+            },
         at,
         ..
     }) = case.seam

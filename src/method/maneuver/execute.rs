@@ -19,7 +19,7 @@ use super::profile::{one_radian_step, HalfProfile};
 use crate::closed_loop::{ClosedLoop, ClosureError, LoopPosture};
 use crate::error::SeriesError;
 use crate::follow::{Follower, Step};
-use crate::joints::{angle_diff, theta9_paper, J4, J5, J6, J7, J8, J9, ROBOT};
+use crate::joints::{angle_diff, J4, J5, J6, J7, J8, J9, ROBOT};
 use crate::method::singular::Side;
 use crate::method::trace::adjusted_roles;
 use crate::series::{expand, Role, Roles};
@@ -174,7 +174,7 @@ fn run_phase(
     Err(SeriesError::TooManySteps {
         what: crate::error::Move::Maneuver,
         steps: f.settings.max_steps,
-        theta9_deg: theta9_paper(q[J9]).to_degrees(),
+        theta9: f.theta9_at(q[J9]),
     })
 }
 
