@@ -172,10 +172,13 @@ pub fn smallest_actual_path_sigma(
     f: &Follower,
     points: impl Iterator<Item = LoopPosture>,
 ) -> Option<(f64, LoopPosture)> {
-    let mut cands: Vec<(f64, usize, LoopPosture, Matrix6<f64>)> = points
+    let points: Vec<LoopPosture> = points.collect();
+    let grams: Vec<Matrix6<f64>> = points.iter().map(|q| actual_path_gram(f, q)).collect();
+    // (lower bound, index): sorted without moving the postures and matrices
+    let mut cands: Vec<(f64, usize)> = grams
+        .iter()
         .enumerate()
-        .map(|(i, q)| {
-            let m = actual_path_gram(f, &q);
+        .map(|(i, m)| {
             let lower = match m.cholesky() {
                 Some(c) => {
                     let inv = c.inverse();
@@ -189,25 +192,25 @@ pub fn smallest_actual_path_sigma(
                 }
                 None => 0.0,
             };
-            (lower, i, q, m)
+            (lower, i)
         })
         .collect();
     cands.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
-    let mut best: Option<(f64, usize, LoopPosture)> = None;
-    for (lower, i, q, m) in cands {
-        if let Some((sigma, _, _)) = best {
+    let mut best: Option<(f64, usize)> = None;
+    for (lower, i) in cands {
+        if let Some((sigma, _)) = best {
             if lower.max(0.0).sqrt() > sigma {
                 break;
             }
         }
-        let sigma = sigma_of(&m);
+        let sigma = sigma_of(&grams[i]);
         let better = match best {
             None => true,
-            Some((b, bi, _)) => sigma < b || (sigma == b && i < bi),
+            Some((b, bi)) => sigma < b || (sigma == b && i < bi),
         };
         if better {
-            best = Some((sigma, i, q));
+            best = Some((sigma, i));
         }
     }
-    best.map(|(s, _, q)| (s, q))
+    best.map(|(s, i)| (s, points[i]))
 }
