@@ -1,7 +1,7 @@
 //! Typed errors of the library, one enum per concern. Every variant names the file and the
 //! element at fault and carries the numbers a user needs to fix the input.
 
-use crate::joints::{JointSet, Theta9At};
+use crate::joints::{JointSet, Theta9Display};
 use crate::wrist::WristClass;
 use std::path::PathBuf;
 
@@ -461,7 +461,7 @@ pub enum SeriesError {
     },
     /// The passive joints' screws are (nearly) linearly dependent: a singularity of that set.
     #[error(
-        "the passive joints {joints} are singular (smallest pivot {pivot:.3e}) at θ9 = {theta9}"
+        "the passive joints {joints} are singular (smallest pivot {pivot:.3e}) at θ9 = {theta9:.6}"
     )]
     SingularPassive {
         /// The passive joints.
@@ -469,33 +469,33 @@ pub enum SeriesError {
         /// Smallest |pivot| of the LU factorisation, relative to the largest.
         pivot: f64,
         /// Where it happened: θ9 (paper sign, with its unit).
-        theta9: Theta9At,
+        theta9: Theta9Display,
     },
     /// The Newton corrector's joints are singular at the posture it reached: it cannot move.
     #[error(
-        "corrector: the joints {joints} are singular at θ9 = {theta9} (closure error \
+        "corrector: the joints {joints} are singular at θ9 = {theta9:.6} (closure error \
          {position_m:.3e} m, {angle_deg:.3e}°)"
     )]
     SingularCorrector {
         /// The joints the corrector moves.
         joints: JointSet,
         /// Where it happened: θ9 (paper sign, with its unit).
-        theta9: Theta9At,
+        theta9: Theta9Display,
         /// TCP position error left (m).
         position_m: f64,
         /// Rotation error left (deg).
         angle_deg: f64,
     },
     /// The guiding conditions cannot be met (their matrix is singular).
-    #[error("the guiding conditions are singular at θ9 = {theta9}")]
+    #[error("the guiding conditions are singular at θ9 = {theta9:.6}")]
     SingularGuide {
         /// Where it happened: θ9 (paper sign, with its unit).
-        theta9: Theta9At,
+        theta9: Theta9Display,
     },
     /// The closure error after a step exceeds the threshold even at the smallest step.
     #[error(
         "closure error {position_m:.3e} m, {angle_deg:.3e}° exceeds {limit_m:.1e} m after a step \
-         of {step:.3e} at θ9 = {theta9}"
+         of {step:.3e} at θ9 = {theta9:.6}"
     )]
     ClosureExceeded {
         /// TCP position error (m).
@@ -507,40 +507,40 @@ pub enum SeriesError {
         /// The step length (in the path parameter).
         step: f64,
         /// Where it happened: θ9 (paper sign, with its unit).
-        theta9: Theta9At,
+        theta9: Theta9Display,
     },
     /// A step produced a value that is not a finite number: the numbers of the task or the
     /// robot are beyond what the series can carry (the step stops where it first appears).
     #[error(
-        "a step of {step:.3e} at θ9 = {theta9} gave non-finite joint angles: the inputs \
+        "a step of {step:.3e} at θ9 = {theta9:.6} gave non-finite joint angles: the inputs \
          (lengths, limits, ratios) are beyond what the method can carry"
     )]
     NonFinite {
         /// The step length.
         step: f64,
         /// Where it happened: θ9 (paper sign, with its unit).
-        theta9: Theta9At,
+        theta9: Theta9Display,
     },
     /// A move did not reach its end in the allowed number of steps.
-    #[error("{what} did not finish within {steps} steps (reached θ9 = {theta9})")]
+    #[error("{what} did not finish within {steps} steps (reached θ9 = {theta9:.6})")]
     TooManySteps {
         /// What was being followed.
         what: Move,
         /// The step budget.
         steps: usize,
         /// Where it happened: θ9 (paper sign, with its unit).
-        theta9: Theta9At,
+        theta9: Theta9Display,
     },
     /// The series allows only a vanishing step: the path meets a singularity of the roles.
     #[error(
-        "the series allows only a step of {step:.3e} at θ9 = {theta9}: the path meets a \
+        "the series allows only a step of {step:.3e} at θ9 = {theta9:.6}: the path meets a \
          singularity it cannot pass with these roles (e.g. the arm at full reach)"
     )]
     StepTooSmall {
         /// The step allowed.
         step: f64,
         /// Where it happened: θ9 (paper sign, with its unit).
-        theta9: Theta9At,
+        theta9: Theta9Display,
     },
     /// A failure inside one stage of the analysis.
     #[error("{stage}: {source}")]
@@ -625,7 +625,7 @@ mod tests {
     fn stages_name_their_section() {
         let e = SeriesError::StepTooSmall {
             step: 1e-11,
-            theta9: Theta9At::of(false, 1.0),
+            theta9: Theta9Display::new(false, 1.0),
         }
         .in_stage(Stage::LeastMax);
         assert!(e

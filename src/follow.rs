@@ -23,7 +23,7 @@ use crate::closed_loop::{
     CLOSED_AFTER_STEP, CLOSED_TO_ROUNDING,
 };
 use crate::error::{Move, SeriesError};
-use crate::joints::{JointSet, Theta9At, J9, LOOP_JOINTS};
+use crate::joints::{theta9_paper, JointSet, Theta9Display, J9, LOOP_JOINTS};
 use crate::screw::Screw;
 use crate::series::{expand, Expansion, Role, Roles, StepStart, DEFAULT_ORDER, MAX_ORDER};
 use nalgebra::Matrix6;
@@ -137,8 +137,8 @@ impl<'a> Follower<'a> {
 
     /// θ9 = `theta9` (rad or m, loop sign) as error messages give it: paper sign, with the unit
     /// of this loop's joint 9.
-    pub fn theta9_at(&self, theta9: f64) -> Theta9At {
-        Theta9At::of(self.lp.joint9_prismatic(), theta9)
+    pub fn theta9_at(&self, theta9: f64) -> Theta9Display {
+        Theta9Display::new(self.lp.joint9_prismatic(), theta9_paper(theta9))
     }
 
     /// The screws of the loop, joint 6p and the corrector term at `q`.

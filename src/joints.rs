@@ -135,39 +135,9 @@ mod tests {
     }
 }
 
-/// Where a step or move was when it failed, for error messages: θ9 in the paper's sign, rad, or
-/// m where joint 9 is prismatic (a line seam, DESIGN 15.3); printed with its unit, 6 decimals of
-/// a degree or 4 of a millimetre.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Theta9At {
-    /// θ9, paper sign (rad, or m where `prismatic`).
-    pub value: f64,
-    /// Whether joint 9 is prismatic.
-    pub prismatic: bool,
-}
-
-impl Theta9At {
-    /// θ9 = `theta9` (loop sign: rad, or m where `prismatic`).
-    pub fn of(prismatic: bool, theta9: f64) -> Self {
-        Theta9At {
-            value: theta9_paper(theta9),
-            prismatic,
-        }
-    }
-}
-
-impl std::fmt::Display for Theta9At {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        if self.prismatic {
-            write!(f, "{:.4} mm", self.value * 1e3)
-        } else {
-            write!(f, "{:.6}°", self.value.to_degrees())
-        }
-    }
-}
-
 /// A θ9 value at the edges with its unit: degrees, or millimetres where joint 9 is prismatic (a
-/// line seam, θ9 a length in m inside; DESIGN 15.3). Printed with 3 decimals and the unit.
+/// line seam, θ9 a length in m inside; DESIGN 15.3). Printed with the unit and the format's
+/// precision, 3 decimals by default (`{:.6}` in error messages).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Theta9Display {
     /// The value (deg or mm).
@@ -195,6 +165,12 @@ impl Theta9Display {
 
 impl std::fmt::Display for Theta9Display {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(f, "{:.3}{}", self.value, self.unit)
+        write!(
+            f,
+            "{:.*}{}",
+            f.precision().unwrap_or(3),
+            self.value,
+            self.unit
+        )
     }
 }

@@ -30,7 +30,7 @@
 
 use crate::closed_loop::LoopPosture;
 use crate::error::SeriesError;
-use crate::joints::{JointSet, Theta9At, J1, J7, J9, LOOP_JOINTS};
+use crate::joints::{JointSet, Theta9Display, J1, J7, J9, LOOP_JOINTS};
 use crate::screw::Screw;
 use nalgebra::{Matrix3, Vector3};
 
@@ -216,7 +216,11 @@ struct PassiveSolver {
 const PIVOT_TOLERANCE: f64 = 1e-10;
 
 impl PassiveSolver {
-    fn new(t0: &[Screw; N], passive: &[bool; N], theta9: Theta9At) -> Result<Self, SeriesError> {
+    fn new(
+        t0: &[Screw; N],
+        passive: &[bool; N],
+        theta9: Theta9Display,
+    ) -> Result<Self, SeriesError> {
         let mut index = [0; 6];
         let mut n = 0;
         for (j, &p) in passive.iter().enumerate() {
@@ -349,7 +353,7 @@ pub struct StepStart {
     /// planned step `h_plan`; zero for an exact loop or without a plan.
     pub t_bc0: Screw,
     /// θ9 at the start, for messages.
-    pub theta9: Theta9At,
+    pub theta9: Theta9Display,
 }
 
 impl StepStart {
