@@ -76,6 +76,24 @@ pub fn least_max(f: &Follower, start: &LoopPosture, tol: f64) -> Result<LeastMax
             return Ok(LeastMax { q, residual, steps });
         }
         let mut h = f.allowed_step(&e, over);
+        // restore over exactly the step taken, as the adjusted paths do (DESIGN 6.1): a shorter
+        // restoring length makes the series larger, which may shorten the step again. Planned
+        // over a longer length than the step taken, a step would remove only the fraction
+        // h/over of the rates (a half at over = 2h: 36 steps on the MA1400 for the 1e-12 of
+        // STATIONARITY_TOL, against one step of three expansions restored exactly)
+        let mut e = e;
+        for _ in 0..8 {
+            if h >= over * (1.0 - 1e-12) || h < MIN_STEP {
+                break;
+            }
+            over = h;
+            e = expand(
+                &st.planned_over(over),
+                &least_max_roles(over),
+                f.settings.order,
+            )?;
+            h = f.allowed_step(&e, over);
+        }
         // the restoring length follows the steps (`over` = 2h), so a series that forces ever
         // shorter steps would shrink the cap with them, past any floor the cap-relative test
         // of `series_step` keeps: a step below MIN_STEP is refused here outright (at order 4 on
@@ -88,7 +106,7 @@ pub fn least_max(f: &Follower, start: &LoopPosture, tol: f64) -> Result<LeastMax
         }
         let step = f.finish_step(&q, e, &mut h)?;
         q = step.end;
-        // restore over the next step length the series allows (at most 1)
+        // plan the next restore over twice this step (a step may at most double), at most 1
         over = (2.0 * step.h).min(1.0);
     }
     Err(SeriesError::TooManySteps {
