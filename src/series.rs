@@ -159,9 +159,26 @@ impl Expansion {
     pub fn displacement(&self, j: usize, h: f64) -> f64 {
         let mut s = 0.0;
         for k in (0..self.order).rev() {
-            s = s * h + self.c[j][k] / (k + 1) as f64;
+            s = s * h + angle_term(self.c[j][k], k);
         }
         s * h
+    }
+
+    /// The angle polynomials' coefficients formed once, for evaluating many points of this
+    /// step (the trajectory's samples) without a division per term and point.
+    pub fn angle_polynomials(&self) -> AnglePolynomials {
+        AnglePolynomials {
+            a: std::array::from_fn(|j| {
+                std::array::from_fn(|k| {
+                    if k < self.order {
+                        angle_term(self.c[j][k], k)
+                    } else {
+                        0.0
+                    }
+                })
+            }),
+            order: self.order,
+        }
     }
 
     /// The rate of joint `j` at `h` (rad per unit of the path parameter).
@@ -192,6 +209,36 @@ impl Expansion {
                 p - 1
             }
         }
+    }
+}
+
+/// The coefficient of `t^(k+1)` in an angle from the rate coefficient `c = C[k]`: `C[k]/(k+1)`
+/// (Eq. (A1) integrated), one expression for [`Expansion::displacement`] and
+/// [`AnglePolynomials`], which therefore agree bit for bit.
+#[inline]
+fn angle_term(c: f64, k: usize) -> f64 {
+    c / (k + 1) as f64
+}
+
+/// The joint-angle polynomials of one [`Expansion`], `θⱼ(h) = θⱼ + Σ Aⱼ[k] h^{k+1}` with
+/// `Aⱼ[k] = Cⱼ[k]/(k+1)` (rad): [`Expansion::angles_at`] with the divisions made once.
+#[derive(Clone, Debug)]
+pub struct AnglePolynomials {
+    a: [[f64; K]; N],
+    order: usize,
+}
+
+impl AnglePolynomials {
+    /// The joint angles after a step `h` from `start` (rad): equal, bit for bit, to
+    /// [`Expansion::angles_at`] of the expansion they came from.
+    pub fn angles_at(&self, start: &LoopPosture, h: f64) -> LoopPosture {
+        std::array::from_fn(|j| {
+            let mut s = 0.0;
+            for k in (0..self.order).rev() {
+                s = s * h + self.a[j][k];
+            }
+            start[j] + s * h
+        })
     }
 }
 

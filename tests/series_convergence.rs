@@ -64,3 +64,30 @@ fn closure_error_falls_as_h_to_the_p_plus_1() {
         assert!((s - (p as f64 + 1.0)).abs() < 0.5, "p = {p}: slope {s}");
     }
 }
+
+/// The trajectory's samples are evaluated from each step's angle polynomials, formed once
+/// (`Expansion::angle_polynomials`); they must be the same numbers as the expansion's own
+/// `angles_at`, bit for bit, at every order and anywhere in (and beyond) the step, so that a
+/// sample equals the step end it falls on.
+#[test]
+fn angle_polynomials_equal_angles_at_bit_for_bit() {
+    let lp = ma1400(-8.0);
+    let f = Follower::new(&lp);
+    let q = actual_path_points(&f, 20f64.to_radians()).expect("start")[0];
+    let start = f.step_start(&q, 0.0);
+    for p in [1usize, 2, 4, 10, 17, 24] {
+        let e = expand(&start, &actual_path_by_j9(-1.0), p).expect("expansion");
+        let poly = e.angle_polynomials();
+        for i in 0..=40 {
+            let h = -0.1 + 0.6 * i as f64 / 40.0;
+            let (a, b) = (e.angles_at(&q, h), poly.angles_at(&q, h));
+            for j in 0..9 {
+                assert_eq!(
+                    a[j].to_bits(),
+                    b[j].to_bits(),
+                    "order {p}, h {h}, joint {j}"
+                );
+            }
+        }
+    }
+}

@@ -10,7 +10,7 @@ use super::execute::{Crossing, Segment};
 use crate::closed_loop::{physical_joints, LoopPosture};
 use crate::joints::{ratio_paper, theta9_paper, J4, J6, J8, J9};
 use crate::robot::DOF;
-use crate::series::Expansion;
+use crate::series::{AnglePolynomials, Expansion};
 
 /// One sample of the trajectory.
 #[derive(Clone, Copy, Debug)]
@@ -62,16 +62,22 @@ pub fn sample_crossing(
     let n = n.floor() as usize;
     let mut out = Vec::with_capacity(n + 1);
     let mut i = 0;
+    // the angle polynomials of step i, formed once for all the samples it holds
+    let mut angles = first.step.expansion.angle_polynomials();
     for k in 0..=n {
         let t = k as f64 * period_s;
         let theta9 = theta9_0 + sigma * c9 * t;
         // advance to the step whose θ9 span holds this sample
+        let at = i;
         while i + 1 < crossing.steps.len()
             && (theta9 - crossing.steps[i].entry_exit(sigma).1) * sigma > 0.0
         {
             i += 1;
         }
-        out.push(evaluate(crossing, i, theta9, t, c9));
+        if i != at {
+            angles = crossing.steps[i].step.expansion.angle_polynomials();
+        }
+        out.push(evaluate(crossing, i, &angles, theta9, t, c9));
     }
     Some(out)
 }
@@ -90,21 +96,30 @@ pub fn maneuver_step_ends(crossing: &Crossing, c9: f64) -> Vec<TrajectorySample>
         if s.segment != Segment::Avoid {
             continue;
         }
+        let angles = s.step.expansion.angle_polynomials();
         for theta9 in [s.entry_exit(sigma).0, s.entry_exit(sigma).1] {
             let t = (theta9 - theta9_0) * sigma / c9;
-            out.push(evaluate(crossing, i, theta9, t, c9));
+            out.push(evaluate(crossing, i, &angles, theta9, t, c9));
         }
     }
     out
 }
 
-/// The trajectory at θ9 = `theta9` (time `t`) from the series of step `i`.
-fn evaluate(crossing: &Crossing, i: usize, theta9: f64, t: f64, c9: f64) -> TrajectorySample {
+/// The trajectory at θ9 = `theta9` (time `t`) from the series of step `i`, whose angle
+/// polynomials are `angles`.
+fn evaluate(
+    crossing: &Crossing,
+    i: usize,
+    angles: &AnglePolynomials,
+    theta9: f64,
+    t: f64,
+    c9: f64,
+) -> TrajectorySample {
     let sigma = crossing.traversal;
     let s = &crossing.steps[i];
     let tau = s.parameter_at(theta9).clamp(0.0, s.step.h);
     let e = &s.step.expansion;
-    let mut q = e.angles_at(&s.step.start, tau);
+    let mut q = angles.angles_at(&s.step.start, tau);
     q[J9] = theta9;
     let dtau_dt = sigma * c9 / s.theta9_rate;
     let rate = |j: usize| e.rate(j, tau) * dtau_dt;
