@@ -20,6 +20,7 @@ use crate::closed_loop::{ClosedLoop, ClosureError, LoopPosture};
 use crate::error::SeriesError;
 use crate::follow::{Follower, Step};
 use crate::joints::{angle_diff, J4, J5, J6, J7, J8, J9, ROBOT};
+use crate::method::least_max::STATIONARITY_TOL;
 use crate::method::singular::Side;
 use crate::method::trace::adjusted_roles;
 use crate::series::{expand, Role, Roles};
@@ -147,16 +148,24 @@ fn run_phase(
         };
         // restore the side condition (and feed the closure residual back) over exactly the
         // step taken: planned at the cap first, which is the step taken whenever the cap binds
-        // (one expansion), else shortened to what the series allows and expanded again
+        // (one expansion), else shortened to what the series allows and expanded again. Once
+        // the side condition holds (the virtual rate of joint 7 below the least-maximum
+        // search's STATIONARITY_TOL, every step after the first), restoring it over the cap or
+        // over the shorter step is the same to that tolerance: the step is taken from the
+        // first expansion (DESIGN 11.5)
         let mut h = cap;
         let start = f.step_start(q, h);
         let mut e = expand(&start, &roles(q, h), f.settings.order)?;
+        let held = (0..e.virtual_count).all(|v| e.cv0[v][J7].abs() < STATIONARITY_TOL);
         for _ in 0..8 {
             let h2 = f.series_step(&e, h, q)?;
             if h2 >= h * (1.0 - 1e-12) {
                 break;
             }
             h = h2;
+            if held {
+                break;
+            }
             e = expand(&start.planned_over(h), &roles(q, h), f.settings.order)?;
         }
         let mut step = f.finish_step(q, e, &mut h)?;
