@@ -523,3 +523,38 @@ fn order_4_least_maximum_stops_at_the_step_floor() {
         }
     }
 }
+
+/// The least-maximum search restores the three virtual rates over exactly the step it takes
+/// (DESIGN 6.1): on the MA1400 at order 10 it converges in at most two steps (planned over twice
+/// the step, half the rates a step, it took 36). At order 6 the restoring length that the
+/// series allows cannot be found (it shrinks the step faster than the length) and the search
+/// falls back to the partial restore: it must still converge, to the same deviation as at order
+/// 10 within the stationarity tolerance's reach (1e-9 rad), where the exact restore alone
+/// crept below the step floor.
+#[test]
+fn the_least_maximum_search_restores_exactly_and_falls_back_at_low_order() {
+    use wristcross::follow::FollowSettings;
+    for d in [-8.0, -1.0, 4.0] {
+        let lp = make_loop("urdf/ma1400.urdf", d, TiltCentre::Tcp);
+        let at = |order: usize| {
+            let f = Follower {
+                lp: &lp,
+                settings: FollowSettings {
+                    order,
+                    ..FollowSettings::default()
+                },
+            };
+            let q0 = locate(&f).expect("locate");
+            least_max(&f, &q0, STATIONARITY_TOL)
+                .unwrap_or_else(|e| panic!("{d}°, order {order}: {e}"))
+        };
+        let (lm10, lm6) = (at(10), at(6));
+        assert!(lm10.steps <= 2, "{d}°: {} steps at order 10", lm10.steps);
+        assert!(
+            (lm10.q[J7] - lm6.q[J7]).abs() < 1e-9,
+            "{d}°: θ7* {} at order 10, {} at order 6",
+            lm10.q[J7],
+            lm6.q[J7]
+        );
+    }
+}

@@ -18,7 +18,9 @@ use crate::error::{Move, SeriesError};
 use crate::follow::{Follower, MIN_STEP};
 use crate::joints::{ADJUSTED, J4, J5, J6, J7, J9, LEAST_MAX};
 use crate::method::locate::locate;
-use crate::series::{expand, Role, Roles, SideCondition, VirtualDisplacement, VirtualDriver};
+use crate::series::{
+    expand, Expansion, Role, Roles, SideCondition, StepStart, VirtualDisplacement, VirtualDriver,
+};
 
 /// Stationarity residual at which the least-maximum search stops: the largest
 /// |∂θ7/∂θ4|, |∂θ7/∂θ5|, |∂θ7/∂θ6p| left (dimensionless).
@@ -60,6 +62,38 @@ pub fn least_max_roles(over: f64) -> Roles {
     roles
 }
 
+/// The expansion restoring the virtual rates over exactly the step it allows, as the adjusted
+/// paths do (DESIGN 6.1), from a first expansion planned over `over` that allows `h`; `None`
+/// where that one already restores over its step, or where no such length is found: a shorter
+/// restoring length makes the series larger, which shortens the step again, and at low orders
+/// (4, 6 on the MA1400) it shrinks faster than the length. The step is then taken from the first
+/// expansion, removing the fraction `h/over` of the rates. Restored exactly, the search takes
+/// one step of three expansions on the MA1400 at order 10 where half the rates a step (`over` =
+/// 2h) took 36 for the 1e-12 of [`STATIONARITY_TOL`].
+fn restored_exactly(
+    f: &Follower,
+    st: &StepStart,
+    over: f64,
+    h: f64,
+) -> Result<Option<(Expansion, f64)>, SeriesError> {
+    let mut h = h;
+    if h >= over * (1.0 - 1e-12) {
+        return Ok(None);
+    }
+    for _ in 0..8 {
+        let e = expand(&st.planned_over(h), &least_max_roles(h), f.settings.order)?;
+        let h2 = f.allowed_step(&e, h);
+        if h2 >= h * (1.0 - 1e-12) {
+            return Ok(Some((e, h)));
+        }
+        if h2 < 0.5 * h || h2 < MIN_STEP {
+            return Ok(None);
+        }
+        h = h2;
+    }
+    Ok(None)
+}
+
 /// Finds the least-maximum deviation from `start` (e.g. the located posture, where ω4 ∥ ω6), to
 /// stationarity residual `tol`: each step restores the three virtual rates of joint 7 linearly
 /// to zero over the step the series allows, until all three are below `tol` and the loop is
@@ -75,25 +109,8 @@ pub fn least_max(f: &Follower, start: &LoopPosture, tol: f64) -> Result<LeastMax
         if residual < tol && closure.below(CLOSED_AT_LEAST_MAX) {
             return Ok(LeastMax { q, residual, steps });
         }
-        let mut h = f.allowed_step(&e, over);
-        // restore over exactly the step taken, as the adjusted paths do (DESIGN 6.1): a shorter
-        // restoring length makes the series larger, which may shorten the step again. Planned
-        // over a longer length than the step taken, a step would remove only the fraction
-        // h/over of the rates (a half at over = 2h: 36 steps on the MA1400 for the 1e-12 of
-        // STATIONARITY_TOL, against one step of three expansions restored exactly)
-        let mut e = e;
-        for _ in 0..8 {
-            if h >= over * (1.0 - 1e-12) || h < MIN_STEP {
-                break;
-            }
-            over = h;
-            e = expand(
-                &st.planned_over(over),
-                &least_max_roles(over),
-                f.settings.order,
-            )?;
-            h = f.allowed_step(&e, over);
-        }
+        let h0 = f.allowed_step(&e, over);
+        let (e, mut h) = restored_exactly(f, &st, over, h0)?.unwrap_or((e, h0));
         // the restoring length follows the steps (`over` = 2h), so a series that forces ever
         // shorter steps would shrink the cap with them, past any floor the cap-relative test
         // of `series_step` keeps: a step below MIN_STEP is refused here outright (at order 4 on
