@@ -430,6 +430,58 @@ fn adjusted_path_restores_stationarity_from_a_non_stationary_start() {
     );
 }
 
+/// The executed maneuver (Section 3.5) keeps the same side condition as the adjusted paths:
+/// θ7 stationary with respect to θ6 (θ4 and θ9 held), by the independent solver, to 1e-8 at every
+/// step end with |θ7| ≥ 1e-3 rad, where the executor drives the virtual displacement by joint 6
+/// (nearer the actual path joints 6 and 8 are nearly collinear, ∂θ7/∂θ6 vanishes trivially, and
+/// the executor drives it by joint 6p: its condition there is restored by the first step). Those
+/// steps are the ones the executor takes from a single expansion once the condition holds
+/// (DESIGN 11.5).
+#[test]
+fn executed_maneuver_keeps_theta7_stationary_in_theta6() {
+    use wristcross::method::maneuver::execute::Segment;
+    let mut failures = Vec::new();
+    for (urdf, deflection) in [(MA1400, -8.0), (MA1400, 2.0), (M50E, 4.0)] {
+        let lp = make_loop(urdf, 0.0, deflection);
+        let body = format!("cases:\n  - {{name: c, deflection: {deflection}}}\n");
+        let plans = common::plan_task_cases(urdf, &body);
+        let steps: Vec<_> = plans[0]
+            .1
+            .crossing
+            .steps
+            .iter()
+            .filter(|s| s.segment == Segment::Avoid)
+            .collect();
+        let (mut checked, mut worst) = (0, 0.0_f64);
+        for (n, s) in steps.iter().enumerate() {
+            let q = s.step.end;
+            if q[J7].abs() < 1e-3 {
+                continue;
+            }
+            let (d, _) = dtheta7(&lp, &q, 5, &ADJUSTED_UNKNOWNS);
+            checked += 1;
+            worst = worst.max(d.abs());
+            if d.abs() >= 1e-8 {
+                failures.push(format!(
+                    "{urdf} {deflection}°: maneuver step end {} (θ7 = {:.4}°): ∂θ7/∂θ6 = {d:.3e}",
+                    n + 1,
+                    q[J7].to_degrees()
+                ));
+            }
+        }
+        eprintln!(
+            "{urdf} {deflection}°: {} maneuver steps, {checked} step ends checked, worst \
+             |∂θ7/∂θ6| {worst:.3e}",
+            steps.len()
+        );
+        assert!(
+            checked > steps.len() / 2,
+            "{urdf} {deflection}°: too few checked"
+        );
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
 // ---------------------------------------------------------------------------------------------
 // 4. Least-maximum point (Section 3.2)
 // ---------------------------------------------------------------------------------------------
