@@ -5,11 +5,11 @@
 
 mod common;
 
-use wristcross::closed_loop::{ClosedLoop, TiltCentre};
+use wristcross::closed_loop::{ClosedLoop, LoopPosture, TiltCentre};
 use wristcross::follow::Follower;
 use wristcross::method::locate::actual_path_points;
 use wristcross::method::trace::actual_path_by_j9;
-use wristcross::series::expand;
+use wristcross::series::{expand, StepStart};
 
 fn ma1400(deflection_deg: f64) -> ClosedLoop {
     common::loop_of("urdf/ma1400.urdf", deflection_deg, TiltCentre::Tcp)
@@ -30,13 +30,19 @@ fn slope(points: &[(f64, f64)]) -> f64 {
     num / den
 }
 
+/// An exact actual-path point well before the singular region (θ9 = +20° loop sign) and the
+/// series' start there.
+fn actual_path_start(lp: &ClosedLoop) -> (LoopPosture, StepStart) {
+    let f = Follower::new(lp);
+    let q = actual_path_points(&f, 20f64.to_radians()).expect("start")[0];
+    let start = f.step_start(&q, 0.0);
+    (q, start)
+}
+
 #[test]
 fn closure_error_falls_as_h_to_the_p_plus_1() {
     let lp = ma1400(-8.0);
-    let f = Follower::new(&lp);
-    // an exact actual-path point well before the singular region (θ9 = +20° loop sign)
-    let q = actual_path_points(&f, 20f64.to_radians()).expect("start")[0];
-    let start = f.step_start(&q, 0.0);
+    let (q, start) = actual_path_start(&lp);
     assert!(lp.closure_error(&q).position_m < 1e-14);
     for p in [2usize, 4, 6, 10] {
         let e = expand(&start, &actual_path_by_j9(-1.0), p).expect("expansion");
@@ -72,9 +78,7 @@ fn closure_error_falls_as_h_to_the_p_plus_1() {
 #[test]
 fn angle_polynomials_equal_angles_at_bit_for_bit() {
     let lp = ma1400(-8.0);
-    let f = Follower::new(&lp);
-    let q = actual_path_points(&f, 20f64.to_radians()).expect("start")[0];
-    let start = f.step_start(&q, 0.0);
+    let (q, start) = actual_path_start(&lp);
     for p in [1usize, 2, 4, 10, 17, 24] {
         let e = expand(&start, &actual_path_by_j9(-1.0), p).expect("expansion");
         let poly = e.angle_polynomials();
