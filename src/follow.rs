@@ -148,10 +148,9 @@ impl<'a> Follower<'a> {
             screws: g.screws,
             screw_6p: g.screw_6p,
             residual: self.twist_to_desired(&g.chain_frame, q),
-            t_bc0: Screw::ZERO,
+            h_plan,
             theta9: self.theta9_at(q[J9]),
         }
-        .planned_over(h_plan)
     }
 
     /// The step length allowed by the series (truncation and 1-rad rule), at most `cap`.

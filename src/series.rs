@@ -396,9 +396,9 @@ pub struct StepStart {
     pub screw_6p: Screw,
     /// The closure residual ε: the twist from the chain frame to the desired frame (m, rad).
     pub residual: Screw,
-    /// The residual fed back as `T_BC[0]` (Eq. (A4)), `−ε / h_plan` removing it over the
-    /// planned step `h_plan`; zero for an exact loop or without a plan.
-    pub t_bc0: Screw,
+    /// The step length the residual is planned to be removed over (in the path parameter);
+    /// `≤ 0`: no correction.
+    pub h_plan: f64,
     /// θ9 at the start, for messages.
     pub theta9: Theta9Display,
 }
@@ -407,13 +407,16 @@ impl StepStart {
     /// The same start with the residual removed over `h_plan` instead (the loop's geometry
     /// does not depend on the plan, so a step re-planned at another length reuses it).
     pub fn planned_over(self, h_plan: f64) -> StepStart {
-        StepStart {
-            t_bc0: if h_plan > 0.0 {
-                self.residual * (-1.0 / h_plan)
-            } else {
-                Screw::ZERO
-            },
-            ..self
+        StepStart { h_plan, ..self }
+    }
+
+    /// The residual fed back as `T_BC[0]` (Eq. (A4)): `−ε / h_plan`, removing it over the
+    /// planned step; zero for an exact loop or without a plan.
+    pub fn t_bc0(&self) -> Screw {
+        if self.h_plan > 0.0 {
+            self.residual * (-1.0 / self.h_plan)
+        } else {
+            Screw::ZERO
         }
     }
 }
@@ -599,7 +602,7 @@ fn expand_to<const KK: usize>(
             }
         }
         // (A3), (A4): T_BC of the closing link, from coefficients already known
-        let mut t_bc = if k == 0 { start.t_bc0 } else { Screw::ZERO };
+        let mut t_bc = if k == 0 { start.t_bc0() } else { Screw::ZERO };
         for j in 0..N {
             t_bc += conv[j];
         }
