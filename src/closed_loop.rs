@@ -114,8 +114,7 @@ impl Seam {
                 // the circle about the pivot point in the plane normal to the pivot axis; θ9 = 0
                 // at its point nearest the reference TCP, the tool pointing at the pivot
                 let a = pivot_direction.normalize();
-                let to_tcp = tcp - pivot_point;
-                let radial = to_tcp - a * to_tcp.dot(&a);
+                let radial = radial_from_axis(&pivot_point, &a, &tcp);
                 let r = radius_m.unwrap_or_else(|| radial.norm());
                 let out = radial
                     .try_normalize(1e-12)
@@ -137,6 +136,18 @@ impl Seam {
             }
         }
     }
+}
+
+/// The part of `point − on_axis` normal to the axis direction `axis` (unit): from the axis line
+/// to `point` in the plane through `point` normal to it (m). An arc seam's circle starts where
+/// this points from its pivot axis to the reference TCP (DESIGN 15.1).
+pub fn radial_from_axis(
+    on_axis: &Point3<f64>,
+    axis: &Vector3<f64>,
+    point: &Point3<f64>,
+) -> Vector3<f64> {
+    let to_point = point - on_axis;
+    to_point - axis * to_point.dot(axis)
 }
 
 /// `x_ref` turned by the least rotation that takes `from` (unit) onto `to` (unit) and moved to

@@ -4,7 +4,7 @@
 
 use super::error::place;
 use super::{PostureKind, PostureSpec, Task, TaskError};
-use crate::closed_loop::{RobotModel, Seam};
+use crate::closed_loop::{radial_from_axis, RobotModel, Seam};
 use crate::robot::posture::{
     named_posture, reference_posture, singularity_warnings, solve_tcp, PostureError,
 };
@@ -153,9 +153,7 @@ fn check_arc_reaches_tcp(
     };
     let reference = case.reference_rad.unwrap_or(model.reference);
     let tcp = model.robot.tcp_point(&reference);
-    let a = pivot_direction.normalize();
-    let to_tcp = tcp - pivot_point;
-    let distance = (to_tcp - a * to_tcp.dot(&a)).norm();
+    let distance = radial_from_axis(&pivot_point, &pivot_direction.normalize(), &tcp).norm();
     if distance >= MIN_PIVOT_DISTANCE_M {
         return Ok(());
     }
