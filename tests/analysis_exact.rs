@@ -12,10 +12,13 @@ use wristcross::closed_loop::{ClosedLoop, LoopSetup, RobotModel, TiltCentre, DEF
 use wristcross::commands::analyze::{analyze, Overrides};
 use wristcross::follow::Follower;
 use wristcross::joints::{angle_diff, J7, J9};
-use wristcross::method::classes::{actual_path_class, class_boundaries, path_class, PathClass};
+use wristcross::method::classes::{
+    actual_path_class, class_boundaries, classifying, path_class, PathClass,
+};
 use wristcross::method::least_max::{least_max_of, zero_deviation_deflection, Saddle};
 use wristcross::method::limits::halving_limit;
-use wristcross::method::singular::BIFURCATION_SIGMA;
+use wristcross::method::singular::{located, BIFURCATION_SIGMA};
+use wristcross::method::trace::{EventKind, Trace};
 
 const WINDOW_DEG: f64 = 30.0;
 
@@ -339,4 +342,81 @@ fn smallest_sigma_equals_the_point_by_point_minimum() {
             assert_eq!(fast.1, brute.1, "{urdf} {d}°");
         }
     }
+}
+
+/// `plan` and `path_class` classify from a trace at the classification tolerance (1e-9 rad,
+/// `CLASS_TRUNCATION_TOL_RAD`) instead of the trajectories' 1e-12 rad. The class is topology:
+/// which branches turn back and which events they have. So, case by case over both robots'
+/// class boundaries, the coarser trace must find the same segments with the same exits, the
+/// same events in the same order, singular features (turning points, the |C4/C9| peaks above 1)
+/// within 1e-6 rad of θ9 of the exact trace's (5.7e-5°, below the 1e-4° the tables give θ9 to),
+/// and therefore the same class. (The far-field extrema of a gently varying C4/C9 are flat, so
+/// their place is ill-conditioned: only their kind and order are compared. At a true
+/// singularity, class Bifurcated, no event is a simple root and only the class is compared.)
+#[test]
+fn the_classification_tolerance_finds_the_same_events_and_class() {
+    let cases: Vec<(&str, Vec<f64>)> = vec![
+        (
+            "urdf/m710ic50e.urdf",
+            (-32..=32).map(|i| f64::from(i) * 0.5).collect(),
+        ),
+        (
+            "urdf/ma1400.urdf",
+            (-10..=10)
+                .map(|i| f64::from(i) * 0.1)
+                .chain([-20.0, -8.0, -4.0, -2.0, 2.0, 4.0, 8.0])
+                .collect(),
+        ),
+    ];
+    let mut worst = 0.0_f64;
+    let mut compared = 0;
+    for (urdf, deflections) in cases {
+        let m = model(urdf);
+        for d in deflections {
+            let lp = make_loop(&m, d.to_radians());
+            let f = Follower::new(&lp);
+            let Ok(lm) = least_max_of(&f, Saddle::Reference) else {
+                continue;
+            };
+            let near = located(&f, &lm);
+            let w = WINDOW_DEG.to_radians();
+            let exact = actual_path_class(&near, &lm, w, 1);
+            let coarse = actual_path_class(&classifying(&near), &lm, w, 1);
+            let (exact, coarse) = match (exact, coarse) {
+                (Ok(e), Ok(c)) => (e, c),
+                (Err(_), Err(_)) => continue,
+                (e, c) => panic!("{urdf} at {d}°: one trace failed: {e:?} / {c:?}"),
+            };
+            assert_eq!(exact.class, coarse.class, "{urdf} at {d}°");
+            compared += 1;
+            if exact.class == PathClass::Bifurcated {
+                // at a true singularity the trace passes a branch point, where events are not
+                // simple roots: only the class is defined there
+                continue;
+            }
+            assert_eq!(
+                exact.segments.len(),
+                coarse.segments.len(),
+                "{urdf} at {d}°"
+            );
+            for (a, b) in exact.segments.iter().zip(&coarse.segments) {
+                assert_eq!(a.exit, b.exit, "{urdf} at {d}°");
+                let kinds = |t: &Trace| t.events.iter().map(|e| e.kind).collect::<Vec<_>>();
+                assert_eq!(kinds(a), kinds(b), "{urdf} at {d}°");
+                for (x, y) in a.events.iter().zip(&b.events) {
+                    assert_eq!(
+                        x.is_singular_feature(),
+                        y.is_singular_feature(),
+                        "{urdf} at {d}°"
+                    );
+                    if x.is_singular_feature() || x.kind == EventKind::Turning {
+                        worst = worst.max((x.q[J9] - y.q[J9]).abs());
+                    }
+                }
+            }
+        }
+    }
+    eprintln!("{compared} cases compared; singular features within {worst:.1e} rad of θ9");
+    assert!(compared >= 80, "{compared}");
+    assert!(worst < 1e-6, "{worst:e}");
 }

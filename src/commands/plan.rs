@@ -18,7 +18,7 @@ use crate::commands::analyze::{AnalyzeError, Batch};
 use crate::error::{SeriesError, Stage};
 use crate::follow::{FollowSettings, Follower};
 use crate::joints::{theta9_paper, Theta9Display, J4, J7, J9};
-use crate::method::classes::{actual_path_class, PathClass};
+use crate::method::classes::{actual_path_class, classifying, PathClass};
 use crate::method::least_max::{least_max, LeastMax, STATIONARITY_TOL};
 use crate::method::locate::locate;
 use crate::method::maneuver::execute::{execute_crossing, Crossing, Segment, Span};
@@ -392,8 +392,10 @@ pub fn plan_case(model: &RobotModel, task: &Task, case: &Case) -> Result<CasePla
     let crossing = execute_crossing(&near, &plan, span).map_err(|e| e.in_stage(Stage::Execute))?;
     times.execute_s = t.elapsed().as_secs_f64();
     let t = Instant::now();
-    let actual =
-        actual_path_class(&near, &lm, half, 1).map_err(|e| e.in_stage(Stage::ActualPath))?;
+    // the class alone is read from this trace (and the figures draw it): traced at the
+    // classification tolerance, 1e-9 rad
+    let actual = actual_path_class(&classifying(&near), &lm, half, 1)
+        .map_err(|e| e.in_stage(Stage::ActualPath))?;
     times.classify_s = t.elapsed().as_secs_f64();
 
     let c9 = match task.speed_m_s {

@@ -24,6 +24,27 @@ use serde::Serialize;
 /// singularity (DESIGN 7.8).
 pub const ZERO_DEVIATION: f64 = 1e-9;
 
+/// Truncation tolerance (rad) of a trace whose only product is the class (DESIGN 7.2): 1e-9,
+/// the closure error every path-following step must meet anyway
+/// ([`crate::closed_loop::CLOSED_AFTER_STEP`]), instead of the 1e-12 rad of the trajectories.
+///
+/// The class is read from which events a branch has (turning points, slope inflections where
+/// |C4/C9| peaks above 1) and from whether σmin falls below [`BIFURCATION_SIGMA`] (1e-7); a
+/// path followed 1e-9 rad less exactly moves an event by about that much and so changes the
+/// class only at deflections where an event is that close to appearing. The steps are about
+/// 1.9× longer (the order-10 step grows as the 11th root of the tolerance). `plan` classifies
+/// at this tolerance; `analyze`, whose model fit and peak C4/C9 read the trace's values, traces
+/// at the default.
+pub const CLASS_TRUNCATION_TOL_RAD: f64 = 1e-9;
+
+/// `f` with the truncation tolerance of a trace that only classifies
+/// ([`CLASS_TRUNCATION_TOL_RAD`]), its other settings (order, located singular point) kept.
+pub fn classifying<'a>(f: &Follower<'a>) -> Follower<'a> {
+    let mut c = f.clone();
+    c.settings.truncation_tol_rad = CLASS_TRUNCATION_TOL_RAD;
+    c
+}
+
 /// Classes of actual path (DESIGN 7.2, Tables 2 and 3).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
 pub enum PathClass {
@@ -107,11 +128,11 @@ pub fn actual_path_class(
 }
 
 /// The class of the actual path at this loop's deflection over θ9ref ± `window` (rad): the
-/// stages of Sections 3.1, 3.2 and 3.4 only.
+/// stages of Sections 3.1, 3.2 and 3.4 only, the trace at [`CLASS_TRUNCATION_TOL_RAD`].
 pub fn path_class(f: &Follower, window: f64) -> Result<PathClass, SeriesError> {
     let q0 = locate(f)?;
     let lm = least_max(f, &q0, STATIONARITY_TOL)?;
-    Ok(actual_path_class(&located(f, &lm), &lm, window, 1)?.class)
+    Ok(actual_path_class(&classifying(&located(f, &lm)), &lm, window, 1)?.class)
 }
 
 /// The actual path of one case over the analysis window.
