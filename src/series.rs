@@ -445,15 +445,21 @@ pub fn expand(start: &StepStart, roles: &Roles, order: usize) -> Result<Expansio
     }
     // the screw and twist series are needed only while expanding: sized to the order, so that
     // an order-10 expansion clears and touches 12 coefficients a series, not the 26 of order 24
-    match order {
-        0..=10 => expand_to::<12>(start, roles, order, nu),
-        11..=16 => expand_to::<18>(start, roles, order, nu),
-        _ => expand_to::<K>(start, roles, order, nu),
+    // and the guided state (virtual rates, Eqs. (A7)-(A12)) sized to none when no joint is
+    // guided, so that an actual-path step does not clear it either
+    match (order, nu) {
+        (0..=10, 0) => expand_to::<12, 0>(start, roles, order, nu),
+        (0..=10, _) => expand_to::<12, MAX_GUIDED>(start, roles, order, nu),
+        (11..=16, 0) => expand_to::<18, 0>(start, roles, order, nu),
+        (11..=16, _) => expand_to::<18, MAX_GUIDED>(start, roles, order, nu),
+        (_, 0) => expand_to::<K, 0>(start, roles, order, nu),
+        _ => expand_to::<K, MAX_GUIDED>(start, roles, order, nu),
     }
 }
 
-/// [`expand`] with the screw series held to `KK > order + 1` coefficients.
-fn expand_to<const KK: usize>(
+/// [`expand`] with the screw series held to `KK > order + 1` coefficients and room for
+/// `G ≥ nu` guiding coefficients.
+fn expand_to<const KK: usize, const G: usize>(
     start: &StepStart,
     roles: &Roles,
     order: usize,
@@ -475,7 +481,7 @@ fn expand_to<const KK: usize>(
         virtual_count: nu,
     };
     // virtual displacement rate coefficients C_V[r][j][k], k ≤ p
-    let mut cv = [[[0.0; KK]; N]; MAX_GUIDED];
+    let mut cv = [[[0.0; KK]; N]; G];
     // the screw series T[j][k], k ≤ p: needed only while expanding
     // (joints 1 and 9 are grounded: their screws keep T[0], every higher term is zero)
     let mut t = [[Screw::ZERO; KK]; N];
@@ -488,13 +494,13 @@ fn expand_to<const KK: usize>(
     let mut tc = [[Screw::ZERO; KK]; N];
 
     // --- constants of the guided displacement, once per expansion (A7, A8, A9, A12)
-    let mut c_gamma = [[0.0; MAX_GUIDED]; N];
-    let mut t_gamma_c = [[Screw::ZERO; MAX_GUIDED]; N + 1];
-    let mut t_gamma = [[Screw::ZERO; MAX_GUIDED]; N];
-    let mut t_gamma_6p = [Screw::ZERO; MAX_GUIDED];
-    let mut c_gamma_v = [[[0.0; MAX_GUIDED]; N]; MAX_GUIDED];
+    let mut c_gamma = [[0.0; G]; N];
+    let mut t_gamma_c = [[Screw::ZERO; G]; N + 1];
+    let mut t_gamma = [[Screw::ZERO; G]; N];
+    let mut t_gamma_6p = [Screw::ZERO; G];
+    let mut c_gamma_v = [[[0.0; G]; N]; G];
     let mut v_solvers: Vec<PassiveSolver> = Vec::with_capacity(nu);
-    let mut guided_joint = [usize::MAX; MAX_GUIDED];
+    let mut guided_joint = [usize::MAX; G];
     if nu > 0 {
         for (j, role) in roles.joints.iter().enumerate() {
             if let Role::Guided(r) = *role {
@@ -570,7 +576,7 @@ fn expand_to<const KK: usize>(
 
     // the joints whose rates a virtual displacement can move (passive or its driver): the
     // others are locked in it, with zero virtual rates throughout
-    let mut v_moving = [[false; N]; MAX_GUIDED];
+    let mut v_moving = [[false; N]; G];
     for (v, vd) in roles.virtuals.iter().enumerate() {
         v_moving[v] = vd.passive;
         if let VirtualDriver::Joint(d) = vd.driver {
