@@ -17,7 +17,7 @@ use crate::closed_loop::{ClosedLoop, LoopSetup, RobotModel};
 use crate::commands::analyze::{AnalyzeError, Batch};
 use crate::error::{SeriesError, Stage};
 use crate::follow::{FollowSettings, Follower};
-use crate::joints::{theta9_paper, Theta9Display, J4, J7, J9};
+use crate::joints::{Theta9Display, J4, J7, J9};
 use crate::method::classes::{actual_path_class, classifying, PathClass};
 use crate::method::least_max::{least_max, LeastMax, STATIONARITY_TOL};
 use crate::method::locate::locate;
@@ -360,7 +360,7 @@ pub fn plan_case(model: &RobotModel, task: &Task, case: &Case) -> Result<CasePla
     };
     let t = Instant::now();
     let span = case_span(&lp, task, case, lm.q[J9]);
-    let out = |x: f64| Theta9Display::new(lp.joint9_prismatic(), theta9_paper(x));
+    let out = |x: f64| f.theta9_at(x);
     let Some(half) = span.half_width_about(lm.q[J9]) else {
         return Err(CaseError::SeamMissesSingularity {
             theta9_ref: out(lm.q[J9]),
@@ -542,8 +542,8 @@ pub const LIMIT_CHECK_SLACK: f64 = 1e-9;
 /// The URDF position and velocity limits exceeded (by more than [`LIMIT_CHECK_SLACK`]) by the
 /// trajectory's regular `samples` (the CSV's rows) or at the maneuver's step `ends`: the first
 /// point in time beyond each limit, per joint and kind, in that order, with the number of
-/// regular samples beyond it. The step ends find peaks between samples; they are not counted, since how many
-/// there are follows the step control, not the trajectory.
+/// regular samples beyond it. The step ends find peaks between samples; they are not counted,
+/// since how many there are follows the step control, not the trajectory.
 pub fn check_limits(
     robot: &Robot,
     samples: &[TrajectorySample],

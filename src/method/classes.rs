@@ -30,8 +30,8 @@ pub const ZERO_DEVIATION: f64 = 1e-9;
 ///
 /// The class is read from which events a branch has (turning points, slope inflections where
 /// |C4/C9| peaks above 1) and from whether σmin falls below [`BIFURCATION_SIGMA`] (1e-7); a
-/// path followed 1e-9 rad less exactly moves an event by about that much and so changes the
-/// class only at deflections where an event is that close to appearing. The steps are about
+/// path followed to 1e-9 rad instead of 1e-12 moves an event by about that much and so changes
+/// the class only at deflections where an event is that close to appearing. The steps are about
 /// 1.9× longer (the order-10 step grows as the 11th root of the tolerance). `plan` classifies
 /// at this tolerance; `analyze`, whose model fit and peak C4/C9 read the trace's values, traces
 /// at the default.
