@@ -8,8 +8,8 @@
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use std::hint::black_box;
-use wristcross::closed_loop::RobotModel;
 use wristcross::commands::analyze::analyze_case;
+use wristcross::kinematics::closed_loop::RobotModel;
 use wristcross::method::case::StageTimes;
 use wristcross::task::load_task;
 

@@ -12,10 +12,10 @@
 use criterion::{criterion_group, criterion_main, Criterion};
 use std::hint::black_box;
 use std::time::Instant;
-use wristcross::closed_loop::{ClosedLoop, RobotModel};
 use wristcross::commands::plan::case_setup;
-use wristcross::follow::{FollowSettings, Follower};
-use wristcross::joints::J9;
+use wristcross::engine::follow::{FollowSettings, Follower};
+use wristcross::kinematics::closed_loop::{ClosedLoop, RobotModel};
+use wristcross::kinematics::joints::J9;
 use wristcross::method::least_max::{least_max, STATIONARITY_TOL};
 use wristcross::method::locate::locate;
 use wristcross::method::maneuver::execute::{actual_segments, execute_maneuver, Span};

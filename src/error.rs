@@ -1,8 +1,8 @@
 //! Typed errors of the library, one enum per concern. Every variant names the file and the
 //! element at fault and carries the numbers a user needs to fix the input.
 
-use crate::joints::{JointSet, Theta9Display};
-use crate::wrist::WristClass;
+use crate::kinematics::joints::{JointSet, Theta9Display};
+use crate::kinematics::wrist::WristClass;
 use std::path::PathBuf;
 
 /// Why a robot description could not be turned into a 6R chain with a tool on the joint-6 axis.
@@ -17,10 +17,10 @@ pub enum RobotError {
         /// The operating system's reason.
         source: std::io::Error,
     },
-    /// The file is larger than [`crate::bounded::MAX_URDF_BYTES`].
+    /// The file is larger than [`crate::io::bounded::MAX_URDF_BYTES`].
     #[error(
         "{path}: the robot description is larger than the limit of {}{}",
-        crate::bounded::bytes_text(*limit),
+        crate::io::bounded::bytes_text(*limit),
         size_note(*bytes)
     )]
     TooLarge {
@@ -31,7 +31,7 @@ pub enum RobotError {
         /// The limit (bytes).
         limit: u64,
     },
-    /// XML elements nest deeper than [`crate::bounded::MAX_XML_DEPTH`] (checked before
+    /// XML elements nest deeper than [`crate::io::bounded::MAX_XML_DEPTH`] (checked before
     /// parsing, whose recursion would otherwise exhaust the stack).
     #[error(
         "{path}:{line}: XML elements nested {depth} levels deep; the limit is {limit} (a URDF \
@@ -398,12 +398,12 @@ impl std::fmt::Display for Move {
             Move::DriveJoint { joint, target_rad } => write!(
                 f,
                 "driving joint {} to {target_rad:.6} rad",
-                crate::joints::number(*joint)
+                crate::kinematics::joints::number(*joint)
             ),
             Move::FindZero { joint, d } => write!(
                 f,
                 "finding a zero of derivative {d} of joint {}",
-                crate::joints::number(*joint)
+                crate::kinematics::joints::number(*joint)
             ),
             Move::LeastMax => f.write_str("the least-maximum search"),
             Move::ActualPath => f.write_str("the actual path"),
@@ -417,7 +417,7 @@ impl std::fmt::Display for Move {
 /// `: it is N bytes (x MiB)`, or nothing where the size is unknown (a device, a pipe).
 pub(crate) fn size_note(bytes: Option<u64>) -> String {
     bytes.map_or(String::new(), |b| {
-        format!(": it is {}", crate::bounded::bytes_text(b))
+        format!(": it is {}", crate::io::bounded::bytes_text(b))
     })
 }
 

@@ -9,14 +9,14 @@
 //!
 //! | paper | module |
 //! |---|---|
-//! | Section 2, Table 1: the 6R robot, its tool | [`robot`] (URDF chain, forward kinematics, D-H rows) |
-//! | Section 2, 4.1.1: the wrist's kind and offset | [`wrist`] |
-//! | Section 2: the 9-joint loop, virtual wrist, joint 9, tool deflection | [`closed_loop`], [`joints`] |
-//! | Section 3.1: the reference posture (ω4 ∥ ω6) chosen, IK, arm-singularity warnings (DESIGN 13) | [`robot::posture`] |
-//! | Appendix A, Eqs. (A1)-(A2): joint screws, Lie product | [`screw`] |
-//! | Appendix A, Eqs. (A1)-(A12): series expansion, guided displacement | [`series`] |
-//! | Appendix A (predictor-corrector), Appendix B (`findZeroAngleDerivative`), Section 3.5 (1 rad rule) | [`follow`] |
-//! | Appendix B: root bounding of a truncated series | [`roots`] |
+//! | Section 2, Table 1: the 6R robot, its tool | [`kinematics::robot`] (URDF chain, forward kinematics, D-H rows) |
+//! | Section 2, 4.1.1: the wrist's kind and offset | [`kinematics::wrist`] |
+//! | Section 2: the 9-joint loop, virtual wrist, joint 9, tool deflection | [`kinematics::closed_loop`], [`kinematics::joints`] |
+//! | Section 3.1: the reference posture (ω4 ∥ ω6) chosen, IK, arm-singularity warnings (DESIGN 13) | [`kinematics::robot::posture`] |
+//! | Appendix A, Eqs. (A1)-(A2): joint screws, Lie product | [`kinematics::screw`] |
+//! | Appendix A, Eqs. (A1)-(A12): series expansion, guided displacement | [`engine::series`] |
+//! | Appendix A (predictor-corrector), Appendix B (`findZeroAngleDerivative`), Section 3.5 (1 rad rule) | [`engine::follow`] |
+//! | Appendix B: root bounding of a truncated series | [`engine::roots`] |
 //! | Section 3.1: place the tool on the path | [`method::locate`] |
 //! | Section 3.2: least-maximum deviation | [`method::least_max`] |
 //! | Sections 3.3, 4.1: intercepts of the actual path | [`method::intercept`] |
@@ -27,28 +27,20 @@
 //! | all stages for one case | [`method::case`] |
 //!
 //! Around the method: [`task`] (task files), [`reference`] (the paper's tables), [`report`] (rows
-//! and exporters of every output), [`output`] (files) and [`sink`] (the one writer of files and
-//! the standard streams), [`bounded`] (size and nesting limits of the input files),
+//! and exporters of every output), [`io::output`] (files) and [`io::sink`] (the one writer of files and
+//! the standard streams), [`io::bounded`] (size and nesting limits of the input files),
 //! [`commands`] (one per subcommand: options in, report out), [`error`] and [`exit_codes`].
 //!
 //! Radians and metres inside; degrees only at the edges (CLI, CSV), where every column name
-//! carries its unit. θ9 inside has the loop sign; [`joints`] converts to the paper's.
+//! carries its unit. θ9 inside has the loop sign; [`kinematics::joints`] converts to the paper's.
 
-pub mod bounded;
-pub mod closed_loop;
 pub mod commands;
+pub mod engine;
 pub mod error;
 pub mod exit_codes;
-pub mod follow;
-pub mod joints;
+pub mod io;
+pub mod kinematics;
 pub mod method;
-pub mod output;
 pub mod reference;
 pub mod report;
-pub mod robot;
-pub mod roots;
-pub mod screw;
-pub mod series;
-pub mod sink;
 pub mod task;
-pub mod wrist;

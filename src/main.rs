@@ -15,18 +15,18 @@
 use clap::{Parser, Subcommand, ValueEnum};
 use std::path::PathBuf;
 use std::process::ExitCode;
-use wristcross::closed_loop::{TiltCentre, DEFAULT_PIVOT_M};
 use wristcross::commands::analyze::{analyze, Overrides};
 use wristcross::commands::compare::compare;
 use wristcross::commands::inspect::{inspect, InspectOptions};
 use wristcross::commands::plan::{plan_streamed, CaseFiles, CaseFilesError};
 use wristcross::commands::trace::{trace, PathKind, TraceOptions};
 use wristcross::commands::CommandError;
+use wristcross::engine::series::DEFAULT_ORDER;
 use wristcross::exit_codes;
-use wristcross::output::{write_atomic, OutputError};
+use wristcross::io::output::{write_atomic, OutputError};
+use wristcross::io::sink::{stdout_open, write_stderr, write_stdout};
+use wristcross::kinematics::closed_loop::{TiltCentre, DEFAULT_PIVOT_M};
 use wristcross::report::trajectory::ExportFormat;
-use wristcross::series::DEFAULT_ORDER;
-use wristcross::sink::{stdout_open, write_stderr, write_stdout};
 
 /// Plans an industrial robot's tool path through the wrist singularity of an offset wrist.
 #[derive(Parser, Debug)]

@@ -8,10 +8,12 @@
 
 mod common;
 
-use wristcross::closed_loop::{ClosedLoop, LoopSetup, RobotModel, TiltCentre, DEFAULT_PIVOT_M};
 use wristcross::commands::analyze::{analyze, Overrides};
-use wristcross::follow::Follower;
-use wristcross::joints::{angle_diff, J7, J9};
+use wristcross::engine::follow::Follower;
+use wristcross::kinematics::closed_loop::{
+    ClosedLoop, LoopSetup, RobotModel, TiltCentre, DEFAULT_PIVOT_M,
+};
+use wristcross::kinematics::joints::{angle_diff, J7, J9};
 use wristcross::method::classes::{
     actual_path_class, class_boundaries, classifying, path_class, PathClass,
 };
@@ -281,8 +283,13 @@ fn the_class_does_not_depend_on_the_window() {
     let from = r#"<origin xyz="-0.045 0 0" rpy="0 0 0"/>"#;
     assert_eq!(text.matches(from).count(), 1);
     let text = text.replace(from, r#"<origin xyz="-0.045 0 0.010" rpy="0 0 0"/>"#);
-    let robot =
-        wristcross::robot::urdf::load_robot_str(&text, "offset.urdf".as_ref(), None, 0.0).unwrap();
+    let robot = wristcross::kinematics::robot::urdf::load_robot_str(
+        &text,
+        "offset.urdf".as_ref(),
+        None,
+        0.0,
+    )
+    .unwrap();
     let m = RobotModel::from_robot(robot).unwrap();
     let lp = make_loop(&m, 0.3f64.to_radians());
     let f = Follower::new(&lp);

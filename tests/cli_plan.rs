@@ -11,9 +11,9 @@ use common::Csv;
 use common::{loop_of, wristcross, write_task};
 use std::collections::HashMap;
 use tempfile::TempDir;
-use wristcross::closed_loop::TiltCentre;
 use wristcross::exit_codes;
-use wristcross::joints::theta9_loop;
+use wristcross::kinematics::closed_loop::TiltCentre;
+use wristcross::kinematics::joints::theta9_loop;
 
 fn task(dir: &TempDir, body: &str) -> std::path::PathBuf {
     write_task(dir, "urdf/ma1400.urdf", body)

@@ -6,8 +6,8 @@ mod common;
 
 use common::{repo_file as repo, wristcross};
 use tempfile::TempDir;
-use wristcross::closed_loop::{ClosedLoop, TiltCentre};
-use wristcross::screw::{line_distance, Screw};
+use wristcross::kinematics::closed_loop::{ClosedLoop, TiltCentre};
+use wristcross::kinematics::screw::{line_distance, Screw};
 
 struct Csv {
     header: Vec<String>,
@@ -77,7 +77,9 @@ fn check_tcp_on_the_desired_path(csv: &Csv, lp: &ClosedLoop) {
         let radius = line_distance(&axis, &Screw::line(&tcp, &axis.w));
         assert!((radius - 0.3).abs() < 1e-9, "TCP {radius} m from joint 9");
         // θ9 in the paper's sign, converted to the loop's (DESIGN 3.4)
-        let desired = lp.desired_tcp(wristcross::joints::theta9_loop(r[t9].to_radians()));
+        let desired = lp.desired_tcp(wristcross::kinematics::joints::theta9_loop(
+            r[t9].to_radians(),
+        ));
         assert!(
             (tcp - desired).norm() < 1e-9,
             "TCP off the desired point by {:e} m at θ9 = {}°",

@@ -18,9 +18,9 @@ use common::{repo_file, wristcross, Rng};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
-use wristcross::closed_loop::RobotModel;
 use wristcross::commands::plan::plan_case;
-use wristcross::robot::urdf::load_robot_str;
+use wristcross::kinematics::closed_loop::RobotModel;
+use wristcross::kinematics::robot::urdf::load_robot_str;
 use wristcross::task::{parse_task, Task};
 
 /// Mutations of a CI run.

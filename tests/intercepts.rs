@@ -5,9 +5,9 @@
 mod common;
 
 use common::loop_of;
-use wristcross::closed_loop::{ClosedLoop, LoopPosture, TiltCentre};
-use wristcross::follow::Follower;
-use wristcross::joints::{J7, J9, ROBOT};
+use wristcross::engine::follow::Follower;
+use wristcross::kinematics::closed_loop::{ClosedLoop, LoopPosture, TiltCentre};
+use wristcross::kinematics::joints::{J7, J9, ROBOT};
 use wristcross::method::intercept::{find_intercept, intercept, verdict, Verdict};
 use wristcross::method::least_max::{least_max, LeastMax, STATIONARITY_TOL};
 use wristcross::method::locate::locate;

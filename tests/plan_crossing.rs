@@ -8,9 +8,9 @@ mod common;
 
 use common::fk::{angle, fk_errors};
 use common::{loop_of, newton};
-use wristcross::closed_loop::{ClosedLoop, LoopPosture, TiltCentre};
-use wristcross::follow::Follower;
-use wristcross::joints::{J4, J5, J6, J7, J8, J9, ROBOT};
+use wristcross::engine::follow::Follower;
+use wristcross::kinematics::closed_loop::{ClosedLoop, LoopPosture, TiltCentre};
+use wristcross::kinematics::joints::{J4, J5, J6, J7, J8, J9, ROBOT};
 use wristcross::method::least_max::{least_max, LeastMax, STATIONARITY_TOL};
 use wristcross::method::locate::locate;
 use wristcross::method::maneuver::execute::{execute_crossing, Crossing, ExecStep, Segment, Span};
@@ -499,8 +499,8 @@ fn vendor_m710ic50_plans_with_its_roll_and_each_branch_once() {
 /// with that reason, not creep on to steps of 1e-83 and non-finite angles (issue 12).
 #[test]
 fn order_4_least_maximum_stops_at_the_step_floor() {
+    use wristcross::engine::follow::{FollowSettings, MIN_STEP};
     use wristcross::error::SeriesError;
-    use wristcross::follow::{FollowSettings, MIN_STEP};
     for d in [-8.0, -1.0, 4.0] {
         let lp = make_loop("urdf/ma1400.urdf", d, TiltCentre::Tcp);
         let f = Follower {
@@ -533,7 +533,7 @@ fn order_4_least_maximum_stops_at_the_step_floor() {
 /// crept below the step floor.
 #[test]
 fn the_least_maximum_search_restores_exactly_and_falls_back_at_low_order() {
-    use wristcross::follow::FollowSettings;
+    use wristcross::engine::follow::FollowSettings;
     for d in [-8.0, -1.0, 4.0] {
         let lp = make_loop("urdf/ma1400.urdf", d, TiltCentre::Tcp);
         let at = |order: usize| {

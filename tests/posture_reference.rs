@@ -11,15 +11,15 @@ use common::Csv;
 use common::{repo_file, wristcross, write_task, Rng};
 use nalgebra::{Point3, Vector3};
 use tempfile::TempDir;
-use wristcross::closed_loop::{LoopSetup, RobotModel, TiltCentre, DEFAULT_PIVOT_M};
 use wristcross::exit_codes;
-use wristcross::joints::theta9_loop;
-use wristcross::robot::posture::{
+use wristcross::kinematics::closed_loop::{LoopSetup, RobotModel, TiltCentre, DEFAULT_PIVOT_M};
+use wristcross::kinematics::joints::theta9_loop;
+use wristcross::kinematics::robot::posture::{
     arm_measures, axes_4_6, check_limits, named_posture, nearest_parallel_theta5, reference_near,
     singularity_warnings, solve_tcp, PostureError,
 };
-use wristcross::robot::urdf::{load_robot, load_robot_rooted};
-use wristcross::robot::Robot;
+use wristcross::kinematics::robot::urdf::{load_robot, load_robot_rooted};
+use wristcross::kinematics::robot::Robot;
 
 const UR5: &str = "tests/data/ur5_robot.urdf";
 const TOL: f64 = 1e-5;

@@ -34,13 +34,13 @@ use proptest::prelude::*;
 use proptest::test_runner::{Config, RngSeed};
 use std::sync::Arc;
 use std::time::{Duration, Instant};
-use wristcross::closed_loop::RobotModel;
 use wristcross::commands::plan::{case_setup, plan_case, CasePlan, PlanCaseResult, PlanReport};
-use wristcross::follow::{FollowSettings, Follower};
-use wristcross::joints::J7;
+use wristcross::engine::follow::{FollowSettings, Follower};
+use wristcross::kinematics::closed_loop::RobotModel;
+use wristcross::kinematics::joints::J7;
+use wristcross::kinematics::robot::urdf::load_robot_str;
 use wristcross::method::least_max::{least_max, STATIONARITY_TOL};
 use wristcross::method::locate::locate;
-use wristcross::robot::urdf::load_robot_str;
 use wristcross::task::{parse_task, Task};
 
 /// Cases of a CI run (overridden by `PROPTEST_CASES`).
@@ -465,8 +465,13 @@ fn reframing_keeps_the_forward_kinematics() {
     // postures, so that a failure of the property above is the planner's, not the rewrite's
     for (urdf, tip) in ROBOTS {
         let text = std::fs::read_to_string(repo_file(urdf)).expect("read");
-        let a = wristcross::robot::urdf::load_robot_str(&text, &repo_file(urdf), Some(tip), 0.1)
-            .expect("original");
+        let a = wristcross::kinematics::robot::urdf::load_robot_str(
+            &text,
+            &repo_file(urdf),
+            Some(tip),
+            0.1,
+        )
+        .expect("original");
         for seed in 1..=20u64 {
             let mut rng = common::Rng(seed);
             let re = reframe(&text, tip, &mut rng, 1.0, 2.0);

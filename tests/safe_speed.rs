@@ -11,7 +11,7 @@ mod common;
 use common::repo_file;
 use wristcross::commands::analyze::{Batch, Overrides};
 use wristcross::commands::plan::{plan_case, CasePlan};
-use wristcross::robot::{Robot, DOF};
+use wristcross::kinematics::robot::{Robot, DOF};
 use wristcross::task::Task;
 
 /// Relative allowance of a central difference over the rate it approximates: the joint

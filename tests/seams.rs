@@ -7,9 +7,9 @@ mod common;
 
 use common::{plan_task_cases as plan_all, repo_file, write_task};
 use nalgebra::{Point3, Unit, UnitQuaternion, Vector3};
-use wristcross::closed_loop::RobotModel;
 use wristcross::commands::plan::plan_case;
-use wristcross::joints::J5;
+use wristcross::kinematics::closed_loop::RobotModel;
+use wristcross::kinematics::joints::J5;
 use wristcross::task::parse_task;
 
 const ROBOTS: [&str; 2] = ["urdf/ma1400.urdf", "urdf/m710ic50e.urdf"];
@@ -137,7 +137,8 @@ fn straight_lines_near_the_singularity_are_planned_and_checked_by_forward_kinema
                 beyond = beyond.max(-along).max(along - len);
                 let tool = frame.rotation * Vector3::z();
                 let angle = tool.cross(t).norm().atan2(tool.dot(t));
-                tilt_excess = tilt_excess.max(angle - x.q[wristcross::joints::J7].abs());
+                tilt_excess =
+                    tilt_excess.max(angle - x.q[wristcross::kinematics::joints::J7].abs());
                 peak_tilt = peak_tilt.max(angle);
             }
             assert!(

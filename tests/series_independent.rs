@@ -14,13 +14,13 @@
 mod common;
 
 use common::newton;
-use wristcross::closed_loop::{ClosedLoop, LoopPosture, TiltCentre};
-use wristcross::follow::Follower;
-use wristcross::joints::{angle_diff, J7, J8, J9};
+use wristcross::engine::follow::Follower;
+use wristcross::engine::series::{expand, Roles};
+use wristcross::kinematics::closed_loop::{ClosedLoop, LoopPosture, TiltCentre};
+use wristcross::kinematics::joints::{angle_diff, J7, J8, J9};
 use wristcross::method::least_max::least_max;
 use wristcross::method::locate::actual_path_points;
 use wristcross::method::trace::{actual_path_by_j4, actual_path_by_j9, trace_adjusted};
-use wristcross::series::{expand, Roles};
 
 const MA1400: &str = "urdf/ma1400.urdf";
 const M50E: &str = "urdf/m710ic50e.urdf";

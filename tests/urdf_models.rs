@@ -2,9 +2,9 @@
 //! (`tests/data/table1_dh.csv`, transcribed from the paper) at many random postures.
 
 use nalgebra::{Point3, Vector3};
-use wristcross::robot::dh::dh_frames;
-use wristcross::robot::urdf::load_robot;
-use wristcross::screw::Screw;
+use wristcross::kinematics::robot::dh::dh_frames;
+use wristcross::kinematics::robot::urdf::load_robot;
+use wristcross::kinematics::screw::Screw;
 
 mod common;
 use common::table1::table1;

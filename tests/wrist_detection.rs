@@ -26,9 +26,9 @@ use std::collections::{HashMap, HashSet};
 use std::path::{Path, PathBuf};
 use urdf_rs::JointType;
 use wristcross::error::RobotError;
-use wristcross::robot::urdf::load_robot_str;
-use wristcross::robot::{Robot, DOF};
-use wristcross::wrist::{detect, Tolerance, WristClass, WristGeometry};
+use wristcross::kinematics::robot::urdf::load_robot_str;
+use wristcross::kinematics::robot::{Robot, DOF};
+use wristcross::kinematics::wrist::{detect, Tolerance, WristClass, WristGeometry};
 
 /// URDF `origin` as a rigid displacement: `R = Rz(yaw)·Ry(pitch)·Rx(roll)`.
 fn pose(p: &urdf_rs::Pose) -> Isometry3<f64> {

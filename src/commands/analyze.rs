@@ -6,9 +6,9 @@
 //! exits with [`crate::exit_codes::CASES_FAILED`]. With a `reference` table in the task (the
 //! paper's Table 2 or 3 as CSV), the paper's values are printed beside ours, row by row.
 
-use crate::closed_loop::{RobotModel, TiltCentre};
+use crate::engine::follow::{FollowSettings, Follower};
 use crate::error::{LoopError, SeriesError};
-use crate::follow::{FollowSettings, Follower};
+use crate::kinematics::closed_loop::{RobotModel, TiltCentre};
 use crate::method::case::{analyze_loop, AnalysisSettings, CaseAnalysis};
 use crate::reference::{read_reference, row_at, PaperRow, ReferenceError};
 use crate::report::csv::{to_csv, AnalysisRow};

@@ -5,7 +5,7 @@
 
 use super::analyze::{analyze, AnalyzeError, AnalyzeReport, Overrides};
 use super::plan::{plan, PlanReport};
-use crate::closed_loop::TiltCentre;
+use crate::kinematics::closed_loop::TiltCentre;
 use crate::report::markdown::{comparison, plan_comparison, Comparison, PlanComparison};
 use std::path::PathBuf;
 

@@ -2,11 +2,11 @@
 //! the tool length of a URDF robot (Section 2).
 
 use crate::error::RobotError;
-use crate::robot::posture::{
+use crate::kinematics::robot::posture::{
     arm_measures, reference_from_angles, singularity_warnings, ArmMeasures, PostureError,
 };
-use crate::robot::{urdf::load_robot_rooted, Robot};
-use crate::wrist::{detect, Tolerance, WristGeometry};
+use crate::kinematics::robot::{urdf::load_robot_rooted, Robot};
+use crate::kinematics::wrist::{detect, Tolerance, WristGeometry};
 use nalgebra::Isometry3;
 use serde::Serialize;
 use std::path::PathBuf;
@@ -26,7 +26,7 @@ pub struct InspectOptions {
     /// Distance of the joint-9 pivot beyond the TCP (m).
     pub pivot_m: f64,
     /// The deflection construction.
-    pub tilt: crate::closed_loop::TiltCentre,
+    pub tilt: crate::kinematics::closed_loop::TiltCentre,
     /// The link the chain starts at (`--root`, DESIGN 13.4); `None`: the URDF tree's root.
     pub root: Option<String>,
     /// A reference posture to check (`--posture`): angles (rad) by URDF joint name or `j1` …
@@ -118,7 +118,7 @@ pub struct VirtualLoop {
     /// The tool deflection (deg).
     pub deflection_deg: f64,
     /// The construction.
-    pub tilt: crate::closed_loop::TiltCentre,
+    pub tilt: crate::kinematics::closed_loop::TiltCentre,
     /// Distance of the joint-9 pivot beyond the TCP (m).
     pub pivot_m: f64,
     /// Joints 7, 8 (through the TCP) and 9 (through the pivot), at the reference posture.
@@ -202,18 +202,19 @@ pub fn inspect(opts: &InspectOptions) -> Result<InspectReport, InspectError> {
 /// Joints 7-9 of the loop at the reference posture (Section 2; DESIGN 3.1).
 fn virtual_loop(
     robot: &Robot,
-    reference: [f64; crate::robot::DOF],
+    reference: [f64; crate::kinematics::robot::DOF],
     deflection_rad: f64,
     opts: &InspectOptions,
 ) -> VirtualLoop {
-    use crate::joints::{J7, J8, J9};
-    let setup = crate::closed_loop::LoopSetup {
+    use crate::kinematics::joints::{J7, J8, J9};
+    let setup = crate::kinematics::closed_loop::LoopSetup {
         deflection_rad,
         pivot_m: opts.pivot_m,
         tilt: opts.tilt,
         seam: None,
     };
-    let lp = crate::closed_loop::ClosedLoop::at_reference(robot.clone(), reference, setup);
+    let lp =
+        crate::kinematics::closed_loop::ClosedLoop::at_reference(robot.clone(), reference, setup);
     let s = lp.joint_screws(&lp.construction_posture());
     let tcp = robot.tcp_point(&reference);
     // each line's point nearest the TCP: the TCP itself for joints 7 and 8, the pivot (the

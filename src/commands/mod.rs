@@ -32,7 +32,7 @@ pub enum CommandError {
     Figure(#[from] crate::report::svg::FigureError),
     /// An output could not be written.
     #[error(transparent)]
-    Output(#[from] crate::output::OutputError),
+    Output(#[from] crate::io::output::OutputError),
     /// The output directory could not be created.
     #[error("{}: cannot create the output directory: {source}", dir.display())]
     OutputDir {

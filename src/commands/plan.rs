@@ -8,16 +8,17 @@
 //! its case (status `limits`, the joint, time and value named) and the command exits with
 //! [`crate::exit_codes::LIMITS_EXCEEDED`] when nothing failed outright.
 //!
-//! **Signs.** θ9 and C4/C9 are reported with the paper's sign of θ9 ([`crate::joints`]);
+//! **Signs.** θ9 and C4/C9 are reported with the paper's sign of θ9 ([`crate::kinematics::joints`]);
 //! `limit_c4_per_c9` is the maneuver's own peak C4/C9 in that sign, as every C4/C9 of the
 //! trajectory CSV.
 
-use crate::closed_loop::Seam;
-use crate::closed_loop::{ClosedLoop, LoopSetup, RobotModel};
 use crate::commands::analyze::{AnalyzeError, Batch};
+use crate::engine::follow::{FollowSettings, Follower};
 use crate::error::{SeriesError, Stage};
-use crate::follow::{FollowSettings, Follower};
-use crate::joints::{Theta9Display, J4, J7, J9};
+use crate::kinematics::closed_loop::Seam;
+use crate::kinematics::closed_loop::{ClosedLoop, LoopSetup, RobotModel};
+use crate::kinematics::joints::{Theta9Display, J4, J7, J9};
+use crate::kinematics::robot::{Robot, DOF};
 use crate::method::classes::{actual_path_class, classifying, PathClass};
 use crate::method::least_max::{least_max, LeastMax, STATIONARITY_TOL};
 use crate::method::locate::locate;
@@ -37,7 +38,6 @@ use crate::report::svg::{self, FigureError};
 use crate::report::trajectory::{self, ExportFormat, JointMap, JointTrajectory};
 use crate::report::view::PlanCaseView;
 use crate::report::{text, ReportError};
-use crate::robot::{Robot, DOF};
 use crate::task::SeamSpan;
 use crate::task::{Case, Task};
 use nalgebra::Point3;
@@ -611,7 +611,7 @@ pub enum CaseFilesError {
     Report(#[from] ReportError),
     /// A file could not be written.
     #[error(transparent)]
-    Output(#[from] crate::output::OutputError),
+    Output(#[from] crate::io::output::OutputError),
 }
 
 /// How a streaming `plan` treats each case's files ([`plan_streamed`]).
@@ -638,7 +638,7 @@ pub fn plan(
 
 /// Runs `plan` on a task file and writes each planned case's trajectory CSV (and export) into
 /// the task's output directory, created if need be, as soon as the case is planned, each file
-/// atomically ([`crate::output::write_atomic`]); then, unless `files.keep`, drops the case's
+/// atomically ([`crate::io::output::write_atomic`]); then, unless `files.keep`, drops the case's
 /// samples. The first file that could not be written is in [`PlanReport::files_error`]; the
 /// other cases are planned and written all the same.
 pub fn plan_streamed(
@@ -663,10 +663,12 @@ fn run_plan(
     let mut files_error = None;
     if files.is_some() {
         if let Err(source) = std::fs::create_dir_all(dir) {
-            files_error = Some(CaseFilesError::Output(crate::output::OutputError::Write {
-                path: dir.clone(),
-                source,
-            }));
+            files_error = Some(CaseFilesError::Output(
+                crate::io::output::OutputError::Write {
+                    path: dir.clone(),
+                    source,
+                },
+            ));
         }
     }
     let robot = &batch.model.robot;
@@ -731,11 +733,11 @@ fn write_case_files(
     p: &CasePlan,
 ) -> Result<(), CaseFilesError> {
     let csv = trajectory_csv(robot, p)?;
-    crate::output::write_atomic(&dir.join(format!("{name}.csv")), csv.as_bytes())?;
+    crate::io::output::write_atomic(&dir.join(format!("{name}.csv")), csv.as_bytes())?;
     if let Some(format) = export {
         let t = JointTrajectory::new(&robot.joint_names(), &p.samples, joint_map);
         let file = trajectory::file_name(name, joint_map, format);
-        crate::output::write_atomic(&dir.join(file), t.render(format)?.as_bytes())?;
+        crate::io::output::write_atomic(&dir.join(file), t.render(format)?.as_bytes())?;
     }
     Ok(())
 }

@@ -4,16 +4,16 @@
 //! θ9 and C4/C9 are reported with the paper's sign of θ9 (the opposite of the loop sign used
 //! inside, DESIGN 3.4); joint 6 is the physical angle θ6W = θ6 + θ8.
 
-use crate::closed_loop::{ClosedLoop, LoopSetup, RobotModel, TiltCentre};
+use crate::engine::follow::{order_is_followable, FollowSettings, Follower, MIN_FOLLOW_ORDER};
+use crate::engine::series::MAX_ORDER;
 use crate::error::{LoopError, SeriesError};
-use crate::follow::{order_is_followable, FollowSettings, Follower, MIN_FOLLOW_ORDER};
-use crate::joints::{ratio_loop, theta9_loop};
+use crate::kinematics::closed_loop::{ClosedLoop, LoopSetup, RobotModel, TiltCentre};
+use crate::kinematics::joints::{ratio_loop, theta9_loop};
 use crate::method::locate::closed_start;
 use crate::method::trace::{actual_path_segments, trace_adjusted, Exit, Sample, Trace};
 use crate::report::csv::{to_csv, TraceRow};
 use crate::report::view::TraceView;
 use crate::report::{text, ReportError};
-use crate::series::MAX_ORDER;
 use std::path::PathBuf;
 
 /// Which path to trace.
@@ -104,7 +104,7 @@ pub enum TraceError {
     },
     /// The `--posture` cannot be used.
     #[error("--posture: {0}")]
-    Posture(#[from] crate::robot::posture::PostureError),
+    Posture(#[from] crate::kinematics::robot::posture::PostureError),
     /// The method failed.
     #[error("tracing failed: {0}")]
     Series(#[from] SeriesError),
@@ -185,7 +185,7 @@ pub fn trace(opts: &TraceOptions) -> Result<TraceReport, TraceError> {
         opts.tool_length_m,
     )?;
     let reference = match &opts.posture {
-        Some(angles) => Some(crate::robot::posture::reference_from_angles(
+        Some(angles) => Some(crate::kinematics::robot::posture::reference_from_angles(
             &model.robot,
             angles,
         )?),

@@ -2,9 +2,9 @@
 //! 3.1), least maximum (3.2), the actual path over the window and its class (3.4, 4), intercepts
 //! and θ9sing (3.3, 4.1, 3.4), the kinematic model (4.1.1). What `analyze` reports per case.
 
+use crate::engine::follow::Follower;
 use crate::error::{SeriesError, Stage};
-use crate::follow::Follower;
-use crate::joints::{ratio_paper, theta9_paper, J4, J7, J9};
+use crate::kinematics::joints::{ratio_paper, theta9_paper, J4, J7, J9};
 use crate::method::classes::{actual_path_class, ActualPath, PathClass, ZERO_DEVIATION};
 use crate::method::least_max::{least_max, LeastMax, STATIONARITY_TOL};
 use crate::method::locate::locate;

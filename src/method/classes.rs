@@ -10,10 +10,10 @@
 //! segment has slope inflections (d²θ9/dθ4² = 0) besides its turning point; else *s-curves*
 //! counted by the segments that turn back and forth while traversing; else *Through*.
 
-use crate::closed_loop::LoopPosture;
+use crate::engine::follow::Follower;
 use crate::error::SeriesError;
-use crate::follow::Follower;
-use crate::joints::{J7, J9};
+use crate::kinematics::closed_loop::LoopPosture;
+use crate::kinematics::joints::{J7, J9};
 use crate::method::least_max::{least_max, LeastMax, STATIONARITY_TOL};
 use crate::method::locate::locate;
 use crate::method::singular::{located, smallest_actual_path_sigma, BIFURCATION_SIGMA};
@@ -26,7 +26,7 @@ pub const ZERO_DEVIATION: f64 = 1e-9;
 
 /// Truncation tolerance (rad) of a trace whose only product is the class (DESIGN 7.2): 1e-9,
 /// the closure error every path-following step must meet anyway
-/// ([`crate::closed_loop::CLOSED_AFTER_STEP`]), instead of the 1e-12 rad of the trajectories.
+/// ([`crate::kinematics::closed_loop::CLOSED_AFTER_STEP`]), instead of the 1e-12 rad of the trajectories.
 ///
 /// The class is read from which events a branch has (turning points, slope inflections where
 /// |C4/C9| peaks above 1) and from whether σmin falls below [`BIFURCATION_SIGMA`] (1e-7); a

@@ -26,13 +26,13 @@
 //! the intercept, no tracing. Of two accepted signs of the ratio the nearer intercept is taken
 //! (the shorter avoidance).
 
-use crate::closed_loop::LoopPosture;
+use crate::engine::follow::Follower;
+use crate::engine::series::expand;
 use crate::error::SeriesError;
-use crate::follow::Follower;
-use crate::joints::{J7, J9, ROBOT};
+use crate::kinematics::closed_loop::LoopPosture;
+use crate::kinematics::joints::{J7, J9, ROBOT};
 use crate::method::singular::Side;
 use crate::method::trace::{actual_path_by_j4, adjusted_roles, trace_actual, EventKind, Exit};
-use crate::series::expand;
 
 /// First intercept ratio |C4/C9| (Section 4.1: ±6 worked for every reported case).
 pub const INTERCEPT_RATIO: f64 = 6.0;

@@ -13,14 +13,14 @@
 //! inverse-kinematic branch) and the deflection at which a saddle's deviation vanishes (a
 //! bifurcation of Tables 2 and 3), by secant iteration.
 
-use crate::closed_loop::{LoopPosture, CLOSED_AT_LEAST_MAX};
-use crate::error::{Move, SeriesError};
-use crate::follow::{Follower, MIN_STEP};
-use crate::joints::{ADJUSTED, J4, J5, J6, J7, J9, LEAST_MAX};
-use crate::method::locate::locate;
-use crate::series::{
+use crate::engine::follow::{Follower, MIN_STEP};
+use crate::engine::series::{
     expand, Expansion, Role, Roles, SideCondition, StepStart, VirtualDisplacement, VirtualDriver,
 };
+use crate::error::{Move, SeriesError};
+use crate::kinematics::closed_loop::{LoopPosture, CLOSED_AT_LEAST_MAX};
+use crate::kinematics::joints::{ADJUSTED, J4, J5, J6, J7, J9, LEAST_MAX};
+use crate::method::locate::locate;
 
 /// Stationarity residual at which the least-maximum search stops: the largest
 /// |∂θ7/∂θ4|, |∂θ7/∂θ5|, |∂θ7/∂θ6p| left (dimensionless).

@@ -6,11 +6,13 @@
 //! deflection (DESIGN 3.3); rotating joint 9 and then joint 7 to remove the tool deviation puts
 //! the tool on the actual path. Angles in radians, θ9 in the loop sign.
 
-use crate::closed_loop::{LoopPosture, CLOSED_TO_ROUNDING};
+use crate::engine::follow::{Follower, Step};
+use crate::engine::series::Roles;
 use crate::error::SeriesError;
-use crate::follow::{Follower, Step};
-use crate::joints::{angle_diff, wrap_wrist_rolls, ADJUSTED, J4, J5, J6, J7, J9, LEAST_MAX, ROBOT};
-use crate::series::Roles;
+use crate::kinematics::closed_loop::{LoopPosture, CLOSED_TO_ROUNDING};
+use crate::kinematics::joints::{
+    angle_diff, wrap_wrist_rolls, ADJUSTED, J4, J5, J6, J7, J9, LEAST_MAX, ROBOT,
+};
 
 /// A closed posture of the loop to start from: the construction posture, which is exact for the
 /// `tcp` tilt; for `pivot` it is corrected with joints 1, 2, 3, 5, 7, 8 (joints 4, 6, 9 held),

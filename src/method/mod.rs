@@ -1,6 +1,6 @@
 //! The method of the paper, one module per stage, in the paper's order. Each module opens with
 //! the section it implements; all of them are free functions or small types over the stepping
-//! engine [`crate::follow::Follower`].
+//! engine [`crate::engine::follow::Follower`].
 //!
 //! | paper | module | what |
 //! |---|---|---|

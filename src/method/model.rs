@@ -3,8 +3,8 @@
 //! number of real roots of Eq. (6), the quartic in `t = tan(θ/2)`, against the number of traced
 //! points at the same θ9 (DESIGN 7.11). Angles in radians; s and θ9 in the paper's sign.
 
-use crate::closed_loop::LoopPosture;
-use crate::joints::{theta9_paper, J4, J9};
+use crate::kinematics::closed_loop::LoopPosture;
+use crate::kinematics::joints::{theta9_paper, J4, J9};
 use crate::method::trace::Trace;
 use nalgebra::{Matrix4, Vector4};
 use serde::Serialize;

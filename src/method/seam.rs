@@ -10,13 +10,13 @@
 //! equals the seam's: it places a seam on the axis of Tables 2 and 3. For a case of the paper's
 //! own construction it is its deflection.
 
-use crate::closed_loop::{LoopSetup, RobotModel, TiltCentre};
+use crate::engine::follow::{FollowSettings, Follower};
 use crate::error::SeriesError;
-use crate::follow::{FollowSettings, Follower};
-use crate::joints::J7;
+use crate::kinematics::closed_loop::{LoopSetup, RobotModel, TiltCentre};
+use crate::kinematics::joints::J7;
+use crate::kinematics::robot::DOF;
 use crate::method::least_max::{least_max, STATIONARITY_TOL};
 use crate::method::locate::locate;
-use crate::robot::DOF;
 
 /// The least-maximum deviation θ7* (rad, signed) of the paper's `tcp` construction at
 /// deflection `deflection_rad` with `pivot_m`, at the reference posture `reference` (the

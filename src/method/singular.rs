@@ -8,10 +8,10 @@
 //! Also here: the measure of a *true* singularity met on the actual path, the smallest singular
 //! value of the screw matrix of joints 1-6 and 9 (DESIGN 7.9).
 
-use crate::closed_loop::LoopPosture;
+use crate::engine::follow::{FollowSettings, Follower, SingularPoint};
 use crate::error::SeriesError;
-use crate::follow::{FollowSettings, Follower, SingularPoint};
-use crate::joints::{angle_diff, theta9_paper, ACTUAL_PATH_SCREWS, J4, J9};
+use crate::kinematics::closed_loop::LoopPosture;
+use crate::kinematics::joints::{angle_diff, theta9_paper, ACTUAL_PATH_SCREWS, J4, J9};
 use crate::method::intercept::{find_intercept, Intercept};
 use crate::method::least_max::LeastMax;
 use crate::method::trace::{trace_actual_to_event, Event};
@@ -69,11 +69,11 @@ pub enum Side {
 impl Side {
     /// The direction of θ9 in the loop sign that leads away from the singularity on this side:
     /// before is at smaller θ9 in the paper's sign, and the paper's sign is the loop's times
-    /// [`crate::joints::PAPER_SIGN`] (DESIGN 3.4).
+    /// [`crate::kinematics::joints::PAPER_SIGN`] (DESIGN 3.4).
     pub fn outward_loop(&self) -> f64 {
         match self {
-            Side::Before => -crate::joints::PAPER_SIGN,
-            Side::After => crate::joints::PAPER_SIGN,
+            Side::Before => -crate::kinematics::joints::PAPER_SIGN,
+            Side::After => crate::kinematics::joints::PAPER_SIGN,
         }
     }
 }

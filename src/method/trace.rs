@@ -12,15 +12,15 @@
 //! (Appendix A) so that θ7 is stationary with respect to θ6 (the least deviation for that
 //! posture), with joint 6p as the virtual driver where |θ7| is small (Section 3.2).
 
-use crate::closed_loop::{physical_joints, ClosureError, LoopPosture};
-use crate::error::{Move, SeriesError};
-use crate::follow::{Follower, Step};
-use crate::joints::{angle_diff, ACTUAL_BY_J4, ACTUAL_BY_J9, ADJUSTED, J4, J6, J7, J9};
-use crate::method::locate::actual_path_points;
-use crate::method::singular::step_fraction_cap;
-use crate::series::{
+use crate::engine::follow::{Follower, Step};
+use crate::engine::series::{
     expand, Expansion, Role, Roles, SideCondition, VirtualDisplacement, VirtualDriver,
 };
+use crate::error::{Move, SeriesError};
+use crate::kinematics::closed_loop::{physical_joints, ClosureError, LoopPosture};
+use crate::kinematics::joints::{angle_diff, ACTUAL_BY_J4, ACTUAL_BY_J9, ADJUSTED, J4, J6, J7, J9};
+use crate::method::locate::actual_path_points;
+use crate::method::singular::step_fraction_cap;
 
 /// Roles of the actual path (θ7 = θ8 = 0 locked) driven by joint 9 at rate `rate`.
 pub fn actual_path_by_j9(rate: f64) -> Roles {
@@ -167,11 +167,11 @@ impl Trace {
 
 /// The singular features inside a step `h` of expansion `e` from `q0`.
 fn step_events(e: &Expansion, q0: &LoopPosture, h: f64, param: Param) -> Vec<Event> {
-    let mut buf = [0.0; crate::series::MAX_ORDER + 2];
+    let mut buf = [0.0; crate::engine::series::MAX_ORDER + 2];
     let mut found: Vec<(f64, EventKind)> = Vec::new();
     let mut scan = |joint: usize, d: usize, kind: EventKind, found: &mut Vec<(f64, EventKind)>| {
         let n = e.angle_derivative_series(joint, d, &mut buf);
-        for t in crate::roots::roots_in(&buf[..n], h) {
+        for t in crate::engine::roots::roots_in(&buf[..n], h) {
             found.push((t, kind));
         }
     };
@@ -219,11 +219,11 @@ fn ratio(e: &Expansion, t: f64) -> f64 {
 /// The first `t` in `(0, h]` where `theta9(t)` reaches `lo` or `hi`, if any: the first root
 /// of each of the two polynomials `θ9(t) − lo` and `hi − θ9(t)` (Appendix B).
 fn first_exit(e: &Expansion, q0: &LoopPosture, h: f64, lo: f64, hi: f64) -> Option<f64> {
-    let mut f = [0.0; crate::series::MAX_ORDER + 2];
+    let mut f = [0.0; crate::engine::series::MAX_ORDER + 2];
     let n = e.angle_derivative_series(J9, 0, &mut f);
     let below = {
         f[0] = q0[J9] - lo;
-        crate::roots::first_root_in(&f[..n], h)
+        crate::engine::roots::first_root_in(&f[..n], h)
     };
     let above = {
         let mut g = f;
@@ -231,7 +231,7 @@ fn first_exit(e: &Expansion, q0: &LoopPosture, h: f64, lo: f64, hi: f64) -> Opti
         for c in &mut g[1..n] {
             *c = -*c;
         }
-        crate::roots::first_root_in(&g[..n], h)
+        crate::engine::roots::first_root_in(&g[..n], h)
     };
     match (below, above) {
         (Some(a), Some(b)) => Some(a.min(b)),
@@ -314,7 +314,7 @@ fn trace_actual_with(
             Param::J4(s) => actual_path_by_j4(s),
         };
         let st = f.step_start(&q, h_plan);
-        let e = crate::series::expand(&st, &roles, f.settings.order)?;
+        let e = crate::engine::series::expand(&st, &roles, f.settings.order)?;
         let r = e.c[J4][0] / e.c[J9][0];
         if samples.len() == 1 {
             samples[0].c4_per_c9 = r;
@@ -466,7 +466,7 @@ pub fn trace_adjusted(
 
 /// Whether two actual-path postures are the same robot posture (physical joints, θ4 and θ6
 /// modulo a turn) at the same θ9, joint 6 by the loop's `roll_sign`
-/// ([`crate::closed_loop::physical_theta6`]).
+/// ([`crate::kinematics::closed_loop::physical_theta6`]).
 pub fn same_robot_posture(a: &LoopPosture, b: &LoopPosture, roll_sign: f64) -> bool {
     let pa = physical_joints(a, roll_sign);
     let pb = physical_joints(b, roll_sign);

@@ -5,9 +5,9 @@
 
 use super::view::{CaseView, PlanCaseView, TraceView};
 use super::{num, num_opt, sci, ReportError};
-use crate::joints::J7;
+use crate::kinematics::joints::J7;
+use crate::kinematics::robot::Robot;
 use crate::method::maneuver::sample::TrajectorySample;
-use crate::robot::Robot;
 use serde::Serialize;
 
 /// The field names of a row type, in order, as the CSV writer derives them from a row.

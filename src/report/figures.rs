@@ -9,13 +9,13 @@
 //!   maneuver, the pole of joint 8) in stereographic projection centred on the pole of joint 4;
 //! - [`SweepFigure`]: deviation, class and Limit against deflection, Tables 2-3 at a glance.
 //!
-//! Units: degrees; θ9 and C4/C9 in the paper's sign ([`crate::joints`]); θ4 as in the
+//! Units: degrees; θ9 and C4/C9 in the paper's sign ([`crate::kinematics::joints`]); θ4 as in the
 //! trajectory CSV (shifted by whole turns into the URDF's range, DESIGN 11.7).
 
 use super::view::PlanCaseView;
-use crate::closed_loop::{ClosedLoop, LoopPosture};
 use crate::commands::plan::{CasePlan, PlanCaseResult};
-use crate::joints::{ratio_paper, theta9_paper, J3, J4, J6, J8, J9};
+use crate::kinematics::closed_loop::{ClosedLoop, LoopPosture};
+use crate::kinematics::joints::{ratio_paper, theta9_paper, J3, J4, J6, J8, J9};
 use crate::method::classes::PathClass;
 use crate::method::maneuver::execute::Segment;
 use nalgebra::Vector3;

@@ -4,8 +4,8 @@
 
 use super::view::{CaseView, PlanCaseView, TraceView};
 use crate::commands::inspect::InspectReport;
+use crate::kinematics::wrist::WristClass;
 use crate::method::trace::Exit;
-use crate::wrist::WristClass;
 use std::fmt::Write as _;
 
 /// `x` with `decimals` decimals, never `-0.000` (a value that rounds to zero is `0.000`); `-`
@@ -372,8 +372,8 @@ pub fn inspect_listing(r: &InspectReport) -> String {
              pivot {} m beyond the TCP:",
             fixed(v.deflection_deg, 4),
             match v.tilt {
-                crate::closed_loop::TiltCentre::Tcp => "the TCP",
-                crate::closed_loop::TiltCentre::Pivot => "the pivot",
+                crate::kinematics::closed_loop::TiltCentre::Tcp => "the TCP",
+                crate::kinematics::closed_loop::TiltCentre::Pivot => "the pivot",
             },
             fixed(v.pivot_m, 4)
         );

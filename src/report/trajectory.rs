@@ -10,8 +10,8 @@
 //! `<case>.trajectory_controller.json` (DESIGN 14.4). The trajectory CSV is always in the
 //! URDF's convention.
 
+use crate::kinematics::robot::DOF;
 use crate::method::maneuver::sample::TrajectorySample;
-use crate::robot::DOF;
 use serde::{Deserialize, Serialize};
 
 /// The format of the trajectory export.

@@ -1,11 +1,11 @@
 //! The paper-sign, degree view of the results, built once for every exporter: θ9 and C4/C9 with
-//! the paper's sign ([`crate::joints::theta9_paper`]), angles in degrees, times in ms, the
+//! the paper's sign ([`crate::kinematics::joints::theta9_paper`]), angles in degrees, times in ms, the
 //! paper's row beside ours where the task has a reference.
 
-use crate::closed_loop::{physical_joints, Seam};
 use crate::commands::analyze::CaseResult;
 use crate::commands::plan::{CasePlan, PlanCaseResult};
-use crate::joints::{ratio_paper, theta9_paper, J7, J9};
+use crate::kinematics::closed_loop::{physical_joints, Seam};
+use crate::kinematics::joints::{ratio_paper, theta9_paper, J7, J9};
 use crate::method::case::CaseAnalysis;
 use crate::method::classes::PathClass;
 use crate::method::limits::halving_limit;
@@ -226,7 +226,7 @@ pub struct SampleView {
 
 impl TraceView {
     /// The view of traced segments of a robot with joints `joint_names`.
-    /// `roll_sign` is the loop's ([`crate::closed_loop::ClosedLoop::roll_sign`]).
+    /// `roll_sign` is the loop's ([`crate::kinematics::closed_loop::ClosedLoop::roll_sign`]).
     pub fn new(joint_names: [&str; 6], segments: &[Trace], roll_sign: f64) -> Self {
         TraceView {
             joint_names: joint_names.map(String::from),

@@ -36,10 +36,10 @@ pub enum TaskError {
         /// The operating system's reason.
         source: std::io::Error,
     },
-    /// The file is larger than [`crate::bounded::MAX_TASK_BYTES`].
+    /// The file is larger than [`crate::io::bounded::MAX_TASK_BYTES`].
     #[error(
         "{path}: the task file is larger than the limit of {}{}",
-        crate::bounded::bytes_text(*limit),
+        crate::io::bounded::bytes_text(*limit),
         crate::error::size_note(*bytes)
     )]
     TooLarge {
@@ -50,7 +50,7 @@ pub enum TaskError {
         /// The limit (bytes).
         limit: u64,
     },
-    /// The YAML nests deeper than [`crate::bounded::MAX_YAML_DEPTH`] (checked before parsing,
+    /// The YAML nests deeper than [`crate::io::bounded::MAX_YAML_DEPTH`] (checked before parsing,
     /// which takes time quadratic in the depth).
     #[error(
         "{}: the YAML is nested {depth} levels deep; the limit is {limit} (a task nests 3 to 6)",
@@ -309,7 +309,7 @@ pub enum TaskError {
         /// The field, e.g. `posture.joints.elbow`.
         field: String,
         /// Why.
-        source: Box<crate::robot::posture::PostureError>,
+        source: Box<crate::kinematics::robot::posture::PostureError>,
     },
 }
 

@@ -154,7 +154,7 @@ fn duplicate_key(message: &str) -> Option<&str> {
 /// the mapping's column, until a line indented less ends it. Read again from the file, as the
 /// error does not carry the text.
 fn second_key(path: &Path, key: &str, start: Position) -> Option<Position> {
-    let text = crate::bounded::read_limited(path, super::MAX_TASK_BYTES).ok()?;
+    let text = crate::io::bounded::read_limited(path, super::MAX_TASK_BYTES).ok()?;
     let col = start.column as usize;
     let mut seen = 0;
     for (i, line) in text

@@ -41,15 +41,15 @@
 //! `sweep.step`, ...) and what is wrong. YAML syntax, type and unknown-key errors carry the
 //! line and column (`file:line:column: ...`); so do value errors, located by a second pass over
 //! the YAML events. Files over 4 MiB or nested more than 64 levels are refused before parsing
-//! ([`crate::bounded`]).
+//! ([`crate::io::bounded`]).
 
 //!
 //! By concern: `schema.rs` is the file as written (serde types), `validate.rs` the checks and
 //! the defaults, `locate.rs` everything that depends on serde_yaml (parsing, and the position
 //! locator that reads serde_yaml's error text), `error.rs` the refusals.
 
-use crate::bounded::{read_limited, yaml_depth, ReadError, MAX_TASK_BYTES, MAX_YAML_DEPTH};
-use crate::closed_loop::TiltCentre;
+use crate::io::bounded::{read_limited, yaml_depth, ReadError, MAX_TASK_BYTES, MAX_YAML_DEPTH};
+use crate::kinematics::closed_loop::TiltCentre;
 use std::path::{Path, PathBuf};
 
 mod error;
@@ -71,9 +71,9 @@ pub const DEFAULT_RATE_LIMIT: f64 = 48.0;
 /// Default joint-4 acceleration limit at C9 = 1 rad/s (rad/s², Section 4 of the paper).
 pub const DEFAULT_ACCELERATION_LIMIT: f64 = 5000.0;
 /// Default order, highest order accepted: those of the series engine (one source).
-pub use crate::series::{DEFAULT_ORDER, MAX_ORDER};
-/// Lowest series order accepted: path following's ([`crate::follow::MIN_FOLLOW_ORDER`]).
-pub const MIN_ORDER: usize = crate::follow::MIN_FOLLOW_ORDER;
+pub use crate::engine::series::{DEFAULT_ORDER, MAX_ORDER};
+/// Lowest series order accepted: path following's ([`crate::engine::follow::MIN_FOLLOW_ORDER`]).
+pub const MIN_ORDER: usize = crate::engine::follow::MIN_FOLLOW_ORDER;
 /// Default half-width of the θ9 window analysed around the singularity (deg).
 pub const DEFAULT_WINDOW_DEG: f64 = 30.0;
 /// Largest window half-width accepted (deg).
@@ -136,7 +136,7 @@ pub struct Task {
     // speed, export and controller conventions (DESIGN 14)
     /// TCP speed along the path (`speed`, m/s, > 0; optional, exclusive with `traversal_rate`):
     /// when given, each case's traversal rate is C9 = speed / the TCP's travel per radian of θ9
-    /// ([`crate::closed_loop::ClosedLoop::tcp_travel_per_theta9`]) and `traversal_rate_rad_s`
+    /// ([`crate::kinematics::closed_loop::ClosedLoop::tcp_travel_per_theta9`]) and `traversal_rate_rad_s`
     /// is not used.
     pub speed_m_s: Option<f64>,
     /// The trajectory export of `plan` (`export: json | yaml`, optional; `plan --export`
@@ -176,7 +176,7 @@ impl Task {
     /// at its line. Joints the task does not name keep sign +1 and offset 0.
     pub fn joint_map(
         &self,
-        joint_names: &[&str; crate::robot::DOF],
+        joint_names: &[&str; crate::kinematics::robot::DOF],
     ) -> Result<crate::report::trajectory::JointMap, TaskError> {
         let mut m = crate::report::trajectory::JointMap::identity();
         for c in &self.controller {
@@ -264,14 +264,14 @@ pub struct Case {
     /// That posture resolved against the robot, joint 5 at ω4 ∥ ω6 (rad): filled in by
     /// [`resolve_postures`]; `None` until then and without a posture (the robot model's
     /// default reference).
-    pub reference_rad: Option<[f64; crate::robot::DOF]>,
+    pub reference_rad: Option<[f64; crate::kinematics::robot::DOF]>,
 }
 
 /// A seam case's seam and the part of it to cover (DESIGN 15).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct CaseSeam {
     /// The seam, in the robot's root frame.
-    pub seam: crate::closed_loop::Seam,
+    pub seam: crate::kinematics::closed_loop::Seam,
     /// The part of the seam the trajectory covers.
     pub span: SeamSpan,
     /// Where the seam's `pivot_point` (arc) or `start` (line) is in the task file, for the
@@ -292,7 +292,7 @@ pub enum SeamSpan {
         /// End (rad).
         to_rad: f64,
     },
-    /// A line from its start point to its end point (the seam's [`crate::closed_loop::Seam::Line`]
+    /// A line from its start point to its end point (the seam's [`crate::kinematics::closed_loop::Seam::Line`]
     /// point is the start).
     Points {
         /// The end point (m, root frame).

@@ -4,11 +4,11 @@
 
 use super::error::place;
 use super::{PostureKind, PostureSpec, Task, TaskError};
-use crate::closed_loop::{radial_from_axis, RobotModel, Seam};
-use crate::robot::posture::{
+use crate::kinematics::closed_loop::{radial_from_axis, RobotModel, Seam};
+use crate::kinematics::robot::posture::{
     named_posture, reference_posture, singularity_warnings, solve_tcp, PostureError,
 };
-use crate::robot::DOF;
+use crate::kinematics::robot::DOF;
 use nalgebra::{Point3, Vector3};
 
 /// A warning about a reference posture (DESIGN 13.5), printed on standard error by `plan` and
@@ -44,7 +44,7 @@ pub fn resolve(
     let named = |angles: &[super::JointAngle]| -> Result<[f64; DOF], TaskError> {
         for a in angles {
             // an unknown name is refused at its own line
-            crate::robot::posture::joint_index(robot, &a.name)
+            crate::kinematics::robot::posture::joint_index(robot, &a.name)
                 .map_err(|e| err(&a.field, a.at, e))?;
         }
         let pairs: Vec<(&str, f64)> = angles

@@ -2,7 +2,7 @@
 //! ("expected struct Case"), every level refusing unknown keys. Values are checked in
 //! [`super::validate`].
 
-use crate::closed_loop::TiltCentre;
+use crate::kinematics::closed_loop::TiltCentre;
 use serde::{de, Deserialize};
 use std::collections::BTreeMap;
 

@@ -5,7 +5,7 @@ use super::error::TaskError;
 use super::locate::{field_name, locate, Seg};
 use super::schema;
 use super::*;
-use crate::closed_loop::{Seam, DEFAULT_PIVOT_M};
+use crate::kinematics::closed_loop::{Seam, DEFAULT_PIVOT_M};
 use nalgebra::Vector3;
 use std::collections::HashMap;
 

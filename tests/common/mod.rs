@@ -20,7 +20,7 @@ use assert_cmd::Command;
 use nalgebra::{Unit, UnitQuaternion, Vector3};
 use std::path::{Path, PathBuf};
 use tempfile::TempDir;
-use wristcross::closed_loop::{ClosedLoop, LoopSetup, TiltCentre, DEFAULT_PIVOT_M};
+use wristcross::kinematics::closed_loop::{ClosedLoop, LoopSetup, TiltCentre, DEFAULT_PIVOT_M};
 
 /// The `wristcross` binary of this build.
 pub fn wristcross() -> Command {
@@ -197,7 +197,7 @@ pub fn plan_task_cases(
     let path = write_task(&dir, urdf, body);
     let text = std::fs::read_to_string(&path).expect("the task just written");
     let task = wristcross::task::parse_task(&text, &path).expect("a valid task");
-    let model = wristcross::closed_loop::RobotModel::load(
+    let model = wristcross::kinematics::closed_loop::RobotModel::load(
         &task.robot,
         task.tip.as_deref(),
         task.tool_length_m,

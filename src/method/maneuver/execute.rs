@@ -7,7 +7,7 @@
 //! virtual displacement where |θ7| is small), and joints 1, 2, 3, 5, 7, 8 are passive. Step
 //! lengths: at most 0.3 of the Eq. (3) step (joint 4 turning by 1 rad) while accelerating, at
 //! most 14° of θ4 at a constant ratio, never across a change of phase, and within what the
-//! series allows (its truncation estimate and the 1-rad rule of [`crate::follow`]).
+//! series allows (its truncation estimate and the 1-rad rule of [`crate::engine::follow`]).
 //!
 //! The whole crossing: the actual path (θ7 = 0) from the window's start to the Start, the
 //! maneuver from the Start through θ9ref to the End, the actual path from the End to the
@@ -16,14 +16,14 @@
 
 use super::plan::ManeuverPlan;
 use super::profile::{one_radian_step, HalfProfile};
-use crate::closed_loop::{ClosedLoop, ClosureError, LoopPosture};
+use crate::engine::follow::{Follower, Step};
+use crate::engine::series::{expand, Role, Roles};
 use crate::error::SeriesError;
-use crate::follow::{Follower, Step};
-use crate::joints::{angle_diff, J4, J5, J6, J7, J8, J9, ROBOT};
+use crate::kinematics::closed_loop::{ClosedLoop, ClosureError, LoopPosture};
+use crate::kinematics::joints::{angle_diff, J4, J5, J6, J7, J8, J9, ROBOT};
 use crate::method::least_max::STATIONARITY_TOL;
 use crate::method::singular::Side;
 use crate::method::trace::adjusted_roles;
-use crate::series::{expand, Role, Roles};
 
 /// Largest change of θ4 in one constant-ratio step (rad; 14°, Section 3.5).
 pub const MAX_CONSTANT_RATE_STEP_RAD: f64 = 14.0 * std::f64::consts::PI / 180.0;
@@ -104,7 +104,7 @@ pub struct Crossing {
     pub end_join_rad: f64,
     /// Number of maneuver steps.
     pub maneuver_steps: usize,
-    /// The loop's [`crate::closed_loop::ClosedLoop::roll_sign`]: how joint 8 adds to joint 6.
+    /// The loop's [`crate::kinematics::closed_loop::ClosedLoop::roll_sign`]: how joint 8 adds to joint 6.
     pub roll_sign: f64,
 }
 
@@ -391,7 +391,7 @@ impl Crossing {
             .chain(&post)
             .fold(maneuver_closure, |a, s| worst(a, s.step.closure));
         let lm = plan.least_max;
-        let phys = |q| crate::closed_loop::physical_joints(q, roll_sign);
+        let phys = |q| crate::kinematics::closed_loop::physical_joints(q, roll_sign);
         let (pa, pl) = (phys(&m.at_ref), phys(&lm));
         let ref_mismatch_rad = (0..6)
             .map(|j| angle_diff(pa[j], pl[j]).abs())

@@ -3,7 +3,7 @@
 //! and the matching of the before and after halves (Section 3.4.3).
 //!
 //! **Sides.** "Before" is the half the traversal meets first, at smaller θ9 in the paper's sign,
-//! which is the loop's (DESIGN 3.4, [`crate::joints::PAPER_SIGN`]): its outward direction is
+//! which is the loop's (DESIGN 3.4, [`crate::kinematics::joints::PAPER_SIGN`]): its outward direction is
 //! [`Side::outward_loop`], `−1`.
 //!
 //! **Start point (3.4.1).** On each side, the intercept of Section 3.3 (an adjusted path from the
@@ -22,7 +22,7 @@
 //! actual path, only away from the singularity, to the first place where both hold: within a
 //! step, the first root of `F(τ) = (V − ρ)² − 2 A (V Δ − D4)` (the acceleration limit `A` met
 //! exactly) is found on the step's series by the lower-bound iteration of Appendix B
-//! ([`crate::roots::first_root_in`]).
+//! ([`crate::engine::roots::first_root_in`]).
 //!
 //! **Matching (3.4.3).** Both halves meet at θ9ref with one ratio, the peak `V`. It starts at the
 //! rate limit (after the halving rule, signed like the joint-4 travel the maneuver makes) and is
@@ -32,16 +32,16 @@
 //! the rate limit further, before is repeated" is this loop. The peak used is the case's *Limit*.
 
 use super::profile::{HalfProfile, ProfileShortfall};
-use crate::closed_loop::LoopPosture;
+use crate::engine::follow::{FollowSettings, Follower, SingularPoint};
+use crate::engine::series::{expand, Roles, MAX_ORDER};
 use crate::error::SeriesError;
-use crate::follow::{FollowSettings, Follower, SingularPoint};
-use crate::joints::Theta9Display;
-use crate::joints::{angle_diff, ADJUSTED, J4, J7, J9, ROBOT};
+use crate::kinematics::closed_loop::LoopPosture;
+use crate::kinematics::joints::Theta9Display;
+use crate::kinematics::joints::{angle_diff, ADJUSTED, J4, J7, J9, ROBOT};
 use crate::method::least_max::LeastMax;
 use crate::method::limits::halving_limit;
 use crate::method::singular::{side_singularity_traced, Side, SideSingularity};
 use crate::method::trace::{actual_path_by_j9, EventKind};
-use crate::series::{expand, Roles, MAX_ORDER};
 
 /// Below this least-maximum deviation (rad; 0.001°) the start points are found without
 /// intercepts (Section 3.4.1).
@@ -298,7 +298,7 @@ fn with_singular_point<'a>(f: &Follower<'a>, edge: f64, theta4_ref: f64) -> Foll
     }
 }
 
-fn last(q: &LoopPosture, steps: Vec<crate::follow::Step>) -> LoopPosture {
+fn last(q: &LoopPosture, steps: Vec<crate::engine::follow::Step>) -> LoopPosture {
     steps.last().map_or(*q, |s| s.end)
 }
 
@@ -460,7 +460,7 @@ fn move_until(
 /// the lower-bound iteration of Appendix B; otherwise, or if that root does not make `usable`
 /// hold, bisection of `usable` on the series.
 fn first_feasible(
-    e: &crate::series::Expansion,
+    e: &crate::engine::series::Expansion,
     q: &LoopPosture,
     out: f64,
     lm: &LeastMax,
@@ -494,7 +494,7 @@ fn first_feasible(
             for (k, ck) in e.c[J4][..p].iter().enumerate() {
                 fc[k + 1] -= c * ck / (k + 1) as f64;
             }
-            if let Some(t) = crate::roots::first_root_in(&fc[..=p], h) {
+            if let Some(t) = crate::engine::roots::first_root_in(&fc[..=p], h) {
                 // the root meets the limit exactly; the least nudge past it makes it hold
                 for nudge in [0.0, 1e-14, 1e-12, 1e-10] {
                     let t1 = (t + nudge * h.max(1.0)).min(h);
@@ -682,8 +682,8 @@ pub fn plan_maneuver(
 #[cfg(test)]
 mod tests {
     use super::closest_short_of;
-    use crate::closed_loop::LoopPosture;
-    use crate::joints::J9;
+    use crate::kinematics::closed_loop::LoopPosture;
+    use crate::kinematics::joints::J9;
 
     fn at(theta9: f64) -> LoopPosture {
         let mut q = [0.0; 9];

@@ -75,7 +75,7 @@ impl HalfProfile {
         let (theta9a, theta4a, rho_a) = actual;
         let (theta9_ref, theta4_ref) = reference;
         let delta = theta9_ref - theta9a;
-        let d4 = crate::joints::angle_diff(theta4_ref, theta4a);
+        let d4 = crate::kinematics::joints::angle_diff(theta4_ref, theta4a);
         let span = 2.0 * (v * delta - d4) / (v - rho_a);
         let frac = span / delta;
         // NaN (V at ρa) counts as too slow

@@ -7,10 +7,10 @@
 //! is `dθ/dτ · dτ/dt` and joint 4's acceleration `d²θ4/dτ² · C9²`.
 
 use super::execute::{Crossing, Segment};
-use crate::closed_loop::{physical_joints, LoopPosture};
-use crate::joints::{ratio_paper, theta9_paper, J4, J6, J8, J9};
-use crate::robot::DOF;
-use crate::series::{AnglePolynomials, Expansion};
+use crate::engine::series::{AnglePolynomials, Expansion};
+use crate::kinematics::closed_loop::{physical_joints, LoopPosture};
+use crate::kinematics::joints::{ratio_paper, theta9_paper, J4, J6, J8, J9};
+use crate::kinematics::robot::DOF;
 
 /// One sample of the trajectory.
 #[derive(Clone, Copy, Debug)]

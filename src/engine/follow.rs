@@ -1,4 +1,4 @@
-//! The stepping engine: path following with the series of [`crate::series`] (Appendix A): one
+//! The stepping engine: path following with the series of [`crate::engine::series`] (Appendix A): one
 //! predictor-corrector step, step-length control, the moves built from steps, the Newton
 //! corrector, and Appendix B's `findZeroAngleDerivative`. The stages of the method that use it
 //! are in [`crate::method`].
@@ -18,20 +18,20 @@
 //! step exceeds the threshold, the step is halved (up to 10 times) and then the move fails with
 //! [`SeriesError::ClosureExceeded`] rather than drifting.
 
-use crate::closed_loop::{
+use crate::engine::series::{expand, Expansion, Role, Roles, StepStart, DEFAULT_ORDER, MAX_ORDER};
+use crate::error::{Move, SeriesError};
+use crate::kinematics::closed_loop::{
     ClosedLoop, ClosureError, ClosureTolerance, LoopPosture, CLOSED_AFTER_NEWTON,
     CLOSED_AFTER_STEP, CLOSED_TO_ROUNDING,
 };
-use crate::error::{Move, SeriesError};
-use crate::joints::{theta9_paper, JointSet, Theta9Display, J9, LOOP_JOINTS};
-use crate::screw::Screw;
-use crate::series::{expand, Expansion, Role, Roles, StepStart, DEFAULT_ORDER, MAX_ORDER};
+use crate::kinematics::joints::{theta9_paper, JointSet, Theta9Display, J9, LOOP_JOINTS};
+use crate::kinematics::screw::Screw;
 use nalgebra::Matrix6;
 
 /// Lowest series order for path following: the step control estimates the truncation error from
 /// the last two series terms, and below 4 the steps that keep it under tolerance are too short
 /// to cross a window (the expansion itself works at any order from 1 to
-/// [`crate::series::MAX_ORDER`]).
+/// [`crate::engine::series::MAX_ORDER`]).
 pub const MIN_FOLLOW_ORDER: usize = 4;
 
 /// Smallest step the series may impose before the path is declared singular for its roles.
@@ -83,7 +83,7 @@ impl Default for FollowSettings {
 }
 
 /// Whether `order` is one path following accepts ([`MIN_FOLLOW_ORDER`] to
-/// [`crate::series::MAX_ORDER`]): the one source of the order limits of tasks and options.
+/// [`crate::engine::series::MAX_ORDER`]): the one source of the order limits of tasks and options.
 pub fn order_is_followable(order: usize) -> bool {
     (MIN_FOLLOW_ORDER..=MAX_ORDER).contains(&order)
 }
@@ -349,8 +349,8 @@ impl<'a> Follower<'a> {
     /// within a travel of `max_travel` in the path parameter.
     ///
     /// Each step expands the series and finds the first root of the truncated series within the
-    /// step the series allows, by repeated lower bounds ([`crate::roots::t_zero_bound`] through
-    /// [`crate::roots::first_root_in`]), and steps exactly there (so it never overruns the zero),
+    /// step the series allows, by repeated lower bounds ([`crate::engine::roots::t_zero_bound`] through
+    /// [`crate::engine::roots::first_root_in`]), and steps exactly there (so it never overruns the zero),
     /// otherwise the allowed step; the corrector of the next step removes what the predictor
     /// left. It stops when `value · initial ≤ |initial| · 1e-10` (the value has fallen to 1e-10
     /// or changed sign) or the root is closer than 1e-12 (the paper's conditions). Returns the
@@ -375,7 +375,7 @@ impl<'a> Follower<'a> {
         let mut h_plan = self.settings.max_step_rad.min(0.05);
         let mut travelled = 0.0;
         let mut first: Option<f64> = None;
-        let mut buf = [0.0; crate::series::MAX_ORDER + 2];
+        let mut buf = [0.0; crate::engine::series::MAX_ORDER + 2];
         for _ in 0..self.settings.max_steps {
             let st = self.step_start(&q, h_plan);
             let e = expand(&st, &roles_at(&q, h_plan), self.settings.order)?;
@@ -393,14 +393,15 @@ impl<'a> Follower<'a> {
                 return Ok(None);
             }
             if receding_stops
-                && crate::roots::t_zero_bound(&buf[..n]).case == crate::roots::BoundCase::E
+                && crate::engine::roots::t_zero_bound(&buf[..n]).case
+                    == crate::engine::roots::BoundCase::E
             {
                 return Ok(None);
             }
             let tx = self.series_step(&e, remaining.min(2.0 * h_plan), &q)?;
             // the first root of the truncated series within the allowed step, by repeated
-            // lower bounds (crate::roots::first_root_in), so the step never overruns it
-            let mut h = match crate::roots::first_root_in(&buf[..n], tx) {
+            // lower bounds (crate::engine::roots::first_root_in), so the step never overruns it
+            let mut h = match crate::engine::roots::first_root_in(&buf[..n], tx) {
                 Some(t0) if t0 < 1e-12 => return Ok(Some(q)),
                 Some(t0) => t0,
                 None => tx,

@@ -11,7 +11,7 @@ pub mod dh;
 pub mod posture;
 pub mod urdf;
 
-use crate::screw::Screw;
+use crate::kinematics::screw::Screw;
 use nalgebra::{Isometry3, Matrix6, Point3, Vector3};
 use serde::Serialize;
 
@@ -144,7 +144,7 @@ impl Robot {
 
 #[cfg(test)]
 mod tests {
-    use crate::robot::urdf::load_robot_str;
+    use crate::kinematics::robot::urdf::load_robot_str;
 
     const TWO_JOINT_TAIL: &str = r#"<robot name="t">
       <link name="b"/><link name="l1"/><link name="l2"/><link name="l3"/><link name="l4"/>

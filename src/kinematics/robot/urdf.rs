@@ -7,9 +7,9 @@
 //! `tool_length` along the joint-6 axis out of the flange (see [`tool_direction`]).
 
 use super::{ChainJoint, JointLimits, RevoluteJoint, Robot, DOF};
-use crate::bounded::{read_limited, xml_depth, ReadError, MAX_URDF_BYTES, MAX_XML_DEPTH};
 use crate::error::RobotError;
-use crate::screw::{closest_points, Screw};
+use crate::io::bounded::{read_limited, xml_depth, ReadError, MAX_URDF_BYTES, MAX_XML_DEPTH};
+use crate::kinematics::screw::{closest_points, Screw};
 use nalgebra::{Isometry3, Point3, Translation3, Unit, UnitQuaternion, Vector3};
 use std::collections::{HashMap, HashSet};
 use std::path::Path;

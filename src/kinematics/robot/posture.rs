@@ -7,7 +7,7 @@
 //! Angles in radians, lengths in metres; degrees only in messages.
 
 use super::{Robot, DOF};
-use crate::screw::{closest_points, Screw};
+use crate::kinematics::screw::{closest_points, Screw};
 use nalgebra::{Matrix6, Point3, Vector3, Vector6};
 use serde::Serialize;
 use std::f64::consts::TAU;
@@ -269,7 +269,11 @@ pub fn reference_near(
 /// the URDF limits ([`check_limits`]). The one path from a given posture to a reference, for
 /// the task's `posture:` and the `--posture` of `inspect` and `trace`.
 pub fn reference_posture(robot: &Robot, q: &[f64; DOF]) -> Result<[f64; DOF], PostureError> {
-    let r = reference_near(robot, q, crate::wrist::Tolerance::default().angle_rad)?;
+    let r = reference_near(
+        robot,
+        q,
+        crate::kinematics::wrist::Tolerance::default().angle_rad,
+    )?;
     check_limits(robot, &r)?;
     Ok(r)
 }

@@ -14,8 +14,8 @@
 //! The tool length is measured along the joint-6 axis from its point nearest the joint-5 axis
 //! (the wrist point on that axis) to the TCP.
 
-use crate::robot::{Robot, DOF};
-use crate::screw::{closest_points, line_distance, Screw};
+use crate::kinematics::robot::{Robot, DOF};
+use crate::kinematics::screw::{closest_points, line_distance, Screw};
 use nalgebra::{Point3, Vector3};
 use serde::Serialize;
 

@@ -1,7 +1,7 @@
 //! Named joints of the 9-joint loop (Section 2), the passive sets the method uses, and the one
 //! place where joint 9's loop sign becomes the paper's sign.
 //!
-//! A loop posture ([`crate::closed_loop::LoopPosture`]) is indexed by these constants: `q[J4]`
+//! A loop posture ([`crate::kinematics::closed_loop::LoopPosture`]) is indexed by these constants: `q[J4]`
 //! is θ4. The paper numbers joints from 1; the constants are the 0-based array indices, and
 //! [`number`] gives the paper's number for messages.
 //!

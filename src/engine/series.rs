@@ -28,10 +28,10 @@
 // equations do; iterator chains would hide the correspondence with the paper.
 #![allow(clippy::needless_range_loop)]
 
-use crate::closed_loop::LoopPosture;
 use crate::error::SeriesError;
-use crate::joints::{JointSet, Theta9Display, J1, J7, J9, LOOP_JOINTS};
-use crate::screw::Screw;
+use crate::kinematics::closed_loop::LoopPosture;
+use crate::kinematics::joints::{JointSet, Theta9Display, J1, J7, J9, LOOP_JOINTS};
+use crate::kinematics::screw::Screw;
 use nalgebra::{Matrix3, Vector3};
 
 /// Highest order supported (of tasks and options too).

@@ -12,7 +12,7 @@
 //! `W = X(θ1..θ6) · R7(θ7) · R8(θ8)`, equals the desired frame carried by joint 9,
 //! `D(θ9) = D0 · e^{-θ9 ξ9}` (ξ9 the joint-9 line in `D0`'s frame). The minus sign is that of the
 //! plain D-H loop `A1⋯A8·A9(θ9) = I`; the paper reports θ9 with the opposite sign
-//! ([`crate::joints::theta9_paper`]). Deflection `δ` (rad) tilts the desired motion:
+//! ([`crate::kinematics::joints::theta9_paper`]). Deflection `δ` (rad) tilts the desired motion:
 //!
 //! - [`TiltCentre::Tcp`] (DESIGN 3.3 `tcp`): `D0 = X_ref · R7(δ)`, a tilt about ω7 through the TCP.
 //!   The loop closes at the reference posture with θ7 = δ, θ8 = θ9 = 0.
@@ -22,10 +22,10 @@
 //! All angles in radians, lengths in metres.
 
 use crate::error::{LoopError, RobotError};
-use crate::joints::{J1, J2, J3, J4, J5, J6, J7, J8, J9, LOOP_JOINTS};
-use crate::robot::{urdf::load_robot_rooted, Robot, DOF};
-use crate::screw::Screw;
-use crate::wrist::{detect, Tolerance, WristGeometry};
+use crate::kinematics::joints::{J1, J2, J3, J4, J5, J6, J7, J8, J9, LOOP_JOINTS};
+use crate::kinematics::robot::{urdf::load_robot_rooted, Robot, DOF};
+use crate::kinematics::screw::Screw;
+use crate::kinematics::wrist::{detect, Tolerance, WristGeometry};
 use nalgebra::{Isometry3, Point3, Translation3, Unit, UnitQuaternion, Vector3};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
@@ -34,7 +34,7 @@ use std::path::Path;
 pub const DEFAULT_PIVOT_M: f64 = 0.3;
 
 /// A posture of the loop: θ1..θ5, the combined θ6, θ7, θ8, θ9 (rad, D-H loop sign), indexed by
-/// [`crate::joints`]' `J1` … `J9`.
+/// [`crate::kinematics::joints`]' `J1` … `J9`.
 pub type LoopPosture = [f64; LOOP_JOINTS];
 
 /// Where the deflection tilt is centred (DESIGN 3.3).
