@@ -8,9 +8,9 @@
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use std::hint::black_box;
-use wristcross::commands::analyze::analyze_case;
+use wristcross::case::analysis::analyze_case;
+use wristcross::case::analysis::StageTimes;
 use wristcross::kinematics::closed_loop::RobotModel;
-use wristcross::method::case::StageTimes;
 use wristcross::task::load_task;
 
 fn benches(c: &mut Criterion) {

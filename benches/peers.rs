@@ -35,7 +35,7 @@ use criterion::{criterion_group, criterion_main, Criterion};
 use nalgebra::{Isometry3, Matrix6, Vector6};
 use std::hint::black_box;
 use std::time::{Duration, Instant};
-use wristcross::commands::plan::case_setup;
+use wristcross::case::setup::case_setup;
 use wristcross::engine::follow::{FollowSettings, Follower};
 use wristcross::engine::series::expand;
 use wristcross::kinematics::closed_loop::{physical_joints, ClosedLoop, LoopPosture, RobotModel};

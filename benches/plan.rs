@@ -12,7 +12,7 @@
 use criterion::{criterion_group, criterion_main, Criterion};
 use std::hint::black_box;
 use std::time::Instant;
-use wristcross::commands::plan::case_setup;
+use wristcross::case::setup::case_setup;
 use wristcross::engine::follow::{FollowSettings, Follower};
 use wristcross::kinematics::closed_loop::{ClosedLoop, RobotModel};
 use wristcross::kinematics::joints::J9;

@@ -34,6 +34,8 @@
 //! Radians and metres inside; degrees only at the edges (CLI, CSV), where every column name
 //! carries its unit. θ9 inside has the loop sign; [`kinematics::joints`] converts to the paper's.
 
+pub mod case;
+pub mod cli;
 pub mod commands;
 pub mod engine;
 pub mod error;

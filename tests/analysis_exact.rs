@@ -8,7 +8,6 @@
 
 mod common;
 
-use wristcross::commands::analyze::{analyze, Overrides};
 use wristcross::engine::follow::Follower;
 use wristcross::kinematics::closed_loop::{
     ClosedLoop, LoopSetup, RobotModel, TiltCentre, DEFAULT_PIVOT_M,
@@ -21,6 +20,7 @@ use wristcross::method::least_max::{least_max_of, zero_deviation_deflection, Sad
 use wristcross::method::limits::halving_limit;
 use wristcross::method::singular::{located, BIFURCATION_SIGMA};
 use wristcross::method::trace::{EventKind, Trace};
+use wristcross::{case::batch::Overrides, commands::analyze::analyze};
 
 const WINDOW_DEG: f64 = 30.0;
 

@@ -18,7 +18,7 @@ use common::{repo_file, wristcross, Rng};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
-use wristcross::commands::plan::plan_case;
+use wristcross::case::plan::plan_case;
 use wristcross::kinematics::closed_loop::RobotModel;
 use wristcross::kinematics::robot::urdf::load_robot_str;
 use wristcross::task::{parse_task, Task};

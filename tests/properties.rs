@@ -34,13 +34,18 @@ use proptest::prelude::*;
 use proptest::test_runner::{Config, RngSeed};
 use std::sync::Arc;
 use std::time::{Duration, Instant};
-use wristcross::commands::plan::{case_setup, plan_case, CasePlan, PlanCaseResult, PlanReport};
+use wristcross::case::{
+    batch::{PlanReport, PlanResult as PlanCaseResult},
+    plan::{plan_case, CasePlan},
+    setup::case_setup,
+};
 use wristcross::engine::follow::{FollowSettings, Follower};
 use wristcross::kinematics::closed_loop::RobotModel;
 use wristcross::kinematics::joints::J7;
 use wristcross::kinematics::robot::urdf::load_robot_str;
 use wristcross::method::least_max::{least_max, STATIONARITY_TOL};
 use wristcross::method::locate::locate;
+use wristcross::report;
 use wristcross::task::{parse_task, Task};
 
 /// Cases of a CI run (overridden by `PROPTEST_CASES`).
@@ -174,7 +179,6 @@ fn outputs_clean(task: &Task, model: &RobotModel, outcome: Result<CasePlan, Stri
     let Ok(plan) = outcome else { return true };
     let report = PlanReport {
         task: task.clone(),
-        robot: model.robot.clone(),
         model: model.clone(),
         cases: vec![PlanCaseResult {
             case: task.cases[0].clone(),
@@ -182,19 +186,16 @@ fn outputs_clean(task: &Task, model: &RobotModel, outcome: Result<CasePlan, Stri
             paper: None,
         }],
         timings: false,
-        export: None,
-        joint_map: wristcross::report::trajectory::JointMap::identity(),
         warnings: Vec::new(),
-        files_error: None,
     };
     let Ok(p) = &report.cases[0].outcome else {
         return false;
     };
     let texts = [
-        report.summary_csv().unwrap_or_default(),
-        report.trajectory_csv(p).unwrap_or_default(),
-        report.text(),
-        report.json().unwrap_or_default(),
+        report::summary_csv(&report).unwrap_or_default(),
+        report::trajectory_csv(&model.robot, p).unwrap_or_default(),
+        report::plan_text(&report),
+        report::plan_json(&report).unwrap_or_default(),
     ];
     texts
         .iter()
@@ -221,9 +222,9 @@ fn plan_guarded(
         Ran::Done(Ok(c)) => Ok((Outcome::Planned(Box::new(c)), secs)),
         Ran::Done(Err(e)) => {
             let kind = match &e {
-                wristcross::commands::plan::CaseError::Series(_) => "series",
-                wristcross::commands::plan::CaseError::Plan(_) => "plan",
-                wristcross::commands::plan::CaseError::TooManySamples { .. } => "samples",
+                wristcross::case::error::CaseError::Series(_) => "series",
+                wristcross::case::error::CaseError::Plan(_) => "plan",
+                wristcross::case::error::CaseError::TooManySamples { .. } => "samples",
                 _ => "other",
             };
             Ok((Outcome::Failed(e.to_string(), kind), secs))

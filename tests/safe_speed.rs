@@ -9,8 +9,8 @@
 mod common;
 
 use common::repo_file;
-use wristcross::commands::analyze::{Batch, Overrides};
-use wristcross::commands::plan::{plan_case, CasePlan};
+use wristcross::case::batch::{Batch, Overrides};
+use wristcross::case::plan::{plan_case, CasePlan};
 use wristcross::kinematics::robot::{Robot, DOF};
 use wristcross::task::Task;
 

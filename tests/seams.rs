@@ -7,7 +7,7 @@ mod common;
 
 use common::{plan_task_cases as plan_all, repo_file, write_task};
 use nalgebra::{Point3, Unit, UnitQuaternion, Vector3};
-use wristcross::commands::plan::plan_case;
+use wristcross::case::plan::plan_case;
 use wristcross::kinematics::closed_loop::RobotModel;
 use wristcross::kinematics::joints::J5;
 use wristcross::task::parse_task;

@@ -3,10 +3,13 @@
 //! ([`crate::report::markdown`]). `scripts/compare-paper.sh` writes it to
 //! `docs/paper-comparison.md`.
 
-use super::analyze::{analyze, AnalyzeError, AnalyzeReport, Overrides};
-use super::plan::{plan, PlanReport};
+use super::analyze::analyze;
+use super::plan::plan;
+use super::{CommandError, Finished};
+use crate::case::batch::{AnalyzeReport, BatchError, Overrides, PlanReport};
 use crate::kinematics::closed_loop::TiltCentre;
 use crate::report::markdown::{comparison, plan_comparison, Comparison, PlanComparison};
+use crate::report::{analysis_views, plan_views};
 use std::path::PathBuf;
 
 /// The result of `compare`: each task analysed and planned under `tcp` and under `pivot`.
@@ -54,8 +57,8 @@ impl CompareReport {
                     .as_ref()
                     .map_or("-".into(), |r| r.display().to_string()),
                 rate_limit: tcp.task.rate_limit,
-                tcp: tcp.views(),
-                pivot: pivot.views(),
+                tcp: analysis_views(tcp),
+                pivot: analysis_views(pivot),
             })
             .collect();
         let plans: Vec<PlanComparison> = self
@@ -68,8 +71,8 @@ impl CompareReport {
                     .robot
                     .file_name()
                     .map_or(String::new(), |n| n.to_string_lossy().into_owned()),
-                tcp: tcp.views(),
-                pivot: pivot.views(),
+                tcp: plan_views(tcp),
+                pivot: plan_views(pivot),
             })
             .collect();
         format!("{}\n{}", comparison(&tasks), plan_comparison(&plans))
@@ -77,14 +80,14 @@ impl CompareReport {
 }
 
 /// Analyses and plans each task under both deflection constructions.
-pub fn compare(tasks: &[PathBuf]) -> Result<CompareReport, AnalyzeError> {
+pub fn compare(tasks: &[PathBuf]) -> Result<CompareReport, BatchError> {
     let mut out = Vec::new();
     let mut plans = Vec::new();
     for t in tasks {
         // a comparison needs the paper's table: refuse a task without one before any work
         let task = crate::task::load_task(t)?;
         if task.reference.is_none() {
-            return Err(AnalyzeError::NoReference { task: t.clone() });
+            return Err(BatchError::NoReference { task: t.clone() });
         }
         let o = |tilt| Overrides {
             tilt: Some(tilt),
@@ -100,4 +103,19 @@ pub fn compare(tasks: &[PathBuf]) -> Result<CompareReport, AnalyzeError> {
         ]);
     }
     Ok(CompareReport { tasks: out, plans })
+}
+
+/// `compare`: the Markdown for standard output; [`CommandError::AnalysesFailed`] where some case
+/// analyses failed (they are marked in the table).
+pub fn run(tasks: &[PathBuf]) -> Result<Finished, CommandError> {
+    let report = compare(tasks)?;
+    let result = match report.failures() {
+        0 => Ok(()),
+        failed => Err(CommandError::AnalysesFailed { failed }),
+    };
+    Ok(Finished {
+        stdout: report.markdown(),
+        notes: Vec::new(),
+        result,
+    })
 }

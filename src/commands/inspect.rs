@@ -330,3 +330,13 @@ impl InspectReport {
         crate::report::json::to_json(self)
     }
 }
+
+/// `inspect`: the listing, or its JSON, for standard output.
+pub fn run(opts: &InspectOptions, json: bool) -> Result<super::Finished, super::CommandError> {
+    let report = inspect(opts)?;
+    Ok(super::Finished::ok(if json {
+        report.json()?
+    } else {
+        report.text()
+    }))
+}

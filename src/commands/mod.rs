@@ -1,6 +1,8 @@
-//! The library side of each CLI subcommand: option handling and report assembly; the method is
-//! in [`crate::method`], the rendering in [`crate::report`]. `main.rs` only parses arguments,
-//! calls one `run` and exits with the error's own [`CommandError::exit_code`].
+//! One module per subcommand, each the same shape: options in, the batch or the robot loaded
+//! ([`crate::case`], [`crate::kinematics`]), the reports rendered ([`crate::report`]), the files
+//! written ([`crate::io`]), and what the terminal is to show handed back as a [`Finished`]. The
+//! command line ([`crate::cli`]) parses the arguments into the options, prints the
+//! [`Finished`] and exits with the error's own [`CommandError::exit_code`].
 
 pub mod analyze;
 pub mod compare;
@@ -8,13 +10,16 @@ pub mod inspect;
 pub mod plan;
 pub mod trace;
 
+use crate::case::batch::BatchError;
+use std::path::{Path, PathBuf};
+
 /// Why a subcommand failed, each kind with its exit code ([`crate::exit_codes`]).
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
 pub enum CommandError {
-    /// `analyze` or `compare` could not run.
+    /// `analyze`, `plan` or `compare` could not run.
     #[error(transparent)]
-    Analyze(#[from] analyze::AnalyzeError),
+    Batch(#[from] BatchError),
     /// `trace` failed.
     #[error(transparent)]
     Trace(#[from] trace::TraceError),
@@ -37,7 +42,7 @@ pub enum CommandError {
     #[error("{}: cannot create the output directory: {source}", dir.display())]
     OutputDir {
         /// The directory.
-        dir: std::path::PathBuf,
+        dir: PathBuf,
         /// The operating system's reason.
         source: std::io::Error,
     },
@@ -79,7 +84,7 @@ impl CommandError {
     pub fn exit_code(&self) -> i32 {
         use crate::exit_codes::{BAD_INPUT, CASES_FAILED, LIMITS_EXCEEDED, OUTPUT_FAILED};
         match self {
-            CommandError::Analyze(e) => e.exit_code(),
+            CommandError::Batch(e) => e.exit_code(),
             CommandError::Trace(e) => e.exit_code(),
             CommandError::Robot(e) => e.exit_code(),
             CommandError::Inspect(e) => e.exit_code(),
@@ -90,5 +95,104 @@ impl CommandError {
             CommandError::CasesFailed { .. } | CommandError::AnalysesFailed { .. } => CASES_FAILED,
             CommandError::LimitsExceeded { .. } => LIMITS_EXCEEDED,
         }
+    }
+}
+
+/// What a command leaves for the terminal once every file it writes is complete: the text for
+/// standard output, the lines for standard error after it, and how the command ended (a batch
+/// whose cases failed has written its files all the same).
+#[derive(Debug)]
+pub struct Finished {
+    /// For standard output (empty: nothing).
+    pub stdout: String,
+    /// Lines for standard error, after standard output, in order.
+    pub notes: Vec<String>,
+    /// How the command ended.
+    pub result: Result<(), CommandError>,
+}
+
+impl Finished {
+    /// A command that succeeded with `stdout` and nothing for standard error.
+    pub fn ok(stdout: String) -> Self {
+        Finished {
+            stdout,
+            notes: Vec::new(),
+            result: Ok(()),
+        }
+    }
+}
+
+/// What a batch command shows on the terminal besides its files.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Show {
+    /// The table in the shape of the paper's Tables 2/3.
+    Table,
+    /// The rows as JSON.
+    Json,
+    /// Nothing: standard output carries the CSV (`--csv -`).
+    Nothing,
+}
+
+/// How a batch command runs: where its table's CSV goes, what the terminal shows, and the two
+/// channels the command line gives it while it runs.
+pub struct BatchIo<'a> {
+    /// The table's CSV (`--csv`); `None`: the default name in the task's output directory.
+    pub csv: Option<PathBuf>,
+    /// What the terminal shows.
+    pub show: Show,
+    /// Called after each case with (cases done, total).
+    pub progress: &'a (dyn Fn(usize, usize) + Sync),
+    /// A line for standard error, at once (the warnings about the reference postures).
+    pub note: &'a dyn Fn(&str),
+}
+
+impl BatchIo<'_> {
+    /// The CSV's path: `--csv`, else `default` in `dir` (created).
+    fn csv_path(&self, dir: &Path, default: &str) -> Result<PathBuf, CommandError> {
+        match &self.csv {
+            Some(p) => Ok(p.clone()),
+            None => {
+                create_dir(dir)?;
+                Ok(dir.join(default))
+            }
+        }
+    }
+
+    /// The text for standard output: the table, the JSON, or nothing.
+    fn shown(
+        &self,
+        text: impl FnOnce() -> String,
+        json: impl FnOnce() -> Result<String, crate::report::ReportError>,
+    ) -> Result<String, CommandError> {
+        Ok(match self.show {
+            Show::Table => text(),
+            Show::Json => json()?,
+            Show::Nothing => String::new(),
+        })
+    }
+}
+
+/// Creates an output directory and its parents.
+fn create_dir(dir: &Path) -> Result<(), CommandError> {
+    std::fs::create_dir_all(dir).map_err(|source| CommandError::OutputDir {
+        dir: dir.to_path_buf(),
+        source,
+    })
+}
+
+/// Each failed case as a line for standard error, and [`CommandError::CasesFailed`] if any.
+fn case_failures<'a, E: std::fmt::Display + 'a>(
+    failures: impl Iterator<Item = (&'a String, &'a E)>,
+    total: usize,
+    notes: &mut Vec<String>,
+) -> Result<(), CommandError> {
+    let mut failed = 0;
+    for (name, e) in failures {
+        notes.push(format!("error: case {name}: {e}"));
+        failed += 1;
+    }
+    match failed {
+        0 => Ok(()),
+        failed => Err(CommandError::CasesFailed { failed, total }),
     }
 }

@@ -4,9 +4,11 @@
 //! θ9 and C4/C9 are reported with the paper's sign of θ9 (the opposite of the loop sign used
 //! inside, DESIGN 3.4); joint 6 is the physical angle θ6W = θ6 + θ8.
 
+use super::{CommandError, Finished};
 use crate::engine::follow::{order_is_followable, FollowSettings, Follower, MIN_FOLLOW_ORDER};
 use crate::engine::series::MAX_ORDER;
 use crate::error::{LoopError, SeriesError};
+use crate::io::output::write_atomic;
 use crate::kinematics::closed_loop::{ClosedLoop, LoopSetup, RobotModel, TiltCentre};
 use crate::kinematics::joints::{ratio_loop, theta9_loop};
 use crate::method::locate::closed_start;
@@ -243,4 +245,26 @@ impl TraceReport {
     pub fn summary(&self) -> String {
         text::trace_summary(&self.view())
     }
+}
+
+/// `trace`: the CSV written to `out` (a regular file replaced atomically, a device or FIFO in
+/// place, `-` standard output) or handed back for standard output, and the summary, one line
+/// per segment, for standard error whether or not the CSV could be written.
+pub fn run(opts: &TraceOptions, out: Option<&std::path::Path>) -> Result<Finished, CommandError> {
+    let report = trace(opts)?;
+    let csv = report.csv()?;
+    let notes = report.summary().lines().map(String::from).collect();
+    let (stdout, result) = match out {
+        // `--out -` and links to standard output: a reader gone is no failure
+        Some(path) => match write_atomic(path, csv.as_bytes()) {
+            Err(e) if !e.is_broken_pipe() => (String::new(), Err(e.into())),
+            _ => (String::new(), Ok(())),
+        },
+        None => (csv, Ok(())),
+    };
+    Ok(Finished {
+        stdout,
+        notes,
+        result,
+    })
 }

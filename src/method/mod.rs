@@ -13,9 +13,7 @@
 //! | 4.1.1 | [`model`] | the fit of Eqs. (4)-(5), the real roots of Eq. (6) |
 //! | 4 | [`limits`] | the rate-limit rule (48 halved below the peak) |
 //! | 3.4.1-3.5 | [`maneuver`] | the avoidance maneuver (filled by `plan`) |
-//! | 3.1-4.1.1 | [`case`] | one case through every stage, timed |
 
-pub mod case;
 pub mod classes;
 pub mod intercept;
 pub mod least_max;

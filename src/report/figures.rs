@@ -12,8 +12,11 @@
 //! Units: degrees; θ9 and C4/C9 in the paper's sign ([`crate::kinematics::joints`]); θ4 as in the
 //! trajectory CSV (shifted by whole turns into the URDF's range, DESIGN 11.7).
 
+use super::svg::{self, FigureError};
 use super::view::PlanCaseView;
-use crate::commands::plan::{CasePlan, PlanCaseResult};
+use crate::case::batch::{PlanReport, PlanResult};
+use crate::case::plan::CasePlan;
+use crate::case::setup::case_loop;
 use crate::kinematics::closed_loop::{ClosedLoop, LoopPosture};
 use crate::kinematics::joints::{ratio_paper, theta9_paper, J3, J4, J6, J8, J9};
 use crate::method::classes::PathClass;
@@ -215,8 +218,8 @@ fn segment_index(s: Segment) -> usize {
 
 impl CaseFigure {
     /// The figures of one planned case; `lp` is the case's loop
-    /// ([`crate::commands::plan::PlanReport::case_loop`]), `robot` the robot's name.
-    pub fn new(robot: &str, c: &PlanCaseResult, p: &CasePlan, lp: &ClosedLoop) -> Self {
+    /// ([`crate::case::setup::case_loop`]), `robot` the robot's name.
+    pub fn new(robot: &str, c: &PlanResult, p: &CasePlan, lp: &ClosedLoop) -> Self {
         let deg = f64::to_degrees;
         // the trajectory's whole-turn shift of joint 4 (DESIGN 11.7), the same for every sample
         let turn = p
@@ -423,6 +426,47 @@ impl SweepFigure {
         }
         out
     }
+}
+
+/// The figures of every planned case (`plan --plot`): (case name, figure). Line seams are not
+/// drawn: the figures' θ9 axes are angles ([`undrawn_lines`]).
+pub fn case_figures(report: &PlanReport) -> Vec<(&str, CaseFigure)> {
+    report
+        .cases
+        .iter()
+        .filter_map(|c| {
+            let p = c.outcome.as_ref().ok().filter(|p| !p.line)?;
+            let lp = case_loop(&report.model, &report.task, &c.case);
+            Some((
+                c.case.name.as_str(),
+                CaseFigure::new(&report.model.robot.name, c, p, &lp),
+            ))
+        })
+        .collect()
+}
+
+/// Planned line seams, which `--plot` does not draw as cases (DESIGN 15.3).
+pub fn undrawn_lines(report: &PlanReport) -> usize {
+    report
+        .cases
+        .iter()
+        .filter(|c| c.outcome.as_ref().is_ok_and(|p| p.line))
+        .count()
+}
+
+/// Every figure of `plan --plot` as (file name, SVG document): per planned case
+/// `<case>_theta4.svg` and `<case>_wrist.svg`, and `sweep.svg` when a case was planned.
+pub fn figures_svg(report: &PlanReport) -> Result<Vec<(String, String)>, FigureError> {
+    let mut out = Vec::new();
+    for (name, f) in case_figures(report) {
+        out.push((format!("{name}_theta4.svg"), svg::theta4_svg(&f)?));
+        out.push((format!("{name}_wrist.svg"), svg::wrist_svg(&f)?));
+    }
+    let sweep = SweepFigure::new(&report.model.robot.name, &super::plan_views(report));
+    if !sweep.points.is_empty() {
+        out.push(("sweep.svg".into(), svg::sweep_svg(&sweep)?));
+    }
+    Ok(out)
 }
 
 #[cfg(test)]

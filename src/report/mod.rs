@@ -7,6 +7,10 @@
 //! Units: angles in degrees, θ9 and C4/C9 in the paper's sign, lengths in metres, times in ms;
 //! every CSV column name carries its unit (DESIGN 9).
 
+use crate::case::batch::{AnalyzeReport, PlanReport};
+use crate::case::plan::CasePlan;
+use crate::kinematics::robot::Robot;
+
 pub mod csv;
 pub mod figures;
 pub mod json;
@@ -76,6 +80,80 @@ pub fn sci(x: f64) -> String {
 /// [`num`] of a value that may be absent (empty cell).
 pub fn num_opt(x: Option<f64>) -> String {
     x.map_or(String::new(), num)
+}
+
+/// The paper-sign, degree view of every case of `analyze`, the stage times blanked unless the
+/// batch reports them.
+pub fn analysis_views(report: &AnalyzeReport) -> Vec<view::CaseView> {
+    let mut views: Vec<view::CaseView> = report.cases.iter().map(view::CaseView::new).collect();
+    if !report.timings {
+        for v in views.iter_mut().filter_map(|v| v.values.as_mut().ok()) {
+            v.times_ms = v.times_ms.map(|_| f64::NAN);
+        }
+    }
+    views
+}
+
+/// `analysis.csv`.
+pub fn analysis_csv(report: &AnalyzeReport) -> Result<String, ReportError> {
+    let rows: Vec<csv::AnalysisRow> = analysis_views(report)
+        .iter()
+        .map(csv::AnalysisRow::new)
+        .collect();
+    csv::to_csv(&csv::AnalysisRow::header(), &rows)
+}
+
+/// `analyze`'s results as JSON: the paper-sign, degree view of every case (non-finite values as
+/// `null`).
+pub fn analysis_json(report: &AnalyzeReport) -> Result<String, ReportError> {
+    Ok(serde_json::to_string_pretty(&analysis_views(report))?)
+}
+
+/// `analyze`'s table for the terminal.
+pub fn analysis_text(report: &AnalyzeReport) -> String {
+    text::analyze_table(&analysis_views(report))
+}
+
+/// The paper-sign, degree view of every case of `plan`, the stage times blanked unless the
+/// batch reports them.
+pub fn plan_views(report: &PlanReport) -> Vec<view::PlanCaseView> {
+    let mut views: Vec<view::PlanCaseView> =
+        report.cases.iter().map(view::PlanCaseView::new).collect();
+    if !report.timings {
+        for v in views.iter_mut().filter_map(|v| v.values.as_mut().ok()) {
+            v.times_ms = v.times_ms.map(|_| f64::NAN);
+        }
+    }
+    views
+}
+
+/// `summary.csv`.
+pub fn summary_csv(report: &PlanReport) -> Result<String, ReportError> {
+    let rows: Vec<csv::SummaryRow> = plan_views(report)
+        .iter()
+        .map(csv::SummaryRow::new)
+        .collect();
+    csv::to_csv(&csv::SummaryRow::header(), &rows)
+}
+
+/// `plan`'s results as JSON: the paper-sign, degree view of every case (non-finite values as
+/// `null`).
+pub fn plan_json(report: &PlanReport) -> Result<String, ReportError> {
+    Ok(serde_json::to_string_pretty(&plan_views(report))?)
+}
+
+/// `plan`'s table for the terminal.
+pub fn plan_text(report: &PlanReport) -> String {
+    text::plan_table(&plan_views(report))
+}
+
+/// The trajectory CSV of a planned case of `robot`.
+pub fn trajectory_csv(robot: &Robot, p: &CasePlan) -> Result<String, ReportError> {
+    let names = robot.joint_names();
+    csv::to_csv(
+        &csv::TrajectoryRow::header(&names, p.line),
+        &csv::TrajectoryRow::rows(robot, &p.samples, p.line),
+    )
 }
 
 #[cfg(test)]

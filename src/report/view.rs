@@ -2,13 +2,12 @@
 //! the paper's sign ([`crate::kinematics::joints::theta9_paper`]), angles in degrees, times in ms, the
 //! paper's row beside ours where the task has a reference.
 
-use crate::commands::analyze::CaseResult;
-use crate::commands::plan::{CasePlan, PlanCaseResult};
+use crate::case::analysis::CaseAnalysis;
+use crate::case::batch::{AnalysisResult, PlanResult};
+use crate::case::plan::CasePlan;
 use crate::kinematics::closed_loop::{physical_joints, Seam};
 use crate::kinematics::joints::{ratio_paper, theta9_paper, J7, J9};
-use crate::method::case::CaseAnalysis;
 use crate::method::classes::PathClass;
-use crate::method::limits::halving_limit;
 use crate::method::singular::Side;
 use crate::method::trace::{EventKind, Exit, Trace};
 use crate::reference::PaperRow;
@@ -111,8 +110,8 @@ pub struct ModelView {
 }
 
 impl CaseValues {
-    /// The view of one analysis; `rate_limit` is the case's |C4/C9| limit.
-    pub fn new(a: &CaseAnalysis, rate_limit: f64) -> Self {
+    /// The view of one analysis.
+    pub fn new(a: &CaseAnalysis) -> Self {
         let kind = |side: Side| {
             if a.zero_deviation() {
                 return SingKind::ZeroDeviation;
@@ -138,8 +137,7 @@ impl CaseValues {
             ],
             sing_kind: [kind(Side::Before), kind(Side::After)],
             peak_ratio_paper: a.peak_ratio_paper(),
-            limit: (a.class == PathClass::Through)
-                .then(|| halving_limit(rate_limit, a.peak_ratio_paper())),
+            limit: a.limit_paper,
             min_sigma: a.min_sigma,
             model: a.model.map(|m| ModelView {
                 d0_deg: m.d0.to_degrees(),
@@ -165,12 +163,12 @@ impl CaseValues {
 
 impl CaseView {
     /// The view of one case result.
-    pub fn new(c: &CaseResult) -> Self {
+    pub fn new(c: &AnalysisResult) -> Self {
         CaseView {
             name: c.case.name.clone(),
             deflection_deg: c.case.deflection_rad.to_degrees(),
             values: match &c.outcome {
-                Ok(a) => Ok(CaseValues::new(a, c.case.rate_limit)),
+                Ok(a) => Ok(CaseValues::new(a)),
                 Err(e) => Err(e.to_string()),
             },
             paper: c.paper.clone(),
@@ -456,7 +454,7 @@ impl PlanValues {
 
 impl PlanCaseView {
     /// The view of one case's result.
-    pub fn new(c: &PlanCaseResult) -> Self {
+    pub fn new(c: &PlanResult) -> Self {
         PlanCaseView {
             name: c.case.name.clone(),
             deflection_deg: match c.case.seam {

@@ -53,12 +53,14 @@ use crate::kinematics::closed_loop::TiltCentre;
 use std::path::{Path, PathBuf};
 
 mod error;
+mod export;
 mod locate;
 mod posture;
 mod schema;
 mod validate;
 
 pub use error::{Position, TaskError};
+pub use export::{ExportFormat, JointMap};
 pub use posture::{resolve_postures, PostureWarning};
 pub use validate::default_case_name;
 
@@ -141,7 +143,7 @@ pub struct Task {
     pub speed_m_s: Option<f64>,
     /// The trajectory export of `plan` (`export: json | yaml`, optional; `plan --export`
     /// overrides it): a ROS 2 `trajectory_msgs/JointTrajectory` per case (DESIGN 14.3).
-    pub export: Option<crate::report::trajectory::ExportFormat>,
+    pub export: Option<ExportFormat>,
     /// Controller conventions (`controller`, by URDF joint name): controller angle =
     /// sign · URDF angle + offset, for the export only (DESIGN 14.4). File order; the names are
     /// checked against the URDF by [`Task::joint_map`].
@@ -177,8 +179,8 @@ impl Task {
     pub fn joint_map(
         &self,
         joint_names: &[&str; crate::kinematics::robot::DOF],
-    ) -> Result<crate::report::trajectory::JointMap, TaskError> {
-        let mut m = crate::report::trajectory::JointMap::identity();
+    ) -> Result<JointMap, TaskError> {
+        let mut m = JointMap::identity();
         for c in &self.controller {
             let Some(j) = joint_names.iter().position(|n| *n == c.name) else {
                 return Err(TaskError::BadController {
@@ -493,10 +495,7 @@ mod tests {
         ))
         .unwrap();
         assert_eq!(t.speed_m_s, Some(0.25));
-        assert_eq!(
-            t.export,
-            Some(crate::report::trajectory::ExportFormat::Yaml)
-        );
+        assert_eq!(t.export, Some(ExportFormat::Yaml));
         assert_eq!(t.controller.len(), 2);
         let (a, b) = (&t.controller[0], &t.controller[1]);
         assert_eq!(

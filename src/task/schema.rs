@@ -24,7 +24,7 @@ pub struct Task {
     pub reference: Option<String>,
     // speed, export and controller conventions (DESIGN 14)
     pub speed: Option<f64>,
-    pub export: Option<crate::report::trajectory::ExportFormat>,
+    pub export: Option<super::ExportFormat>,
     #[serde(default, deserialize_with = "present")]
     pub controller: Option<ControllerMap>,
     #[serde(default, deserialize_with = "present_list")]

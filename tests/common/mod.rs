@@ -189,10 +189,7 @@ pub fn repo_file(relative: &str) -> PathBuf {
 
 /// Plans every case of the task `robot: <urdf>` + `body` (written into a temporary directory)
 /// with the library, panicking on a case that fails: (case name, plan).
-pub fn plan_task_cases(
-    urdf: &str,
-    body: &str,
-) -> Vec<(String, wristcross::commands::plan::CasePlan)> {
+pub fn plan_task_cases(urdf: &str, body: &str) -> Vec<(String, wristcross::case::plan::CasePlan)> {
     let dir = tempfile::tempdir().expect("a temporary directory");
     let path = write_task(&dir, urdf, body);
     let text = std::fs::read_to_string(&path).expect("the task just written");
@@ -206,7 +203,7 @@ pub fn plan_task_cases(
     task.cases
         .iter()
         .map(|c| {
-            let p = wristcross::commands::plan::plan_case(&model, &task, c)
+            let p = wristcross::case::plan::plan_case(&model, &task, c)
                 .unwrap_or_else(|e| panic!("{urdf} {}: {e}", c.name));
             (c.name.clone(), p)
         })

@@ -1,15 +1,20 @@
-//! One case through the stages of the method in the paper's order, each timed: locate (Section
-//! 3.1), least maximum (3.2), the actual path over the window and its class (3.4, 4), intercepts
-//! and θ9sing (3.3, 4.1, 3.4), the kinematic model (4.1.1). What `analyze` reports per case.
+//! One case analysed through the stages of the method in the paper's order, each timed: locate
+//! (Section 3.1), least maximum (3.2), the actual path over the window and its class (3.4, 4),
+//! intercepts and θ9sing (3.3, 4.1, 3.4), the kinematic model (4.1.1), and the rate limit the
+//! paper's halving rule gives a through path (Section 4). What `analyze` reports per case.
 
+use super::setup::{case_loop, case_span, follow_settings};
 use crate::engine::follow::Follower;
 use crate::error::{SeriesError, Stage};
+use crate::kinematics::closed_loop::RobotModel;
 use crate::kinematics::joints::{ratio_paper, theta9_paper, J4, J7, J9};
 use crate::method::classes::{actual_path_class, ActualPath, PathClass, ZERO_DEVIATION};
 use crate::method::least_max::{least_max, LeastMax, STATIONARITY_TOL};
+use crate::method::limits::halving_limit;
 use crate::method::locate::locate;
 use crate::method::model::{fit_model, ModelFit, MODEL_SAMPLES_PER_STEP};
 use crate::method::singular::{located, side_singularity, Side, SideSingularity};
+use crate::task::{Case, Task};
 use serde::Serialize;
 use std::time::Instant;
 
@@ -60,6 +65,10 @@ pub struct CaseAnalysis {
     pub sides: [Option<SideSingularity>; 2],
     /// The model fit.
     pub model: Option<ModelFit>,
+    /// The rate limit of a through path by the paper's rule (Section 4: the case's |C4/C9|
+    /// limit halved until it is below the actual path's peak), in the paper's sign; `None` for
+    /// any other class (the avoidance maneuver of `plan` finds its own).
+    pub limit_paper: Option<f64>,
     /// Stage times.
     pub times: StageTimes,
 }
@@ -101,7 +110,28 @@ impl CaseAnalysis {
     }
 }
 
-/// Analyses one case (all stages).
+/// Builds the loop of one case of `task` and analyses it; a seam is analysed over its own span
+/// about θ9 = 0 where it gives one (DESIGN 15.2).
+pub fn analyze_case(
+    model: &RobotModel,
+    task: &Task,
+    case: &Case,
+) -> Result<CaseAnalysis, SeriesError> {
+    let lp = case_loop(model, task, case);
+    let span = case_span(&lp, task, case, 0.0);
+    let window_rad = span.first.abs().max(span.last.abs());
+    let f = Follower {
+        lp: &lp,
+        settings: follow_settings(task),
+    };
+    let mut a = analyze_loop(&f, &AnalysisSettings { window_rad })?;
+    a.limit_paper = (a.class == PathClass::Through)
+        .then(|| halving_limit(case.rate_limit, a.peak_ratio_paper()));
+    Ok(a)
+}
+
+/// Analyses one case (all stages) on its loop; [`CaseAnalysis::limit_paper`] is left `None`
+/// (it needs the case's rate limit: [`analyze_case`]).
 pub fn analyze_loop(
     f: &Follower,
     settings: &AnalysisSettings,
@@ -156,6 +186,7 @@ pub fn analyze_loop(
         peak_ratio_loop,
         sides,
         model,
+        limit_paper: None,
         times,
     })
 }
