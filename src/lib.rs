@@ -34,6 +34,8 @@
 //! Radians and metres inside; degrees only at the edges (CLI, CSV), where every column name
 //! carries its unit. θ9 inside has the loop sign; [`kinematics::joints`] converts to the paper's.
 
+mod named;
+
 pub mod case;
 pub mod cli;
 pub mod commands;
@@ -46,3 +48,5 @@ pub mod method;
 pub mod reference;
 pub mod report;
 pub mod task;
+
+pub use named::UnknownName;

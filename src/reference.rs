@@ -2,6 +2,7 @@
 //! `tests/data/table3_m710ic50e.csv`; DESIGN 5), read for a task's `reference`, and the row of a
 //! case found by its deflection.
 
+use crate::method::classes::PathClass;
 use std::path::{Path, PathBuf};
 
 /// Two deflections closer than this (deg) are the same table row: the tables give three
@@ -16,7 +17,7 @@ pub struct PaperRow {
     /// Deviation (deg).
     pub deviation_deg: f64,
     /// Actual path class, as the paper writes it (`Through`, `1 s-curve`, ...).
-    pub actual_path: String,
+    pub actual_path: PathClass,
     /// Limit C4/C9 (dimensionless, paper sign).
     pub limit_c4_c9: f64,
     /// Avoidance start θA9 (deg, paper sign).
@@ -127,7 +128,7 @@ pub fn row_at(rows: &[PaperRow], deflection_deg: f64) -> Option<&PaperRow> {
 /// The paper's bifurcation deflection (deg): the row its table marks `Bifurcated`.
 pub fn bifurcation_deg(rows: &[PaperRow]) -> Option<f64> {
     rows.iter()
-        .find(|r| r.actual_path == "Bifurcated")
+        .find(|r| r.actual_path == PathClass::Bifurcated)
         .map(|r| r.deflection_deg)
 }
 

@@ -222,19 +222,14 @@ fn paper_tables_structure() {
         let a = c.outcome.as_ref().expect("case analysed");
         let p = c.paper.as_ref().expect("paper row");
         let near_paper_bifurcation = (p.deflection_deg - 0.083).abs() <= 0.1;
-        if near_paper_bifurcation || p.actual_path == "Inflected" {
+        if near_paper_bifurcation || p.actual_path == PathClass::Inflected {
             eprintln!(
                 "50E {}: ours {} paper {} (excepted)",
                 p.deflection_deg, a.class, p.actual_path
             );
             continue;
         }
-        assert_eq!(
-            a.class.to_string(),
-            p.actual_path,
-            "50E row {}",
-            p.deflection_deg
-        );
+        assert_eq!(a.class, p.actual_path, "50E row {}", p.deflection_deg);
     }
     // Table 2 (MA1400): the halving rule from 48 gives the paper's Limit for every through row
     let r = analyze(
@@ -248,7 +243,7 @@ fn paper_tables_structure() {
     for c in &r.cases {
         let a = c.outcome.as_ref().expect("case analysed");
         let p = c.paper.as_ref().expect("paper row");
-        if p.actual_path != "Through" {
+        if p.actual_path != PathClass::Through {
             continue;
         }
         assert_eq!(

@@ -181,7 +181,9 @@ fn the_highest_safe_speed_is_safe_and_ten_percent_more_is_not_for_every_shipped_
             let v = over
                 .violations
                 .iter()
-                .find(|v| v.kind == "velocity" && v.joint == safe.joint)
+                .find(|v| {
+                    v.kind == wristcross::case::checks::LimitKind::Velocity && v.joint == safe.joint
+                })
                 .unwrap_or_else(|| panic!("{what}: {:?}", over.violations));
             // the count reported is that of the trajectory's own samples beyond the limit
             // (as a reader of the CSV counts them), not of the step ends checked beside them

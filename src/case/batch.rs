@@ -7,6 +7,7 @@ use super::error::CaseError;
 use super::plan::CasePlan;
 use crate::error::{LoopError, SeriesError};
 use crate::kinematics::closed_loop::{RobotModel, TiltCentre};
+use crate::named::named_enum;
 use crate::reference::{read_reference, row_at, PaperRow, ReferenceError};
 use crate::task::{
     load_task, resolve_postures, Case, ExportFormat, PostureWarning, Task, TaskError,
@@ -265,13 +266,36 @@ fn load_model(task: &Task) -> Result<RobotModel, BatchError> {
     }
 }
 
+named_enum! {
+    /// How a case of a batch ended.
+    pub enum Status {
+        /// Computed, and (for `plan`) every sample within the URDF's limits.
+        Ok => "ok",
+        /// Planned, but the trajectory is beyond a URDF joint limit (`plan`).
+        Limits => "limits",
+        /// Not computed: the reason is reported.
+        Failed => "failed",
+    }
+}
+
 impl PlanResult {
-    /// The status: `ok`, `limits` (planned, but beyond a URDF joint limit) or `failed`.
-    pub fn status(&self) -> &'static str {
+    /// The status: [`Status::Ok`], [`Status::Limits`] (planned, but beyond a URDF joint limit)
+    /// or [`Status::Failed`].
+    pub fn status(&self) -> Status {
         match &self.outcome {
-            Ok(p) if p.violations.is_empty() => "ok",
-            Ok(_) => "limits",
-            Err(_) => "failed",
+            Ok(p) if p.violations.is_empty() => Status::Ok,
+            Ok(_) => Status::Limits,
+            Err(_) => Status::Failed,
+        }
+    }
+}
+
+impl AnalysisResult {
+    /// The status: [`Status::Ok`] or [`Status::Failed`].
+    pub fn status(&self) -> Status {
+        match &self.outcome {
+            Ok(_) => Status::Ok,
+            Err(_) => Status::Failed,
         }
     }
 }

@@ -3,14 +3,25 @@
 
 use crate::kinematics::robot::Robot;
 use crate::method::maneuver::sample::TrajectorySample;
+use crate::named::named_enum;
+
+named_enum! {
+    /// Which kind of joint limit.
+    pub enum LimitKind {
+        /// The joint's angle (URDF `lower`, `upper`; rad).
+        Position => "position",
+        /// The joint's rate (URDF `velocity`; rad/s).
+        Velocity => "velocity",
+    }
+}
 
 /// A joint limit of the URDF exceeded by a trajectory sample.
 #[derive(Clone, Debug, PartialEq)]
 pub struct LimitViolation {
     /// The URDF joint name.
     pub joint: String,
-    /// `position` or `velocity`.
-    pub kind: &'static str,
+    /// Which limit.
+    pub kind: LimitKind,
     /// Time of the first sample beyond the limit (s).
     pub time_s: f64,
     /// The value there (rad or rad/s).
@@ -24,7 +35,7 @@ pub struct LimitViolation {
 
 impl std::fmt::Display for LimitViolation {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        let (v, l, unit) = if self.kind == "position" {
+        let (v, l, unit) = if self.kind == LimitKind::Position {
             (self.value.to_degrees(), self.limit.to_degrees(), "°")
         } else {
             (self.value, self.limit, " rad/s")
@@ -119,7 +130,7 @@ pub fn check_limits(
 fn beyond_limits(
     robot: &Robot,
     s: &TrajectorySample,
-    mut out: impl FnMut(&str, &'static str, f64, f64),
+    mut out: impl FnMut(&str, LimitKind, f64, f64),
 ) {
     let slack = |limit: f64| LIMIT_CHECK_SLACK * limit.abs().max(1.0);
     for (jt, (&x, &r)) in robot
@@ -129,14 +140,14 @@ fn beyond_limits(
     {
         let name = jt.name.as_str();
         if let Some(lo) = jt.limits.lower.filter(|&lo| x < lo - slack(lo)) {
-            out(name, "position", x, lo);
+            out(name, LimitKind::Position, x, lo);
         }
         if let Some(hi) = jt.limits.upper.filter(|&hi| x > hi + slack(hi)) {
-            out(name, "position", x, hi);
+            out(name, LimitKind::Position, x, hi);
         }
         let over = |v: f64| r.abs() > v * (1.0 + LIMIT_CHECK_SLACK);
         if let Some(v) = jt.limits.velocity.filter(|&v| over(v)) {
-            out(name, "velocity", r, v.copysign(r));
+            out(name, LimitKind::Velocity, r, v.copysign(r));
         }
     }
 }

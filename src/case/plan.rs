@@ -13,7 +13,7 @@ use crate::engine::follow::Follower;
 use crate::error::Stage;
 use crate::kinematics::closed_loop::RobotModel;
 use crate::kinematics::joints::{J4, J7, J9};
-use crate::kinematics::robot::DOF;
+use crate::kinematics::robot::{Robot, DOF};
 use crate::method::classes::{actual_path_class, classifying, PathClass};
 use crate::method::least_max::{least_max, LeastMax, STATIONARITY_TOL};
 use crate::method::locate::locate;
@@ -119,6 +119,20 @@ impl CasePlan {
     /// The TCP speed along the path (m/s): C9 times the travel per radian of θ9.
     pub fn tcp_speed_m_s(&self) -> f64 {
         self.traversal_rate_rad_s * self.tcp_travel_m_per_rad
+    }
+
+    /// The TCP of every sample in `robot`'s base frame (m), by forward kinematics of the
+    /// sampled joint angles: what the trajectory's TCP columns carry. Computed when the
+    /// trajectory is written, not when it is planned: at a 1 ms period the forward kinematics
+    /// of every sample costs more than the crossing itself, and `plan --summary-only` needs none.
+    pub fn tcp_m(&self, robot: &Robot) -> Vec<[f64; 3]> {
+        self.samples
+            .iter()
+            .map(|s| {
+                let p = robot.tcp_point(&s.joints_rad);
+                [p.x, p.y, p.z]
+            })
+            .collect()
     }
 }
 

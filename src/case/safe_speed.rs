@@ -46,7 +46,7 @@ pub fn highest_safe_speed(
         }
     }
     let (s, j) = best?;
-    let digits = 10f64.powi(crate::report::DECIMALS as i32);
+    let digits = 10f64.powi(crate::io::DECIMALS as i32);
     Some(SafeSpeed {
         speed_m_s: (s * (1.0 - SAFE_SPEED_MARGIN) * digits).floor() / digits,
         joint: robot.joints[j].name.clone(),

@@ -9,7 +9,7 @@ use super::{CommandError, Finished};
 use crate::case::batch::{AnalyzeReport, BatchError, Overrides, PlanReport};
 use crate::kinematics::closed_loop::TiltCentre;
 use crate::report::markdown::{comparison, plan_comparison, Comparison, PlanComparison};
-use crate::report::{analysis_views, plan_views};
+use crate::report::{analysis_rows, summary_rows};
 use std::path::PathBuf;
 
 /// The result of `compare`: each task analysed and planned under `tcp` and under `pivot`.
@@ -57,8 +57,9 @@ impl CompareReport {
                     .as_ref()
                     .map_or("-".into(), |r| r.display().to_string()),
                 rate_limit: tcp.task.rate_limit,
-                tcp: analysis_views(tcp),
-                pivot: analysis_views(pivot),
+                paper: tcp.cases.iter().map(|c| c.paper.clone()).collect(),
+                tcp: analysis_rows(tcp),
+                pivot: analysis_rows(pivot),
             })
             .collect();
         let plans: Vec<PlanComparison> = self
@@ -71,8 +72,9 @@ impl CompareReport {
                     .robot
                     .file_name()
                     .map_or(String::new(), |n| n.to_string_lossy().into_owned()),
-                tcp: plan_views(tcp),
-                pivot: plan_views(pivot),
+                paper: tcp.cases.iter().map(|c| c.paper.clone()).collect(),
+                tcp: summary_rows(tcp),
+                pivot: summary_rows(pivot),
             })
             .collect();
         format!("{}\n{}", comparison(&tasks), plan_comparison(&plans))

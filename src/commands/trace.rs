@@ -13,8 +13,8 @@ use crate::kinematics::closed_loop::{ClosedLoop, LoopSetup, RobotModel, TiltCent
 use crate::kinematics::joints::{ratio_loop, theta9_loop};
 use crate::method::locate::closed_start;
 use crate::method::trace::{actual_path_segments, trace_adjusted, Exit, Sample, Trace};
-use crate::report::csv::{to_csv, TraceRow};
-use crate::report::view::TraceView;
+use crate::report::csv::to_csv;
+use crate::report::rows::TraceRow;
 use crate::report::{text, ReportError};
 use std::path::PathBuf;
 
@@ -128,20 +128,13 @@ impl TraceError {
     }
 }
 
-/// One traced segment.
-#[derive(Clone, Debug)]
-pub struct Segment {
-    /// The samples.
-    pub trace: Trace,
-}
-
 /// The result of `trace`.
 #[derive(Clone, Debug)]
 pub struct TraceReport {
     /// The loop traced.
     pub lp: ClosedLoop,
     /// Segments, each a connected piece of path.
-    pub segments: Vec<Segment>,
+    pub segments: Vec<Trace>,
 }
 
 /// Runs the trace.
@@ -203,9 +196,7 @@ pub fn trace(opts: &TraceOptions) -> Result<TraceReport, TraceError> {
     let mut segments = Vec::new();
     match opts.path {
         PathKind::Actual => {
-            for trace in actual_path_segments(&f, a, b, 4)? {
-                segments.push(Segment { trace });
-            }
+            segments = actual_path_segments(&f, a, b, 4)?;
         }
         PathKind::Adjusted { ratio_paper } => {
             let q0 = closed_start(&f)?;
@@ -214,13 +205,11 @@ pub fn trace(opts: &TraceOptions) -> Result<TraceReport, TraceError> {
             let fwd = trace_adjusted(&f, &q0, b, ratio)?;
             let mut samples: Vec<Sample> = back.samples.into_iter().rev().collect();
             samples.extend(fwd.samples.into_iter().skip(1));
-            segments.push(Segment {
-                trace: Trace {
-                    samples,
-                    exit: Exit::End,
-                    steps: back.steps + fwd.steps,
-                    events: Vec::new(),
-                },
+            segments.push(Trace {
+                samples,
+                exit: Exit::End,
+                steps: back.steps + fwd.steps,
+                events: Vec::new(),
             });
         }
     }
@@ -228,22 +217,15 @@ pub fn trace(opts: &TraceOptions) -> Result<TraceReport, TraceError> {
 }
 
 impl TraceReport {
-    /// The paper-sign, degree view of the segments.
-    pub fn view(&self) -> TraceView {
-        let traces: Vec<Trace> = self.segments.iter().map(|s| s.trace.clone()).collect();
-        TraceView::new(self.lp.robot.joint_names(), &traces, self.lp.roll_sign())
-    }
-
     /// The samples as CSV (θ9 in the paper's sign).
     pub fn csv(&self) -> Result<String, ReportError> {
-        let v = self.view();
-        let names = std::array::from_fn(|i| v.joint_names[i].as_str());
-        to_csv(&TraceRow::header(&names), &TraceRow::rows(&v))
+        let rows = TraceRow::rows(&self.segments, self.lp.roll_sign());
+        to_csv(&TraceRow::header(&self.lp.robot.joint_names()), &rows)
     }
 
     /// A one-line summary per segment.
     pub fn summary(&self) -> String {
-        text::trace_summary(&self.view())
+        text::trace_summary(&self.segments)
     }
 }
 

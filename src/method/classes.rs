@@ -18,7 +18,6 @@ use crate::method::least_max::{least_max, LeastMax, STATIONARITY_TOL};
 use crate::method::locate::locate;
 use crate::method::singular::{located, smallest_actual_path_sigma, BIFURCATION_SIGMA};
 use crate::method::trace::{actual_path_segments, EventKind, Exit, Trace};
-use serde::Serialize;
 
 /// A least-maximum deviation below this (rad) is a numerical zero: the path meets a true
 /// singularity (DESIGN 7.8).
@@ -45,8 +44,9 @@ pub fn classifying<'a>(f: &Follower<'a>) -> Follower<'a> {
     c
 }
 
-/// Classes of actual path (DESIGN 7.2, Tables 2 and 3).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+/// Classes of actual path (DESIGN 7.2, Tables 2 and 3), named in every output and in the
+/// paper's tables as [`Display`](std::fmt::Display) writes them.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum PathClass {
     /// θ9 monotone on every branch.
     Through,
@@ -70,6 +70,58 @@ impl std::fmt::Display for PathClass {
             PathClass::Inflected => write!(f, "Inflected"),
             PathClass::Bifurcated => write!(f, "Bifurcated"),
         }
+    }
+}
+
+impl std::str::FromStr for PathClass {
+    type Err = crate::named::UnknownName;
+    /// The class as [`Display`](std::fmt::Display) writes it and the paper's tables name it
+    /// (`Through`, `1 s-curve`, `2 s-curves`, `Reversal`, `Inflected`, `Bifurcated`).
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        let named = [
+            PathClass::Through,
+            PathClass::Reversal,
+            PathClass::Inflected,
+            PathClass::Bifurcated,
+        ];
+        if let Some(c) = named.into_iter().find(|c| c.to_string() == s) {
+            return Ok(c);
+        }
+        let n = s
+            .strip_suffix(" s-curves")
+            .or_else(|| s.strip_suffix(" s-curve"))
+            .and_then(|n| n.parse::<usize>().ok())
+            .filter(|&n| n >= 1);
+        match n {
+            Some(n) if PathClass::SCurves(n).to_string() == s => Ok(PathClass::SCurves(n)),
+            _ => Err(crate::named::UnknownName {
+                what: "class of actual path",
+                given: s.to_string(),
+                known: vec![
+                    "Through",
+                    "1 s-curve",
+                    "<n> s-curves",
+                    "Reversal",
+                    "Inflected",
+                    "Bifurcated",
+                ],
+            }),
+        }
+    }
+}
+
+impl serde::Serialize for PathClass {
+    /// As its name ([`Display`](std::fmt::Display)).
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.collect_str(self)
+    }
+}
+
+impl<'de> serde::Deserialize<'de> for PathClass {
+    /// From its name ([`std::str::FromStr`]).
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        let s = String::deserialize(d)?;
+        s.parse().map_err(serde::de::Error::custom)
     }
 }
 

@@ -12,8 +12,9 @@
 //! Units: degrees; θ9 and C4/C9 in the paper's sign ([`crate::kinematics::joints`]); θ4 as in the
 //! trajectory CSV (shifted by whole turns into the URDF's range, DESIGN 11.7).
 
+use super::rows::SummaryRow;
 use super::svg::{self, FigureError};
-use super::view::PlanCaseView;
+use crate::case::batch::Status;
 use crate::case::batch::{PlanReport, PlanResult};
 use crate::case::plan::CasePlan;
 use crate::case::setup::case_loop;
@@ -364,32 +365,29 @@ pub struct SweepFigure {
 }
 
 impl SweepFigure {
-    /// The sweep of a task's case views (the values of `summary.csv`).
-    pub fn new(robot: &str, views: &[PlanCaseView]) -> Self {
-        let mut points: Vec<SweepPoint> = views
+    /// The sweep of a task's rows (the values of `summary.csv`).
+    pub fn new(robot: &str, rows: &[SummaryRow]) -> Self {
+        let planned = |r: &&SummaryRow| r.status != Some(Status::Failed);
+        let mut points: Vec<SweepPoint> = rows
             .iter()
-            .filter_map(|v| {
+            .filter(planned)
+            .filter_map(|r| {
                 // a seam is drawn at its equivalent deflection (DESIGN 15.4)
-                let x = v.values.as_ref().ok()?;
-                let deflection_deg = if v.deflection_deg.is_finite() {
-                    v.deflection_deg
-                } else {
-                    x.equivalent_deflection_deg
-                };
-                deflection_deg.is_finite().then(|| SweepPoint {
-                    case: v.name.clone(),
+                let deflection_deg = r.deflection_deg.or(r.equivalent_deflection_deg)?;
+                Some(SweepPoint {
+                    case: r.case.clone(),
                     deflection_deg,
-                    deviation_deg: x.deviation_deg,
-                    limit_c4_per_c9: x.limit_c4_per_c9,
-                    class: x.class,
+                    deviation_deg: r.deviation_deg?,
+                    limit_c4_per_c9: r.limit_c4_per_c9.unwrap_or(f64::NAN),
+                    class: r.actual_path?,
                 })
             })
             .collect();
         points.sort_by(|a, b| a.deflection_deg.total_cmp(&b.deflection_deg));
-        let failed = views
+        let failed = rows
             .iter()
-            .filter(|v| v.values.is_err())
-            .map(|v| v.name.clone())
+            .filter(|r| r.status == Some(Status::Failed))
+            .map(|r| r.case.clone())
             .collect();
         SweepFigure {
             robot: robot.to_string(),
@@ -462,7 +460,7 @@ pub fn figures_svg(report: &PlanReport) -> Result<Vec<(String, String)>, FigureE
         out.push((format!("{name}_theta4.svg"), svg::theta4_svg(&f)?));
         out.push((format!("{name}_wrist.svg"), svg::wrist_svg(&f)?));
     }
-    let sweep = SweepFigure::new(&report.model.robot.name, &super::plan_views(report));
+    let sweep = SweepFigure::new(&report.model.robot.name, &super::summary_rows(report));
     if !sweep.points.is_empty() {
         out.push(("sweep.svg".into(), svg::sweep_svg(&sweep)?));
     }

@@ -1,6 +1,8 @@
-//! The JSON exporter: any serializable report, pretty-printed, with a final newline.
+//! The JSON exporter: the one path by which every report reaches JSON (the rows of `analyze`
+//! and `plan`, `inspect`'s listing), pretty-printed, with a final newline. Numbers are numbers;
+//! an absent or non-finite value is `null`.
 
-use super::ReportError;
+use super::format::ReportError;
 use serde::Serialize;
 
 /// `value` as pretty-printed JSON and a newline.

@@ -2,12 +2,14 @@
 //! row by row, under both deflection constructions (DESIGN 5). Every finding in it is computed
 //! from the reports it is given: nothing about the numerics is written here by hand.
 
-use super::view::{CaseView, PlanCaseView};
+use super::rows::{AnalysisRow, SummaryRow};
+use crate::case::batch::Status;
+use crate::method::classes::PathClass;
 use crate::reference::PaperRow;
 use std::fmt::Write as _;
 
 /// One task analysed under both constructions, against its reference table.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug)]
 pub struct Comparison {
     /// The robot's file name.
     pub robot: String,
@@ -17,23 +19,25 @@ pub struct Comparison {
     pub reference: String,
     /// The task's |C4/C9| limit the halving rule starts from.
     pub rate_limit: f64,
+    /// The paper's row of each case, where it has one.
+    pub paper: Vec<Option<PaperRow>>,
     /// The cases under `tcp`.
-    pub tcp: Vec<CaseView>,
+    pub tcp: Vec<AnalysisRow>,
     /// The same cases under `pivot`.
-    pub pivot: Vec<CaseView>,
+    pub pivot: Vec<AnalysisRow>,
 }
 
 impl Comparison {
     /// The paper's rows of the cases, in case order.
     fn paper_rows(&self) -> Vec<&PaperRow> {
-        self.tcp.iter().filter_map(|c| c.paper.as_ref()).collect()
+        self.paper.iter().flatten().collect()
     }
 
     /// Whether the paper's table has s-curve rows (the MA1400's does, the 50E's does not).
     fn paper_has_s_curves(&self) -> bool {
         self.paper_rows()
             .iter()
-            .any(|p| p.actual_path.contains("s-curve"))
+            .any(|p| matches!(p.actual_path, PathClass::SCurves(_)))
     }
 
     fn paper_bifurcation(&self) -> Option<f64> {
@@ -41,14 +45,14 @@ impl Comparison {
         crate::reference::bifurcation_deg(&rows)
     }
 
-    /// The note letters of one row (tcp), where it differs from the paper.
-    fn notes(&self, c: &CaseView) -> String {
-        let (Some(p), Ok(v)) = (&c.paper, &c.values) else {
+    /// The note letters of one row (tcp), where it differs from the paper's row `p`.
+    fn notes(&self, c: &AnalysisRow, p: &PaperRow) -> String {
+        if c.error.is_some() {
             return String::new();
-        };
+        }
         let mut out = Vec::new();
-        if v.class.to_string() != p.actual_path {
-            if p.actual_path == "Inflected" {
+        if c.actual_path != Some(p.actual_path) {
+            if p.actual_path == PathClass::Inflected {
                 out.push("c");
             } else if self.paper_has_s_curves() {
                 out.push("a");
@@ -59,33 +63,50 @@ impl Comparison {
                 out.push("b");
             }
         }
-        if limit_differs(c) {
+        if limit_differs(c, p) {
             out.push("d");
         }
         out.join(", ")
     }
-}
 
-/// Whether a through row's halving-rule Limit differs from the paper's.
-fn limit_differs(c: &CaseView) -> bool {
-    match (&c.paper, &c.values) {
-        (Some(p), Ok(v)) => {
-            p.actual_path == "Through" && v.limit.is_some_and(|l| l != p.limit_c4_c9)
-        }
-        _ => false,
+    /// The `tcp` rows with the paper's row each has.
+    fn with_paper(&self) -> impl Iterator<Item = (&AnalysisRow, &PaperRow)> {
+        self.tcp
+            .iter()
+            .zip(&self.paper)
+            .filter_map(|(c, p)| Some((c, p.as_ref()?)))
     }
 }
 
-fn deviation(c: &CaseView) -> String {
-    c.values
-        .as_ref()
-        .map_or("failed".into(), |v| format!("{:.3}", v.deviation_deg))
+/// Whether a through row's halving-rule Limit differs from the paper's.
+fn limit_differs(c: &AnalysisRow, p: &PaperRow) -> bool {
+    c.error.is_none()
+        && p.actual_path == PathClass::Through
+        && c.limit_c4_per_c9_halving_rule
+            .is_some_and(|l| l != p.limit_c4_c9)
 }
 
-fn limit(c: &CaseView) -> String {
-    match &c.values {
-        Ok(v) => v.limit.map_or("(plan)".into(), |l| format!("{l}")),
-        Err(_) => "failed".into(),
+fn deviation(c: &AnalysisRow) -> String {
+    match (&c.error, c.deviation_deg) {
+        (None, Some(d)) => format!("{d:.3}"),
+        _ => "failed".into(),
+    }
+}
+
+fn limit(c: &AnalysisRow) -> String {
+    match &c.error {
+        None => c
+            .limit_c4_per_c9_halving_rule
+            .map_or("(plan)".into(), |l| format!("{l}")),
+        Some(_) => "failed".into(),
+    }
+}
+
+/// The class as the table writes it, or `failed`.
+fn class_text(c: &AnalysisRow) -> String {
+    match (&c.error, c.actual_path) {
+        (None, Some(class)) => class.to_string(),
+        _ => "failed".into(),
     }
 }
 
@@ -105,16 +126,11 @@ fn line(points: &[(f64, f64)]) -> Option<(f64, f64)> {
 }
 
 /// The slope of deviation over deflection through the origin, over the cases with |δ| ≥ 1°.
-fn slope_through_origin(cases: &[CaseView]) -> Option<f64> {
+fn slope_through_origin(cases: &[AnalysisRow]) -> Option<f64> {
     let pts: Vec<(f64, f64)> = cases
         .iter()
-        .filter(|c| c.deflection_deg.abs() >= 1.0)
-        .filter_map(|c| {
-            c.values
-                .as_ref()
-                .ok()
-                .map(|v| (c.deflection_deg, v.deviation_deg))
-        })
+        .filter(|c| c.deflection_deg.abs() >= 1.0 && c.error.is_none())
+        .filter_map(|c| Some((c.deflection_deg, c.deviation_deg?)))
         .collect();
     let sxx: f64 = pts.iter().map(|(x, _)| x * x).sum();
     (sxx > 0.0).then(|| pts.iter().map(|(x, y)| x * y).sum::<f64>() / sxx)
@@ -141,10 +157,10 @@ pub fn comparison(tasks: &[Comparison]) -> String {
         let _ = writeln!(s, "|---|---|---|---|---|---|---|---|---|---|---|");
         let mut matches = 0;
         let mut rows = 0;
-        for (a, b) in t.tcp.iter().zip(&t.pivot) {
-            let Some(p) = &a.paper else { continue };
+        for ((a, b), p) in t.tcp.iter().zip(&t.pivot).zip(&t.paper) {
+            let Some(p) = p else { continue };
             rows += 1;
-            if a.class_text() == p.actual_path {
+            if a.actual_path == Some(p.actual_path) && a.error.is_none() {
                 matches += 1;
             }
             let _ = writeln!(
@@ -155,12 +171,12 @@ pub fn comparison(tasks: &[Comparison]) -> String {
                 deviation(a),
                 deviation(b),
                 p.actual_path,
-                a.class_text(),
-                b.class_text(),
+                class_text(a),
+                class_text(b),
                 p.limit_c4_c9,
                 limit(a),
                 limit(b),
-                t.notes(a)
+                t.notes(a, p)
             );
         }
         let _ = writeln!(
@@ -188,7 +204,7 @@ fn notes(s: &mut String, tasks: &[Comparison]) {
         let paper_line = line(&paper).map_or("-".into(), |(a, b)| {
             format!("{b:.3} (δ − δ0), δ0 = {:.3}°", -a / b)
         });
-        let ours = |cases: &[CaseView]| {
+        let ours = |cases: &[AnalysisRow]| {
             slope_through_origin(cases).map_or("-".into(), |k| format!("{k:.4} δ"))
         };
         let _ = writeln!(
@@ -208,13 +224,13 @@ fn notes(s: &mut String, tasks: &[Comparison]) {
         let rows = t.paper_rows();
         let reversal: Vec<f64> = rows
             .iter()
-            .filter(|p| p.actual_path == "Reversal")
+            .filter(|p| p.actual_path == PathClass::Reversal)
             .map(|p| p.deflection_deg)
             .collect();
         let bif = t
             .paper_bifurcation()
             .map_or("-".into(), |b| format!("{b}°"));
-        let letters: Vec<String> = t.tcp.iter().map(|c| t.notes(c)).collect();
+        let letters: Vec<String> = t.with_paper().map(|(c, p)| t.notes(c, p)).collect();
         let has = |l: &str| letters.iter().any(|n| n.split(", ").any(|x| x == l));
         if has("a") {
             let lo = reversal.iter().copied().fold(f64::INFINITY, f64::min);
@@ -238,14 +254,9 @@ fn notes(s: &mut String, tasks: &[Comparison]) {
         }
         if has("c") {
             let ours: Vec<String> = t
-                .tcp
-                .iter()
-                .filter(|c| {
-                    c.paper
-                        .as_ref()
-                        .is_some_and(|p| p.actual_path == "Inflected")
-                })
-                .map(|c| format!("{} at {}°", c.class_text(), c.deflection_deg))
+                .with_paper()
+                .filter(|(_, p)| p.actual_path == PathClass::Inflected)
+                .map(|(c, _)| format!("{} at {}°", class_text(c), c.deflection_deg))
                 .collect();
             let _ = writeln!(
                 s,
@@ -257,14 +268,14 @@ fn notes(s: &mut String, tasks: &[Comparison]) {
         }
         if has("d") {
             let through = t
-                .tcp
-                .iter()
-                .filter(|c| {
-                    c.paper.as_ref().is_some_and(|p| p.actual_path == "Through")
-                        && c.values.as_ref().is_ok_and(|v| v.limit.is_some())
+                .with_paper()
+                .filter(|(c, p)| {
+                    p.actual_path == PathClass::Through
+                        && c.error.is_none()
+                        && c.limit_c4_per_c9_halving_rule.is_some()
                 })
                 .count();
-            let differ = t.tcp.iter().filter(|c| limit_differs(c)).count();
+            let differ = t.with_paper().filter(|(c, p)| limit_differs(c, p)).count();
             let _ = writeln!(
                 s,
                 "- (d) {}: the halving rule from {} gives the paper's Limit on {} of {through} \
@@ -280,18 +291,19 @@ fn notes(s: &mut String, tasks: &[Comparison]) {
 
 #[cfg(test)]
 mod tests {
-    use super::super::view::tests::synthetic_case_views;
+    use super::super::rows::tests::{synthetic_analysis_rows, synthetic_paper_row};
     use super::*;
 
     /// The comparison's format, pinned on a synthetic report.
     #[test]
     fn comparison_snapshot() {
-        let cases = synthetic_case_views();
+        let cases = synthetic_analysis_rows();
         let c = Comparison {
             robot: "robot.urdf".into(),
             task_file: "tasks/t.yaml".into(),
             reference: "tests/data/t.csv".into(),
             rate_limit: 48.0,
+            paper: vec![Some(synthetic_paper_row()), None, None],
             tcp: cases.clone(),
             pivot: cases,
         };
@@ -329,19 +341,27 @@ const PRINTED_HALF_UNIT: f64 = 0.0005;
 pub struct PlanComparison {
     /// The robot's file name.
     pub robot: String,
+    /// The paper's row of each case, where it has one.
+    pub paper: Vec<Option<PaperRow>>,
     /// The cases under `tcp`.
-    pub tcp: Vec<PlanCaseView>,
+    pub tcp: Vec<SummaryRow>,
     /// The same cases under `pivot`.
-    pub pivot: Vec<PlanCaseView>,
+    pub pivot: Vec<SummaryRow>,
 }
 
 /// The avoidance columns of Tables 2 and 3 (Limit, Start, End, closure errors) beside `plan`'s,
 /// row by row under both constructions, with the agreement counted.
 pub fn plan_comparison(tasks: &[PlanComparison]) -> String {
     let mut s = String::new();
-    let cell = |c: &PlanCaseView, f: &dyn Fn(&super::view::PlanValues) -> String| {
-        c.values.as_ref().map_or("failed".into(), f)
+    let cell = |c: &SummaryRow, f: &dyn Fn(&SummaryRow) -> String| {
+        if c.status == Some(Status::Failed) {
+            "failed".into()
+        } else {
+            f(c)
+        }
     };
+    let value = |x: Option<f64>| x.unwrap_or(f64::NAN);
+    let error = |x: Option<super::format::Sci>| x.map_or(f64::NAN, |v| v.0);
     for t in tasks {
         let _ = writeln!(
             s,
@@ -362,31 +382,32 @@ pub fn plan_comparison(tasks: &[PlanComparison]) -> String {
         );
         let _ = writeln!(s, "|{}", "---|".repeat(16));
         let (mut rows, mut sign, mut equal_through, mut through, mut below) = (0, 0, 0, 0, 0);
-        for (a, b) in t.tcp.iter().zip(&t.pivot) {
-            let Some(p) = &a.paper else { continue };
+        for ((a, b), p) in t.tcp.iter().zip(&t.pivot).zip(&t.paper) {
+            let Some(p) = p else { continue };
             rows += 1;
-            if let Ok(v) = &a.values {
-                if v.limit_c4_per_c9.signum() == p.limit_c4_c9.signum() {
+            if a.status != Some(Status::Failed) {
+                let limit = value(a.limit_c4_per_c9);
+                if limit.signum() == p.limit_c4_c9.signum() {
                     sign += 1;
                 }
-                if p.actual_path == "Through" {
+                if p.actual_path == PathClass::Through {
                     through += 1;
-                    if v.limit_c4_per_c9 == p.limit_c4_c9 {
+                    if limit == p.limit_c4_c9 {
                         equal_through += 1;
                     }
                 }
                 // the paper prints three decimals: its 0.000 is anything below 0.0005
-                if v.closure_position_um <= p.closure_position_um + PRINTED_HALF_UNIT
-                    && v.closure_angle_udeg <= p.closure_angle_udeg + PRINTED_HALF_UNIT
+                if error(a.closure_position_um) <= p.closure_position_um + PRINTED_HALF_UNIT
+                    && error(a.closure_angle_udeg) <= p.closure_angle_udeg + PRINTED_HALF_UNIT
                 {
                     below += 1;
                 }
             }
-            let lim = |v: &super::view::PlanValues| format!("{:.3}", v.limit_c4_per_c9);
-            let st = |v: &super::view::PlanValues| format!("{:.3}", v.start_theta9_deg);
-            let en = |v: &super::view::PlanValues| format!("{:.3}", v.end_theta9_deg);
-            let pos = |v: &super::view::PlanValues| format!("{:.1e}", v.closure_position_um);
-            let ang = |v: &super::view::PlanValues| format!("{:.1e}", v.closure_angle_udeg);
+            let lim = |v: &SummaryRow| format!("{:.3}", value(v.limit_c4_per_c9));
+            let st = |v: &SummaryRow| format!("{:.3}", value(v.start_theta9_deg));
+            let en = |v: &SummaryRow| format!("{:.3}", value(v.end_theta9_deg));
+            let pos = |v: &SummaryRow| format!("{:.1e}", error(v.closure_position_um));
+            let ang = |v: &SummaryRow| format!("{:.1e}", error(v.closure_angle_udeg));
             let _ = writeln!(
                 s,
                 "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {:.3} | {} | {} | {:.3} | {} | {} |",

@@ -50,6 +50,7 @@
 
 use crate::io::bounded::{read_limited, yaml_depth, ReadError, MAX_TASK_BYTES, MAX_YAML_DEPTH};
 use crate::kinematics::closed_loop::TiltCentre;
+use crate::named::named_enum;
 use std::path::{Path, PathBuf};
 
 mod error;
@@ -267,6 +268,29 @@ pub struct Case {
     /// [`resolve_postures`]; `None` until then and without a posture (the robot model's
     /// default reference).
     pub reference_rad: Option<[f64; crate::kinematics::robot::DOF]>,
+}
+
+named_enum! {
+    /// What a case gives its tool path as (DESIGN 15).
+    pub enum SeamKind {
+        /// A tool deflection: the paper's construction (Section 3.1, Fig. 3).
+        Deflection => "deflection",
+        /// An arc in the cell's coordinates: joint 9 revolute about the seam's pivot axis.
+        Arc => "arc",
+        /// A straight line in the cell's coordinates: joint 9 prismatic along it.
+        Line => "line",
+    }
+}
+
+impl Case {
+    /// What the case gives its tool path as.
+    pub fn kind(&self) -> SeamKind {
+        match self.seam.map(|s| s.seam) {
+            None => SeamKind::Deflection,
+            Some(crate::kinematics::closed_loop::Seam::Arc { .. }) => SeamKind::Arc,
+            Some(crate::kinematics::closed_loop::Seam::Line { .. }) => SeamKind::Line,
+        }
+    }
 }
 
 /// A seam case's seam and the part of it to cover (DESIGN 15).
