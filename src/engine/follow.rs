@@ -38,7 +38,7 @@ pub const MIN_FOLLOW_ORDER: usize = 4;
 pub const MIN_STEP: f64 = 1e-10;
 
 /// A located singular point (θ9ref, θ4ref; Section 3.4), which bounds the region of convergence
-/// of actual-path steps ([`crate::method::singular::step_fraction_cap`]).
+/// of actual-path steps ([`crate::method::region::step_fraction_cap`]).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SingularPoint {
     /// θ9ref, loop sign (rad).

@@ -31,7 +31,7 @@ use crate::engine::series::expand;
 use crate::error::SeriesError;
 use crate::kinematics::closed_loop::LoopPosture;
 use crate::kinematics::joints::{J7, J9, ROBOT};
-use crate::method::singular::Side;
+use crate::method::region::Side;
 use crate::method::trace::{actual_path_by_j4, adjusted_roles, trace_actual, EventKind, Exit};
 
 /// First intercept ratio |C4/C9| (Section 4.1: ±6 worked for every reported case).

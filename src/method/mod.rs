@@ -8,7 +8,8 @@
 //! | 3.2 | [`least_max`] | the least-maximum deviation (three guiding coefficients), the two saddles, the zero-deviation secant |
 //! | 3, 3.4, 4 | [`trace`] | actual paths (θ7 = 0) and adjusted paths (constant C4/C9) over a θ9 interval, with their turning points and inflections |
 //! | 3.3, 4.1 | [`intercept`] | adjusted paths outward from the least-maximum point to θ7 = 0; the acceptance rule |
-//! | 3.4 | [`singular`] | θ9sing from each intercept; the 0.3 step fractions; true singularities (σ) |
+//! | 3.3-3.5 | [`region`] | the two sides of the singularity; the 0.3 step fractions near its located point (Section 3.4) |
+//! | 3.4 | [`singular`] | θ9sing from each intercept; true singularities (σ) |
 //! | 4 | [`classes`] | Through, s-curves, Reversal, Inflected, Bifurcated; class boundaries |
 //! | 4.1.1 | [`model`] | the fit of Eqs. (4)-(5), the real roots of Eq. (6) |
 //! | 4 | [`limits`] | the rate-limit rule (48 halved below the peak) |
@@ -21,6 +22,7 @@ pub mod limits;
 pub mod locate;
 pub mod maneuver;
 pub mod model;
+pub mod region;
 pub mod seam;
 pub mod singular;
 pub mod trace;

@@ -3,7 +3,8 @@
 //! of joint 4 where joint 4 turns fast, until the first singular feature: a minimum of C9 per
 //! unit θ4 (an inflection, the spherical kind of near-singularity) or C9 = 0 (a turning point,
 //! a path reversal). Its θ9 is θ9sing. Steps are limited to 0.3 of the distance to the
-//! least-maximum point, in θ9 (joint 9 driving) or θ4 (joint 4 driving).
+//! least-maximum point, in θ9 (joint 9 driving) or θ4 (joint 4 driving):
+//! [`crate::method::region::step_fraction_cap`].
 //!
 //! Also here: the measure of a *true* singularity met on the actual path, the smallest singular
 //! value of the screw matrix of joints 1-6 and 9 (DESIGN 7.9).
@@ -11,36 +12,21 @@
 use crate::engine::follow::{FollowSettings, Follower, SingularPoint};
 use crate::error::SeriesError;
 use crate::kinematics::closed_loop::LoopPosture;
-use crate::kinematics::joints::{angle_diff, theta9_paper, ACTUAL_PATH_SCREWS, J4, J9};
+use crate::kinematics::joints::{theta9_paper, ACTUAL_PATH_SCREWS, J4, J9};
 use crate::method::intercept::{find_intercept, Intercept};
 use crate::method::least_max::LeastMax;
 use crate::method::trace::{trace_actual_to_event, Event};
 use nalgebra::Matrix6;
-use serde::Serialize;
 
-/// The fraction of the distance to the singular point that bounds an actual-path step
-/// (Section 3.4: "limited to 0.3 (θ9 − θ9ref)", and "0.3 (θ4 − θ4ref)" with joint 4 driving).
-pub const SINGULAR_STEP_FRACTION: f64 = 0.3;
-
-/// Floor of the fractional step limit (rad): the series' own estimate governs closer in, so a
-/// trace can pass the point (DESIGN 7.4).
-pub const MIN_FRACTION_STEP: f64 = 1e-3;
+// The sides and the 0.3 step fractions of this section live below the stages that use them
+// (`region`); they are named here too, where callers first looked for them.
+pub use crate::method::region::{
+    step_fraction_cap, Side, MIN_FRACTION_STEP, SINGULAR_STEP_FRACTION,
+};
 
 /// Smallest singular value of the actual path's screw matrix below which it meets a true
 /// singularity (a numerical zero for unit screws with moments of order 1 m).
 pub const BIFURCATION_SIGMA: f64 = 1e-7;
-
-/// The step cap (rad) at `q` from the singular point: [`SINGULAR_STEP_FRACTION`] of the
-/// distance in θ4 (`by_j4`, joint 4 driving) or in θ9 (joint 9 driving), at least
-/// [`MIN_FRACTION_STEP`].
-pub fn step_fraction_cap(point: &SingularPoint, q: &LoopPosture, by_j4: bool) -> f64 {
-    let dist = if by_j4 {
-        angle_diff(q[J4], point.theta4_rad).abs()
-    } else {
-        (q[J9] - point.theta9_loop_rad).abs()
-    };
-    (SINGULAR_STEP_FRACTION * dist).max(MIN_FRACTION_STEP)
-}
 
 /// `f` with the least-maximum point of `lm` as its singular point: its actual-path steps are
 /// then limited as Section 3.4 says.
@@ -54,27 +40,6 @@ pub fn located<'a>(f: &Follower<'a>, lm: &LeastMax) -> Follower<'a> {
             }),
             ..f.settings
         },
-    }
-}
-
-/// Which side of the singularity.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
-pub enum Side {
-    /// Before the singularity (smaller θ9, paper sign).
-    Before,
-    /// After it.
-    After,
-}
-
-impl Side {
-    /// The direction of θ9 in the loop sign that leads away from the singularity on this side:
-    /// before is at smaller θ9 in the paper's sign, and the paper's sign is the loop's times
-    /// [`crate::kinematics::joints::PAPER_SIGN`] (DESIGN 3.4).
-    pub fn outward_loop(&self) -> f64 {
-        match self {
-            Side::Before => -crate::kinematics::joints::PAPER_SIGN,
-            Side::After => crate::kinematics::joints::PAPER_SIGN,
-        }
     }
 }
 

@@ -20,7 +20,7 @@ use crate::error::{Move, SeriesError};
 use crate::kinematics::closed_loop::{physical_joints, ClosureError, LoopPosture};
 use crate::kinematics::joints::{angle_diff, ACTUAL_BY_J4, ACTUAL_BY_J9, ADJUSTED, J4, J6, J7, J9};
 use crate::method::locate::actual_path_points;
-use crate::method::singular::step_fraction_cap;
+use crate::method::region::step_fraction_cap;
 
 /// Roles of the actual path (θ7 = θ8 = 0 locked) driven by joint 9 at rate `rate`.
 pub fn actual_path_by_j9(rate: f64) -> Roles {

@@ -22,7 +22,7 @@ use crate::error::SeriesError;
 use crate::kinematics::closed_loop::{ClosedLoop, ClosureError, LoopPosture};
 use crate::kinematics::joints::{angle_diff, J4, J5, J6, J7, J8, J9, ROBOT};
 use crate::method::least_max::STATIONARITY_TOL;
-use crate::method::singular::Side;
+use crate::method::region::Side;
 use crate::method::trace::adjusted_roles;
 
 /// Largest change of θ4 in one constant-ratio step (rad; 14°, Section 3.5).

@@ -40,7 +40,8 @@ use crate::kinematics::joints::Theta9Display;
 use crate::kinematics::joints::{angle_diff, ADJUSTED, J4, J7, J9, ROBOT};
 use crate::method::least_max::LeastMax;
 use crate::method::limits::halving_limit;
-use crate::method::singular::{side_singularity_traced, Side, SideSingularity};
+use crate::method::region::Side;
+use crate::method::singular::{side_singularity_traced, SideSingularity};
 use crate::method::trace::{actual_path_by_j9, EventKind};
 
 /// Below this least-maximum deviation (rad; 0.001°) the start points are found without
