@@ -1,25 +1,28 @@
-//! The stepping engine: path following with the series of [`crate::engine::series`] (Appendix A): one
-//! predictor-corrector step, step-length control, the moves built from steps, the Newton
-//! corrector, and Appendix B's `findZeroAngleDerivative`. The stages of the method that use it
-//! are in [`crate::method`].
+//! The stepping engine: path following with the series of [`crate::engine::series`] (Appendix A):
+//! the start of a step, step-length control, the end of a step with its closure check, and the
+//! Newton corrector. The stepping loop built from these steps, the single step of its
+//! handshake and the moves ([`Follower::move_joint_to`], Appendix B's
+//! `findZeroAngleDerivative`) are in [`crate::engine::march`]; the stages of the method that
+//! use them are in [`crate::method`].
 //!
 //! **Corrector.** The closure residual at the start of a step, as a spatial twist `ε`
 //! (the displacement from the chain frame to the desired frame), is fed into the expansion as
 //! `T_BC[0] = −ε/h_plan` (Eq. (A4)), so that the step removes it while it advances and error
 //! does not accumulate. `h_plan` is the previous step length, and a step may grow at most to
-//! twice it, so the correction never overshoots by more than the error itself. A separate
-//! Newton corrector ([`Follower::correct`]) places a guessed posture on the loop.
+//! twice it ([`crate::engine::march::MAX_STEP_GROWTH`]), so the correction never overshoots by
+//! more than the error itself. A separate Newton corrector ([`Follower::correct`]) places a
+//! guessed posture on the loop.
 //!
 //! **Step length.** The smallest of: the caller's cap (distance to the goal, or the paper's
 //! fractions of the distance to a located singularity, Section 3.4); the step at which the last
 //! two angle terms of the series reach the truncation tolerance (a root-test estimate of the
 //! radius of convergence); the step that turns any joint by 1 rad, the effective radius of
 //! convergence of joint rotation the paper adopts (Section 3.5). If the closure error after the
-//! step exceeds the threshold, the step is halved (up to 10 times) and then the move fails with
-//! [`SeriesError::ClosureExceeded`] rather than drifting.
+//! step exceeds the threshold, the step is halved (up to [`CLOSURE_HALVINGS`] times) and then
+//! the move fails with [`SeriesError::ClosureExceeded`] rather than drifting.
 
-use crate::engine::series::{expand, Expansion, Role, Roles, StepStart, DEFAULT_ORDER, MAX_ORDER};
-use crate::error::{Move, SeriesError};
+use crate::engine::series::{Expansion, StepStart, DEFAULT_ORDER, MAX_ORDER};
+use crate::error::SeriesError;
 use crate::kinematics::closed_loop::{
     ClosedLoop, ClosureError, ClosureTolerance, LoopPosture, CLOSED_AFTER_NEWTON,
     CLOSED_AFTER_STEP, CLOSED_TO_ROUNDING,
@@ -34,8 +37,62 @@ use nalgebra::Matrix6;
 /// [`crate::engine::series::MAX_ORDER`]).
 pub const MIN_FOLLOW_ORDER: usize = 4;
 
-/// Smallest step the series may impose before the path is declared singular for its roles.
+/// Smallest step the series may impose before the path is declared singular for its roles
+/// (path parameter, rad of the driving joint at unit rate; DESIGN 6.4): a step this short
+/// advances a path of order 1 rad in 1e10 steps, far beyond any step budget, so the series
+/// asking for it means the roles meet a singularity they cannot pass.
 pub const MIN_STEP: f64 = 1e-10;
+
+/// Default truncation tolerance of a step (rad, [`FollowSettings::truncation_tol_rad`]): the
+/// size the last two angle terms of the series may reach at the step's length (DESIGN 6.2), a
+/// root-test estimate of the truncation error three orders below the closure error accepted
+/// after a step ([`CLOSED_AFTER_STEP`], 1e-9), so that the closure check seldom has to halve.
+pub const TRUNCATION_TOL_RAD: f64 = 1e-12;
+
+/// How many of the last angle terms of a step's series the truncation estimate looks at: the
+/// last two (a single term can vanish by symmetry while the series goes on).
+pub const TRUNCATION_TERMS: usize = 2;
+
+/// Default largest change of any joint in one step (rad, [`FollowSettings::max_joint_change_rad`]):
+/// Section 3.5, "consider 1 rad (57.3°) to be its effective value where convergence becomes
+/// impractically slow" for the sine and cosine of joint rotation.
+pub const MAX_JOINT_CHANGE_RAD: f64 = 1.0;
+
+/// Factor by which [`Follower::allowed_step`] shrinks a step that turns some joint by more
+/// than the 1-rad rule allows (dimensionless): cut by 30 % a pass, the step ends within 30 %
+/// of the longest one that meets the rule (a halving could lose half of it).
+pub const ONE_RAD_SHRINK: f64 = 0.7;
+
+/// Most shrinks of the 1-rad rule ([`ONE_RAD_SHRINK`]): 0.7⁶⁰ ≈ 5e-10, so a step is cut to
+/// below [`MIN_STEP`] before the passes run out.
+pub const ONE_RAD_SHRINK_PASSES: usize = 60;
+
+/// Default largest step in the path parameter (rad of the driving joint at unit rate,
+/// [`FollowSettings::max_step_rad`]; DESIGN 6.2): half the 1-rad rule, a bound for paths on
+/// which the series itself would allow more.
+pub const MAX_STEP_RAD: f64 = 0.5;
+
+/// Default most steps of one move ([`FollowSettings::max_steps`]): at order 4 a 60° trace
+/// takes tens of thousands; the budget is there to end a loop that no longer advances.
+pub const MAX_STEPS: usize = 200_000;
+
+/// Most halvings of a step whose closure error exceeds the threshold (DESIGN 6.2): 2⁻¹⁰ of the
+/// step; a path that still does not close is failing, not stepping too long.
+pub const CLOSURE_HALVINGS: usize = 10;
+
+/// Most Newton iterations of [`Follower::correct`] before it accepts [`CLOSED_AFTER_NEWTON`]:
+/// the corrections are damped ([`NEWTON_MAX_CHANGE_RAD`]) far from the loop and converge
+/// quadratically on it, a few iterations from a guess within the damping.
+pub const NEWTON_ITERATIONS: usize = 50;
+
+/// Largest joint change of one Newton iteration (rad): larger corrections are scaled down to
+/// it, to stay where the first-order model of the corrector holds.
+pub const NEWTON_MAX_CHANGE_RAD: f64 = 0.5;
+
+/// A floor for divisors that may be zero (in the divisor's unit): near the bottom of the
+/// normal `f64` range (2.2e-308) and far below every quantity of the method, so it changes no
+/// quotient but turns an exact zero into a huge, finite one.
+pub const DIVISOR_FLOOR: f64 = 1e-300;
 
 /// A located singular point (θ9ref, θ4ref; Section 3.4), which bounds the region of convergence
 /// of actual-path steps ([`crate::method::region::step_fraction_cap`]).
@@ -72,11 +129,11 @@ impl Default for FollowSettings {
     fn default() -> Self {
         FollowSettings {
             order: DEFAULT_ORDER,
-            truncation_tol_rad: 1e-12,
+            truncation_tol_rad: TRUNCATION_TOL_RAD,
             closure: CLOSED_AFTER_STEP,
-            max_joint_change_rad: 1.0,
-            max_step_rad: 0.5,
-            max_steps: 200_000,
+            max_joint_change_rad: MAX_JOINT_CHANGE_RAD,
+            max_step_rad: MAX_STEP_RAD,
+            max_steps: MAX_STEPS,
             singular_point: None,
         }
     }
@@ -158,7 +215,7 @@ impl<'a> Follower<'a> {
         let p = e.order;
         let tol = self.settings.truncation_tol_rad;
         let mut h = cap.min(self.settings.max_step_rad);
-        for lag in 0..2.min(p) {
+        for lag in 0..TRUNCATION_TERMS.min(p) {
             let k = p - 1 - lag; // angle term t^(k+1)
             let a = (0..LOOP_JOINTS)
                 .map(|j| (e.c[j][k] / (k + 1) as f64).abs())
@@ -168,14 +225,14 @@ impl<'a> Follower<'a> {
             }
         }
         // 1 rad rule: shrink until no joint turns more than max_joint_change
-        for _ in 0..60 {
+        for _ in 0..ONE_RAD_SHRINK_PASSES {
             let worst = (0..LOOP_JOINTS)
                 .map(|j| e.displacement(j, h).abs())
                 .fold(0.0, f64::max);
             if worst <= self.settings.max_joint_change_rad {
                 break;
             }
-            h *= 0.7;
+            h *= ONE_RAD_SHRINK;
         }
         h
     }
@@ -199,23 +256,6 @@ impl<'a> Follower<'a> {
         Ok(h)
     }
 
-    /// One predictor-corrector step from `q` with `roles`, of length at most `cap`.
-    ///
-    /// `h_plan` is the step length the corrector plans to remove the residual over (the
-    /// previous step); the step is at most `2 h_plan`.
-    pub fn step(
-        &self,
-        q: &LoopPosture,
-        roles: &Roles,
-        cap: f64,
-        h_plan: f64,
-    ) -> Result<Step, SeriesError> {
-        let start = self.step_start(q, h_plan);
-        let expansion = expand(&start, roles, self.settings.order)?;
-        let mut h = self.series_step(&expansion, cap.min(2.0 * h_plan), q)?;
-        self.finish_step(q, expansion, &mut h)
-    }
-
     /// Takes a step of length `h` (or shorter, halving on excess closure error) along `e`.
     pub fn finish_step(
         &self,
@@ -224,7 +264,7 @@ impl<'a> Follower<'a> {
         h: &mut f64,
     ) -> Result<Step, SeriesError> {
         let limit = self.settings.closure;
-        for _ in 0..=10 {
+        for _ in 0..=CLOSURE_HALVINGS {
             let end = expansion.angles_at(q, *h);
             if !end.iter().all(|x| x.is_finite()) {
                 return Err(SeriesError::NonFinite {
@@ -256,7 +296,7 @@ impl<'a> Follower<'a> {
     }
 
     /// Newton corrector: moves the `passive` joints (six, 0-based) from a guess `q` until the
-    /// loop closes to rounding ([`CLOSED_TO_ROUNDING`]); after 50 iterations it accepts
+    /// loop closes to rounding ([`CLOSED_TO_ROUNDING`]); after [`NEWTON_ITERATIONS`] it accepts
     /// [`CLOSED_AFTER_NEWTON`]. A singular solve is reported with the joints involved, unless
     /// the loop is already closed to [`CLOSED_AFTER_NEWTON`] there.
     pub fn correct(
@@ -265,7 +305,7 @@ impl<'a> Follower<'a> {
         passive: &[usize; 6],
     ) -> Result<LoopPosture, SeriesError> {
         let mut q = *q;
-        for _ in 0..50 {
+        for _ in 0..NEWTON_ITERATIONS {
             let g = self.lp.geometry(&q);
             let e = self.lp.closure_error_of(&g.chain_frame, q[J9]);
             if e.below(CLOSED_TO_ROUNDING) {
@@ -288,7 +328,7 @@ impl<'a> Follower<'a> {
                 };
             };
             // damp large corrections: stay inside the region where first order holds
-            let scale = (0.5 / dx.amax().max(1e-300)).min(1.0);
+            let scale = (NEWTON_MAX_CHANGE_RAD / dx.amax().max(DIVISOR_FLOOR)).min(1.0);
             for (i, &j) in passive.iter().enumerate() {
                 q[j] += dx[i] * scale;
             }
@@ -300,121 +340,6 @@ impl<'a> Follower<'a> {
         Err(SeriesError::CorrectorFailed {
             position_m: e.position_m,
             angle_deg: e.angle_rad.to_degrees(),
-        })
-    }
-
-    /// Drives active joint `joint` (its role in `roles` is replaced by a unit rate towards
-    /// `target`) until its angle equals `target` (rad). Returns the steps taken.
-    pub fn move_joint_to(
-        &self,
-        q: &LoopPosture,
-        roles: &Roles,
-        joint: usize,
-        target: f64,
-    ) -> Result<Vec<Step>, SeriesError> {
-        let mut q = *q;
-        let mut steps = Vec::new();
-        let mut h_plan = self.settings.max_step_rad.min(0.05);
-        for _ in 0..self.settings.max_steps {
-            let remaining = target - q[joint];
-            if remaining.abs() < 1e-15 {
-                return Ok(steps);
-            }
-            let r = roles.clone().set(joint, Role::rate(remaining.signum()));
-            let step = self.step(&q, &r, remaining.abs(), h_plan)?;
-            h_plan = step.h.max(1e-9);
-            q = step.end;
-            if (target - q[joint]).abs() < 1e-14 {
-                q[joint] = target;
-                let mut s = step;
-                s.end = q;
-                steps.push(s);
-                return Ok(steps);
-            }
-            steps.push(step);
-        }
-        Err(SeriesError::TooManySteps {
-            what: Move::DriveJoint {
-                joint,
-                target_rad: target,
-            },
-            steps: self.settings.max_steps,
-            theta9: self.theta9_at(q[J9]),
-        })
-    }
-
-    /// Appendix B, `findZeroAngleDerivative(d)`: follows the path whose roles `roles_at(q,
-    /// h_plan)` gives, from `start`, until the `d`-th derivative of joint `joint`'s angle
-    /// (d = 0: the angle minus `target`; 1: its rate; 2: its rate derivative) reaches zero,
-    /// within a travel of `max_travel` in the path parameter.
-    ///
-    /// Each step expands the series and finds the first root of the truncated series within the
-    /// step the series allows, by repeated lower bounds ([`crate::engine::roots::t_zero_bound`] through
-    /// [`crate::engine::roots::first_root_in`]), and steps exactly there (so it never overruns the zero),
-    /// otherwise the allowed step; the corrector of the next step removes what the predictor
-    /// left. It stops when `value · initial ≤ |initial| · 1e-10` (the value has fallen to 1e-10
-    /// or changed sign) or the root is closer than 1e-12 (the paper's conditions). Returns the
-    /// posture there, or `None` if the zero is not reached within `max_travel`.
-    ///
-    /// `receding_stops`: Appendix B's case (e), the value moving away from zero with upward
-    /// curvature at a step's start, "is taken to be the absence of a root and the search stops"
-    /// (`None` at once); otherwise the search goes on with the next step, as the paper also
-    /// allows, up to `max_travel`.
-    #[allow(clippy::too_many_arguments)]
-    pub fn find_zero_angle_derivative(
-        &self,
-        start: &LoopPosture,
-        roles_at: &dyn Fn(&LoopPosture, f64) -> Roles,
-        joint: usize,
-        d: usize,
-        target: f64,
-        max_travel: f64,
-        receding_stops: bool,
-    ) -> Result<Option<LoopPosture>, SeriesError> {
-        let mut q = *start;
-        let mut h_plan = self.settings.max_step_rad.min(0.05);
-        let mut travelled = 0.0;
-        let mut first: Option<f64> = None;
-        let mut buf = [0.0; crate::engine::series::MAX_ORDER + 2];
-        for _ in 0..self.settings.max_steps {
-            let st = self.step_start(&q, h_plan);
-            let e = expand(&st, &roles_at(&q, h_plan), self.settings.order)?;
-            let n = e.angle_derivative_series(joint, d, &mut buf);
-            if d == 0 {
-                buf[0] = q[joint] - target;
-            }
-            let value = buf[0];
-            let v0 = *first.get_or_insert(value);
-            if value * v0 <= v0.abs() * 1e-10 || value == 0.0 {
-                return Ok(Some(q));
-            }
-            let remaining = max_travel - travelled;
-            if remaining <= 0.0 {
-                return Ok(None);
-            }
-            if receding_stops
-                && crate::engine::roots::t_zero_bound(&buf[..n]).case
-                    == crate::engine::roots::BoundCase::E
-            {
-                return Ok(None);
-            }
-            let tx = self.series_step(&e, remaining.min(2.0 * h_plan), &q)?;
-            // the first root of the truncated series within the allowed step, by repeated
-            // lower bounds (crate::engine::roots::first_root_in), so the step never overruns it
-            let mut h = match crate::engine::roots::first_root_in(&buf[..n], tx) {
-                Some(t0) if t0 < 1e-12 => return Ok(Some(q)),
-                Some(t0) => t0,
-                None => tx,
-            };
-            let step = self.finish_step(&q, e, &mut h)?;
-            travelled += step.h;
-            h_plan = step.h.max(1e-9);
-            q = step.end;
-        }
-        Err(SeriesError::TooManySteps {
-            what: Move::FindZero { joint, d },
-            steps: self.settings.max_steps,
-            theta9: self.theta9_at(q[J9]),
         })
     }
 }

@@ -13,14 +13,16 @@
 //! posture), with joint 6p as the virtual driver where |θ7| is small (Section 3.2).
 
 use crate::engine::follow::{Follower, Step};
+use crate::engine::march::{March, GOAL_REACHED, MAX_RESTORE_PASSES, RESTORE_AGREEMENT};
 use crate::engine::series::{
-    expand, Expansion, Role, Roles, SideCondition, VirtualDisplacement, VirtualDriver,
+    Expansion, Role, Roles, SideCondition, VirtualDisplacement, VirtualDriver,
 };
 use crate::error::{Move, SeriesError};
 use crate::kinematics::closed_loop::{physical_joints, ClosureError, LoopPosture};
 use crate::kinematics::joints::{angle_diff, ACTUAL_BY_J4, ACTUAL_BY_J9, ADJUSTED, J4, J6, J7, J9};
 use crate::method::locate::actual_path_points;
 use crate::method::region::step_fraction_cap;
+use std::ops::ControlFlow;
 
 /// Roles of the actual path (θ7 = θ8 = 0 locked) driven by joint 9 at rate `rate`.
 pub fn actual_path_by_j9(rate: f64) -> Roles {
@@ -65,6 +67,45 @@ pub const SWITCH_TO_J4: f64 = 3.0;
 pub const SWITCH_TO_J9: f64 = 1.5;
 /// Below this |θ7| (rad) the adjusted path's virtual displacement is driven by joint 6p.
 pub const USE_6P_BELOW: f64 = 1e-3;
+
+/// θ9 within this of an end of a trace's interval is at it (rad, or m on a line seam): a
+/// trace driven by joint 4 stops its last step this far outside the interval, and one driven
+/// by joint 9 that comes this close has left it; well above the rounding of θ9 (1e-16 at
+/// angles of order 1) and below any step the series takes.
+pub const INTERVAL_EDGE: f64 = 1e-12;
+
+/// A joint-9 step within this of its cap, the distance to the interval's end, reaches the end
+/// (rad, or m): a few ulps of θ9.
+pub const CAP_REACHED: f64 = 1e-15;
+
+/// The largest turn of joint 4 along an actual-path trace (rad; four turns): beyond it joint 4
+/// spins round a singular point without θ9 leaving the interval, and the trace fails
+/// ([`crate::error::Move::ActualPathSpinning`]) instead of stepping on.
+pub const MAX_SPIN_RAD: f64 = 4.0 * std::f64::consts::TAU;
+
+/// Samples written per step of an adjusted path (three inside it, then its end), for the
+/// `trace` command's curves between step ends.
+pub const ADJUSTED_SAMPLES_PER_STEP: usize = 4;
+
+/// Where an inflection's |C4/C9| is compared with its neighbours, either side of it: this
+/// fraction of the step (dimensionless), near enough for the step's series to hold (also a
+/// little past its end) and far enough for |C4/C9| to differ from its value at the inflection
+/// by more than rounding.
+pub const EVENT_PROBE_FRACTION: f64 = 1e-4;
+
+/// The least step length the inflection probe ([`EVENT_PROBE_FRACTION`]) is taken of (path
+/// parameter, rad): keeps the probe away from the root on a step shortened to rounding.
+pub const EVENT_PROBE_MIN_STEP: f64 = 1e-9;
+
+/// Two actual-path postures whose physical joints agree to this (rad), at θ9 within
+/// [`SAME_THETA9`], are the same robot posture: far above the closure of the Newton corrector
+/// that places them ([`crate::kinematics::closed_loop::CLOSED_AFTER_NEWTON`], 1e-12) and far
+/// below the distance between two inverse-kinematic branches (about π in θ4).
+pub const SAME_POSTURE_RAD: f64 = 1e-6;
+
+/// θ9 of two postures within this of each other is the same (rad, or m on a line seam; see
+/// [`SAME_POSTURE_RAD`]): both are placed at the same end of an interval, to [`INTERVAL_EDGE`].
+pub const SAME_THETA9: f64 = 1e-9;
 
 /// One sample of a traced path.
 #[derive(Clone, Copy, Debug)]
@@ -188,7 +229,7 @@ fn step_events(e: &Expansion, q0: &LoopPosture, h: f64, param: Param) -> Vec<Eve
         .map(|(t, kind)| {
             let r = ratio(e, t);
             // compare |C4/C9| a little either side (the series is valid there)
-            let dt = 1e-4 * h.max(1e-9);
+            let dt = EVENT_PROBE_FRACTION * h.max(EVENT_PROBE_MIN_STEP);
             let steepest = kind == EventKind::Inflection
                 && r.abs() >= ratio(e, (t - dt).max(0.0)).abs()
                 && r.abs() >= ratio(e, t + dt).abs();
@@ -281,6 +322,27 @@ pub fn trace_actual_to_event(
     trace_actual_with(f, start, theta9_end, 1, true)
 }
 
+/// The θ9 interval of a trace (rad or m, loop sign): from the start towards the end, in
+/// direction `dir` (±1).
+#[derive(Clone, Copy, Debug)]
+struct Interval {
+    dir: f64,
+    lo: f64,
+    hi: f64,
+}
+
+impl Interval {
+    fn new(start: f64, end: f64) -> Interval {
+        let dir = (end - start).signum();
+        let (lo, hi) = if dir > 0.0 {
+            (start, end)
+        } else {
+            (end, start)
+        };
+        Interval { dir, lo, hi }
+    }
+}
+
 fn trace_actual_with(
     f: &Follower,
     start: &LoopPosture,
@@ -288,117 +350,135 @@ fn trace_actual_with(
     sub: usize,
     stop_at_event: bool,
 ) -> Result<Trace, SeriesError> {
-    let dir = (theta9_end - start[J9]).signum();
-    let (lo, hi) = if dir > 0.0 {
-        (start[J9], theta9_end)
-    } else {
-        (theta9_end, start[J9])
-    };
-    let tiny = 1e-12;
-    let mut q = *start;
+    let span = Interval::new(start[J9], theta9_end);
     let mut samples = vec![Sample {
-        q,
+        q: *start,
         c4_per_c9: f64::NAN,
-        closure: f.lp.closure_error(&q),
+        closure: f.lp.closure_error(start),
         step_end: true,
     }];
-    let mut param = Param::J9(dir);
-    let mut switched = false;
+    let mut param = Param::J9(span.dir);
     let mut events = Vec::new();
-    let mut h_plan = 0.01;
-    let mut steps = 0;
-    let theta4_start = q[J4];
-    while steps < f.settings.max_steps {
-        let roles = match param {
-            Param::J9(s) => actual_path_by_j9(s),
-            Param::J4(s) => actual_path_by_j4(s),
-        };
-        let st = f.step_start(&q, h_plan);
-        let e = crate::engine::series::expand(&st, &roles, f.settings.order)?;
-        let r = e.c[J4][0] / e.c[J9][0];
+    let mut m = March::trace(f, start);
+    let exit = m.run(|m| {
+        let e = actual_expansion(m, &mut param)?;
         if samples.len() == 1 {
-            samples[0].c4_per_c9 = r;
+            samples[0].c4_per_c9 = e.c[J4][0] / e.c[J9][0];
         }
-        // switch the path parameter at most once per step: right at a true singularity the
-        // two parameterisations can disagree on the ratio, which would otherwise ping-pong
-        if !switched {
-            match param {
-                Param::J9(_) if r.abs() > SWITCH_TO_J4 => {
-                    param = Param::J4(e.c[J4][0].signum());
-                    switched = true;
-                    continue;
-                }
-                Param::J4(_) if r.abs() < SWITCH_TO_J9 => {
-                    param = Param::J9(e.c[J9][0].signum());
-                    switched = true;
-                    continue;
-                }
-                _ => {}
-            }
-        }
-        switched = false;
-        let mut cap = f64::INFINITY;
-        if let Param::J9(s) = param {
-            cap = if s > 0.0 { hi - q[J9] } else { q[J9] - lo };
-        }
-        // Section 3.4: steps limited to a fraction of the distance to the located singular point
-        let mut fraction = f64::INFINITY;
-        if let Some(point) = f.settings.singular_point {
-            fraction = step_fraction_cap(&point, &q, matches!(param, Param::J4(_)));
-        }
-        let cap_fraction = cap.min(fraction);
-        let mut h = f.series_step(&e, cap_fraction.min(2.0 * h_plan), &q)?;
-        let mut done = false;
-        if let Param::J4(_) = param {
-            if let Some(t) = first_exit(&e, &q, h, lo - tiny, hi + tiny) {
-                h = t;
-                done = true;
-            }
-        } else if (h - cap).abs() <= 1e-15 || cap <= 1e-15 {
+        let (step, done) = actual_step(m, e, param, &span)?;
+        events.extend(step_events(&step.expansion, &step.start, step.h, param));
+        push_samples(f, &mut samples, &step, sub.max(1));
+        trace_exit(m, &span, start[J4], &events, stop_at_event, done)
+    })?;
+    match exit {
+        Some(exit) => Ok(Trace {
+            samples,
+            exit,
+            steps: m.steps(),
+            events,
+        }),
+        None => Err(m.exhausted(Move::ActualPath)),
+    }
+}
+
+/// The expansion of the actual path's next step, with the path parameter of Section 3.4:
+/// joint 9, switched to joint 4 (joint 9 passive) where |C4/C9| exceeds [`SWITCH_TO_J4`], and
+/// back below [`SWITCH_TO_J9`]. The parameter switches at most once per step: right at a true
+/// singularity the two parameterisations can disagree on the ratio, which would otherwise
+/// ping-pong.
+fn actual_expansion(m: &March, param: &mut Param) -> Result<Expansion, SeriesError> {
+    let roles = |p: Param| match p {
+        Param::J9(s) => actual_path_by_j9(s),
+        Param::J4(s) => actual_path_by_j4(s),
+    };
+    let st = m.start();
+    let e = m.expand(&st, &roles(*param))?;
+    let r = e.c[J4][0] / e.c[J9][0];
+    let switched = match *param {
+        Param::J9(_) if r.abs() > SWITCH_TO_J4 => Param::J4(e.c[J4][0].signum()),
+        Param::J4(_) if r.abs() < SWITCH_TO_J9 => Param::J9(e.c[J9][0].signum()),
+        _ => return Ok(e),
+    };
+    *param = switched;
+    m.expand(&m.start(), &roles(switched))
+}
+
+/// Takes the actual path's step along `e`: at most to the interval's end (joint 9 driving) and
+/// Section 3.4's fraction of the distance to the located singular point
+/// ([`step_fraction_cap`]); with joint 4 driving, up to the first θ9 outside the interval
+/// (Appendix B's root of the series, [`first_exit`]). Returns the step and whether it ends the
+/// trace (it reached the interval's end, unless the closure check shortened it).
+fn actual_step(
+    m: &mut March,
+    e: Expansion,
+    param: Param,
+    span: &Interval,
+) -> Result<(Step, bool), SeriesError> {
+    let q = *m.posture();
+    let mut cap = f64::INFINITY;
+    if let Param::J9(s) = param {
+        cap = if s > 0.0 {
+            span.hi - q[J9]
+        } else {
+            q[J9] - span.lo
+        };
+    }
+    // Section 3.4: steps limited to a fraction of the distance to the located singular point
+    let mut fraction = f64::INFINITY;
+    if let Some(point) = m.follower().settings.singular_point {
+        fraction = step_fraction_cap(&point, &q, matches!(param, Param::J4(_)));
+    }
+    let mut h = m.series_step(&e, cap.min(fraction))?;
+    let mut done = false;
+    if let Param::J4(_) = param {
+        if let Some(t) = first_exit(&e, &q, h, span.lo - INTERVAL_EDGE, span.hi + INTERVAL_EDGE) {
+            h = t;
             done = true;
         }
-        let h_try = h;
-        let step = f.finish_step(&q, e, &mut h)?;
-        if step.h < h_try {
-            done = false;
-        }
-        events.extend(step_events(&step.expansion, &step.start, step.h, param));
-        h_plan = step.h.max(1e-9);
-        steps += 1;
-        push_samples(f, &mut samples, &step, sub.max(1));
-        q = step.end;
-        if stop_at_event && events.iter().any(Event::is_singular_feature) {
-            return Ok(Trace {
-                samples,
-                exit: Exit::Event,
-                steps,
-                events,
-            });
-        }
-        if (q[J4] - theta4_start).abs() > 4.0 * std::f64::consts::TAU {
-            return Err(SeriesError::TooManySteps {
-                what: Move::ActualPathSpinning,
-                steps,
-                theta9: f.theta9_at(q[J9]),
-            });
-        }
-        let out_hi = q[J9] >= hi - tiny;
-        let out_lo = q[J9] <= lo + tiny;
-        if done || (steps > 1 && (out_hi || out_lo)) {
-            let at_end = if dir > 0.0 { out_hi } else { out_lo };
-            return Ok(Trace {
-                samples,
-                exit: if at_end { Exit::End } else { Exit::Start },
-                steps,
-                events,
-            });
-        }
+    } else if (h - cap).abs() <= CAP_REACHED || cap <= CAP_REACHED {
+        done = true;
     }
-    Err(SeriesError::TooManySteps {
-        what: Move::ActualPath,
-        steps,
-        theta9: f.theta9_at(q[J9]),
-    })
+    let step = m.take(e, h)?;
+    if step.h < h {
+        done = false;
+    }
+    Ok((step, done))
+}
+
+/// How the actual-path trace goes on after a step: it stops at the first singular feature
+/// (`stop_at_event`), fails where joint 4 spins ([`MAX_SPIN_RAD`] from `theta4_start`), and
+/// ends where the step was its last (`done`) or θ9 has left the interval: at its end, or at
+/// its start after a path reversal.
+fn trace_exit(
+    m: &March,
+    span: &Interval,
+    theta4_start: f64,
+    events: &[Event],
+    stop_at_event: bool,
+    done: bool,
+) -> Result<ControlFlow<Exit>, SeriesError> {
+    let q = m.posture();
+    if stop_at_event && events.iter().any(Event::is_singular_feature) {
+        return Ok(ControlFlow::Break(Exit::Event));
+    }
+    if (q[J4] - theta4_start).abs() > MAX_SPIN_RAD {
+        return Err(SeriesError::TooManySteps {
+            what: Move::ActualPathSpinning,
+            steps: m.steps(),
+            theta9: m.follower().theta9_at(q[J9]),
+        });
+    }
+    let out_hi = q[J9] >= span.hi - INTERVAL_EDGE;
+    let out_lo = q[J9] <= span.lo + INTERVAL_EDGE;
+    if done || (m.steps() > 1 && (out_hi || out_lo)) {
+        let at_end = if span.dir > 0.0 { out_hi } else { out_lo };
+        return Ok(ControlFlow::Break(if at_end {
+            Exit::End
+        } else {
+            Exit::Start
+        }));
+    }
+    Ok(ControlFlow::Continue(()))
 }
 
 /// Follows an adjusted path with constant `ratio` = C4/C9 from `start` to `theta9_end`
@@ -409,59 +489,50 @@ pub fn trace_adjusted(
     theta9_end: f64,
     ratio: f64,
 ) -> Result<Trace, SeriesError> {
-    let mut q = *start;
     let mut samples = vec![Sample {
-        q,
+        q: *start,
         c4_per_c9: ratio,
-        closure: f.lp.closure_error(&q),
+        closure: f.lp.closure_error(start),
         step_end: true,
     }];
-    let mut h_plan = 0.01;
-    let mut steps = 0;
-    while steps < f.settings.max_steps {
+    let mut m = March::trace(f, start);
+    let ended = m.run(|m| {
+        let q = *m.posture();
         let remaining = theta9_end - q[J9];
-        if remaining.abs() < 1e-14 {
-            return Ok(Trace {
-                samples,
-                exit: Exit::End,
-                steps,
-                events: Vec::new(),
-            });
+        if remaining.abs() < GOAL_REACHED {
+            return Ok(ControlFlow::Break(()));
         }
         // size the step with the restoring length planned, then restore over exactly the
         // step taken, so that the side condition is met at every step end
         let rate = remaining.signum();
-        let cap = remaining.abs().min(2.0 * h_plan);
-        let st = f.step_start(&q, h_plan);
-        let e = expand(
-            &st,
-            &adjusted_roles(&q, rate, ratio, h_plan),
-            f.settings.order,
-        )?;
-        let mut h = f.series_step(&e, cap, &q)?;
+        let st = m.start();
+        let e = m.expand(&st, &adjusted_roles(&q, rate, ratio, m.h_plan()))?;
+        let mut h = m.series_step(&e, remaining.abs())?;
         // a shorter restoring length makes the series larger, which may shorten the step
         // again: repeat until the step the series allows is the restoring length
         let mut e = e;
-        for _ in 0..8 {
+        for _ in 0..MAX_RESTORE_PASSES {
             let st = st.planned_over(h);
-            e = expand(&st, &adjusted_roles(&q, rate, ratio, h), f.settings.order)?;
+            e = m.expand(&st, &adjusted_roles(&q, rate, ratio, h))?;
             let h2 = f.allowed_step(&e, h);
-            if h2 >= h * (1.0 - 1e-12) {
+            if h2 >= h * (1.0 - RESTORE_AGREEMENT) {
                 break;
             }
             h = h2;
         }
-        let step = f.finish_step(&q, e, &mut h)?;
-        h_plan = step.h.max(1e-9);
-        steps += 1;
-        push_samples(f, &mut samples, &step, 4);
-        q = step.end;
+        let step = m.take(e, h)?;
+        push_samples(f, &mut samples, &step, ADJUSTED_SAMPLES_PER_STEP);
+        Ok(ControlFlow::Continue(()))
+    })?;
+    match ended {
+        Some(()) => Ok(Trace {
+            samples,
+            exit: Exit::End,
+            steps: m.steps(),
+            events: Vec::new(),
+        }),
+        None => Err(m.exhausted(Move::AdjustedPath)),
     }
-    Err(SeriesError::TooManySteps {
-        what: Move::AdjustedPath,
-        steps,
-        theta9: f.theta9_at(q[J9]),
-    })
 }
 
 /// Whether two actual-path postures are the same robot posture (physical joints, θ4 and θ6
@@ -470,7 +541,8 @@ pub fn trace_adjusted(
 pub fn same_robot_posture(a: &LoopPosture, b: &LoopPosture, roll_sign: f64) -> bool {
     let pa = physical_joints(a, roll_sign);
     let pb = physical_joints(b, roll_sign);
-    (0..6).all(|j| angle_diff(pa[j], pb[j]).abs() < 1e-6) && (a[J9] - b[J9]).abs() < 1e-9
+    (0..6).all(|j| angle_diff(pa[j], pb[j]).abs() < SAME_POSTURE_RAD)
+        && (a[J9] - b[J9]).abs() < SAME_THETA9
 }
 
 /// Traces the actual path between θ9 = `first` and θ9 = `second` (rad, loop sign) on every

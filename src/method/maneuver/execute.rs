@@ -16,19 +16,31 @@
 
 use super::plan::ManeuverPlan;
 use super::profile::{one_radian_step, HalfProfile};
-use crate::engine::follow::{Follower, Step};
-use crate::engine::series::{expand, Role, Roles};
+use crate::engine::follow::{Follower, Step, DIVISOR_FLOOR};
+use crate::engine::march::{March, GOAL_REACHED, MAX_RESTORE_PASSES, RESTORE_AGREEMENT};
+use crate::engine::series::{Role, Roles};
 use crate::error::SeriesError;
 use crate::kinematics::closed_loop::{ClosedLoop, ClosureError, LoopPosture};
 use crate::kinematics::joints::{angle_diff, J4, J5, J6, J7, J8, J9, ROBOT};
 use crate::method::least_max::STATIONARITY_TOL;
 use crate::method::region::Side;
 use crate::method::trace::adjusted_roles;
+use std::ops::ControlFlow;
 
 /// Largest change of θ4 in one constant-ratio step (rad; 14°, Section 3.5).
 pub const MAX_CONSTANT_RATE_STEP_RAD: f64 = 14.0 * std::f64::consts::PI / 180.0;
-/// Fraction of the Eq. (3) step taken while accelerating (Section 3.5).
+/// Fraction of the Eq. (3) step taken while accelerating (Section 3.5: "The step length limit
+/// is subsequently set to 0.3 s").
 pub const ACCELERATING_STEP_FRACTION: f64 = 0.3;
+/// A phase boundary within this of θ9 is at it (rad, or m on a line seam): a step ending this
+/// close to its phase's end is placed on it, and a knee this close to θ9ref (a half that
+/// accelerates all the way) is θ9ref; the rounding of the profile's knee and of a step's end,
+/// far below any step.
+pub const PHASE_BOUNDARY: f64 = 1e-12;
+/// Below this length of `ω6 × ω5` (dimensionless: the sine of the angle between the unit axes
+/// of joints 5 and 6) joint 7's direction target is undefined and [`align_virtual_wrist`]
+/// leaves the virtual wrist as it is: the two axes are parallel to rounding.
+pub const ALIGN_MIN_NORM: f64 = 1e-12;
 
 /// The part of the crossing a step or sample belongs to.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
@@ -124,11 +136,12 @@ fn run_phase(
     } else {
         0.0
     };
-    let mut h_plan = 0.01_f64;
-    for _ in 0..f.settings.max_steps {
+    let mut m = March::trace(f, q);
+    let ended = m.run(|m| {
+        let q = *m.posture();
         let remaining = (theta9_to - q[J9]).abs();
-        if remaining < 1e-14 {
-            return Ok(());
+        if remaining < GOAL_REACHED {
+            return Ok(ControlFlow::Break(()));
         }
         let rho0 = if accelerating {
             profile.ratio_actual + profile.acceleration * (q[J9] - profile.theta9_actual_rad)
@@ -140,9 +153,8 @@ fn run_phase(
         let phase_cap = if accelerating {
             ACCELERATING_STEP_FRACTION * one_radian_step(c4[0], k)
         } else {
-            MAX_CONSTANT_RATE_STEP_RAD / rho0.abs().max(1e-300)
+            MAX_CONSTANT_RATE_STEP_RAD / rho0.abs().max(DIVISOR_FLOOR)
         };
-        let cap = remaining.min(phase_cap).min(2.0 * h_plan);
         let roles = |q: &LoopPosture, over: f64| -> Roles {
             adjusted_roles(q, w, 0.0, over).set(J4, Role::Active(c4))
         };
@@ -153,38 +165,38 @@ fn run_phase(
         // search's STATIONARITY_TOL, every step after the first), restoring it over the cap or
         // over the shorter step is the same to that tolerance: the step is taken from the
         // first expansion (DESIGN 11.5)
-        let mut h = cap;
-        let start = f.step_start(q, h);
-        let mut e = expand(&start, &roles(q, h), f.settings.order)?;
+        let mut h = m.cap(remaining.min(phase_cap));
+        let start = m.start_over(h);
+        let mut e = m.expand(&start, &roles(&q, h))?;
         let held = (0..e.virtual_count).all(|v| e.cv0[v][J7].abs() < STATIONARITY_TOL);
-        for _ in 0..8 {
-            let h2 = f.series_step(&e, h, q)?;
-            if h2 >= h * (1.0 - 1e-12) {
+        for _ in 0..MAX_RESTORE_PASSES {
+            // h is within the growth limit already: the series alone can shorten it
+            let h2 = m.series_step(&e, h)?;
+            if h2 >= h * (1.0 - RESTORE_AGREEMENT) {
                 break;
             }
             h = h2;
             if held {
                 break;
             }
-            e = expand(&start.planned_over(h), &roles(q, h), f.settings.order)?;
+            e = m.expand(&start.planned_over(h), &roles(&q, h))?;
         }
-        let mut step = f.finish_step(q, e, &mut h)?;
-        if (theta9_to - step.end[J9]).abs() < 1e-12 {
-            step.end[J9] = theta9_to;
+        let mut step = m.take(e, h)?;
+        if (theta9_to - step.end[J9]).abs() < PHASE_BOUNDARY {
+            m.land(&mut step, J9, theta9_to);
         }
-        h_plan = step.h.max(1e-9);
-        *q = step.end;
         out.push(ExecStep {
             segment: Segment::Avoid,
             step,
             theta9_rate: w,
         });
+        Ok(ControlFlow::Continue(()))
+    });
+    *q = *m.posture();
+    match ended? {
+        Some(()) => Ok(()),
+        None => Err(m.exhausted(crate::error::Move::Maneuver)),
     }
-    Err(SeriesError::TooManySteps {
-        what: crate::error::Move::Maneuver,
-        steps: f.settings.max_steps,
-        theta9: f.theta9_at(q[J9]),
-    })
 }
 
 /// On the actual path (θ7 = 0) joints 6 and 8 share one axis line, so the combined θ6 and θ8
@@ -199,7 +211,7 @@ pub fn align_virtual_wrist(lp: &ClosedLoop, q: &LoopPosture) -> LoopPosture {
     let (w5, a6, w7) = (s[J5].w, s[J6].w, s[J7].w);
     let w6 = s[J8].w;
     let target = w6.cross(&w5);
-    if target.norm() < 1e-12 {
+    if target.norm() < ALIGN_MIN_NORM {
         return *q;
     }
     let target = target.normalize();
@@ -263,7 +275,7 @@ pub fn execute_maneuver(f: &Follower, plan: &ManeuverPlan) -> Result<Maneuver, S
     // a knee within rounding of θ9ref (a half that accelerates all the way) is θ9ref
     let knee = |p: &HalfProfile| {
         let k = p.knee_rad();
-        if (k - theta9_ref).abs() < 1e-12 {
+        if (k - theta9_ref).abs() < PHASE_BOUNDARY {
             theta9_ref
         } else {
             k

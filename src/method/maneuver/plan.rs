@@ -33,6 +33,7 @@
 
 use super::profile::{HalfProfile, ProfileShortfall};
 use crate::engine::follow::{FollowSettings, Follower, SingularPoint};
+use crate::engine::march::March;
 use crate::engine::series::{expand, Roles, MAX_ORDER};
 use crate::error::SeriesError;
 use crate::kinematics::closed_loop::LoopPosture;
@@ -43,6 +44,7 @@ use crate::method::limits::halving_limit;
 use crate::method::region::Side;
 use crate::method::singular::{side_singularity_traced, SideSingularity};
 use crate::method::trace::{actual_path_by_j9, EventKind};
+use std::ops::ControlFlow;
 
 /// Below this least-maximum deviation (rad; 0.001°) the start points are found without
 /// intercepts (Section 3.4.1).
@@ -427,31 +429,26 @@ fn move_until(
     usable: &dyn Fn(&LoopPosture, f64) -> bool,
 ) -> Result<Option<LoopPosture>, SeriesError> {
     let roles = actual_path_by_j9(out);
-    let mut q = *q0;
-    let mut h_plan = 0.01_f64;
+    let mut m = March::trace(f, q0);
     let mut travelled = 0.0;
-    for _ in 0..f.settings.max_steps {
+    let found = m.run(|m| {
         let remaining = max_travel - travelled;
         if remaining <= 0.0 {
-            break;
+            return Ok(ControlFlow::Break(None));
         }
-        let st = f.step_start(&q, h_plan);
-        let e = expand(&st, &roles, f.settings.order)?;
-        let mut h = f.series_step(&e, remaining.min(2.0 * h_plan), &q)?;
-        let step = f.finish_step(&q, e, &mut h)?;
-        let e = &step.expansion;
+        let step = m.step(&roles, remaining)?;
+        let (q, e) = (&step.start, &step.expansion);
         // ρ = C4/C9 with joint 9 at rate `out`
         if usable(&step.end, out * e.rate(J4, step.h)) {
-            let tau = first_feasible(e, &q, out, lm, fixed_peak, step.h, usable);
-            let mut p = e.angles_at(&q, tau);
+            let tau = first_feasible(e, q, out, lm, fixed_peak, step.h, usable);
+            let mut p = e.angles_at(q, tau);
             p[J7] = 0.0;
-            return Ok(Some(f.correct(&p, &ROBOT)?));
+            return Ok(ControlFlow::Break(Some(f.correct(&p, &ROBOT)?)));
         }
         travelled += step.h;
-        h_plan = step.h.max(1e-9);
-        q = step.end;
-    }
-    Ok(None)
+        Ok(ControlFlow::Continue(()))
+    })?;
+    Ok(found.flatten())
 }
 
 /// The first step parameter in `(0, h]` at which `usable` holds, on the step's series. With a
