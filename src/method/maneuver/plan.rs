@@ -56,6 +56,9 @@ pub const START_SEPARATION_RAD: f64 = 0.5 * std::f64::consts::PI / 180.0;
 pub const LIMIT_SLACK: f64 = 1e-9;
 /// Most rounds of the before/after matching (Section 3.4.3); each lowers the peak.
 pub const MAX_MATCHING_PASSES: usize = 16;
+/// The matched peak is the rate limit (the plan's `limit_active`) when within this of it,
+/// relative (dimensionless): the rounding of a peak clipped to the limit.
+pub const LIMIT_ACTIVE_REL: f64 = 1e-12;
 
 /// The limits of the maneuver, in the paper's normalised form (Section 4): at a traversal rate
 /// C9 = 1 rad/s.
@@ -519,36 +522,83 @@ fn first_feasible(
 }
 
 /// Plans the maneuver of one case from its least-maximum point (Sections 3.4.1-3.4.3); `f`
-/// must know the singular point ([`crate::method::singular::located`]); `window` bounds every search along θ9
-/// (rad).
+/// must know the singular point ([`crate::method::singular::located`]); `window` bounds every
+/// search along θ9 (rad).
 pub fn plan_maneuver(
     f: &Follower,
     lm: &LeastMax,
     limits: &ManeuverLimits,
     window: f64,
 ) -> Result<ManeuverPlan, PlanError> {
+    // Section 3.4.1: the start point of each half
     let sides = [
         locate_side(f, lm, Side::Before, window)?,
         locate_side(f, lm, Side::After, window)?,
     ];
     let actual_peak = sides[0].actual_peak.max(sides[1].actual_peak);
-    // the halving rule of Section 4 (the rate limit below the actual path's peak, "otherwise
-    // the avoidance maneuver isn't needed"); unchanged for an infinite peak (a turning point)
-    let rate_limit = halving_limit(limits.rate_ratio, actual_peak).abs();
-    let amax = limits.acceleration_rad_s2;
-    // points are placed just inside the acceleration limit and checked just outside it, so
-    // that rounding cannot move a placed point out
-    let lim = (rate_limit, amax * (1.0 + LIMIT_SLACK));
-    let amax_placed = amax * (1.0 - LIMIT_SLACK);
-    // Section 3.4.2: each half moves away from the singularity to its first point where some
-    // peak meets both limits
+    let applied = AppliedLimits::new(limits, actual_peak);
+    // Section 3.4.2: each half moved to where some peak meets both limits
+    let points = meet_limits(f, lm, &sides, &applied, window)?;
+    // Section 3.4.3: one peak for both halves
+    match_halves(f, lm, &sides, points, &applied, window, actual_peak)
+}
+
+/// The limits as the planning applies them (Sections 3.4.2-3.4.3).
+#[derive(Clone, Copy, Debug)]
+struct AppliedLimits {
+    /// |C4/C9| after the halving rule of Section 4.
+    rate_limit: f64,
+    /// The acceleration limit (rad/s² at C9 = 1 rad/s).
+    amax: f64,
+    /// The limits a point is checked against, (rate, acceleration): the acceleration just
+    /// outside the limit ([`LIMIT_SLACK`]).
+    checked: (f64, f64),
+    /// The acceleration a point is placed at, just inside the limit.
+    amax_placed: f64,
+}
+
+impl AppliedLimits {
+    fn new(limits: &ManeuverLimits, actual_peak: f64) -> AppliedLimits {
+        // the halving rule of Section 4 (the rate limit below the actual path's peak,
+        // "otherwise the avoidance maneuver isn't needed"); unchanged for an infinite peak (a
+        // turning point)
+        let rate_limit = halving_limit(limits.rate_ratio, actual_peak).abs();
+        let amax = limits.acceleration_rad_s2;
+        // points are placed just inside the acceleration limit and checked just outside it,
+        // so that rounding cannot move a placed point out
+        AppliedLimits {
+            rate_limit,
+            amax,
+            checked: (rate_limit, amax * (1.0 + LIMIT_SLACK)),
+            amax_placed: amax * (1.0 - LIMIT_SLACK),
+        }
+    }
+
+    /// Whether the actual path's ratio `rho` is within the rate limit, placed just inside it
+    /// as for the acceleration.
+    fn rate_placed(&self, rho: f64) -> bool {
+        rho.abs() <= self.rate_limit * (1.0 - LIMIT_SLACK)
+    }
+}
+
+/// Section 3.4.2: each half's start point (from Section 3.4.1) moved away from the
+/// singularity to its first point where some peak meets both limits.
+fn meet_limits(
+    f: &Follower,
+    lm: &LeastMax,
+    sides: &[SideStart; 2],
+    applied: &AppliedLimits,
+    window: f64,
+) -> Result<[LoopPosture; 2], PlanError> {
     let mut points = [sides[0].initial, sides[1].initial];
     for (h, s) in sides.iter().enumerate() {
-        if peak_range(f, &points[h], lm, lim)?.usable.is_none() {
-            // placed just inside the rate limit too, as for the acceleration
+        if peak_range(f, &points[h], lm, applied.checked)?
+            .usable
+            .is_none()
+        {
             let usable = |q: &LoopPosture, rho: f64| {
-                rho.abs() <= rate_limit * (1.0 - LIMIT_SLACK)
-                    && peak_range_at(q, rho, lm, rate_limit, amax_placed)
+                applied.rate_placed(rho)
+                    && peak_range_at(q, rho, lm, applied.rate_limit, applied.amax_placed)
                         .usable
                         .is_some()
             };
@@ -563,15 +613,27 @@ pub fn plan_maneuver(
             )?
             .ok_or(PlanError::NoFeasibleStart {
                 side: side_name(s.side),
-                peak: rate_limit,
-                acceleration: amax,
+                peak: applied.rate_limit,
+                acceleration: applied.amax,
                 travel: Theta9Display::new(f.lp.joint9_prismatic(), window),
             })?;
         }
     }
-    // Section 3.4.3: one peak for both halves, the largest both can use; where their usable
-    // peaks do not meet, the half whose peaks lie beyond the other's moves on until it can use
-    // the other's best
+    Ok(points)
+}
+
+/// Section 3.4.3: one peak for both halves, the largest both can use; where their usable
+/// peaks do not meet, the half whose peaks lie beyond the other's moves on until it can use
+/// the other's best, and the halves are matched again.
+fn match_halves(
+    f: &Follower,
+    lm: &LeastMax,
+    sides: &[SideStart; 2],
+    mut points: [LoopPosture; 2],
+    applied: &AppliedLimits,
+    window: f64,
+    actual_peak: f64,
+) -> Result<ManeuverPlan, PlanError> {
     let mut ranges = [PeakRange {
         mean: 0.0,
         natural: 0.0,
@@ -579,17 +641,10 @@ pub fn plan_maneuver(
     }; 2];
     for pass in 1..=MAX_MATCHING_PASSES {
         ranges = [
-            peak_range(f, &points[0], lm, lim)?,
-            peak_range(f, &points[1], lm, lim)?,
+            peak_range(f, &points[0], lm, applied.checked)?,
+            peak_range(f, &points[1], lm, applied.checked)?,
         ];
-        let not_matched = |passes| PlanError::NotMatched {
-            passes,
-            limit: rate_limit,
-            before_mean: ranges[0].mean,
-            before_natural: ranges[0].natural,
-            after_mean: ranges[1].mean,
-            after_natural: ranges[1].natural,
-        };
+        let not_matched = |passes| not_matched(passes, applied.rate_limit, &ranges);
         let (Some(ib), Some(ia)) = (ranges[0].interval(), ranges[1].interval()) else {
             return Err(not_matched(pass));
         };
@@ -611,69 +666,108 @@ pub fn plan_maneuver(
                     if ib.0.signum() != ia.0.signum() {
                         return Err(not_matched(pass));
                     }
-                    let s = &sides[mover];
-                    // it stops where the target becomes usable, or where its natural peak
-                    // falls to the target (the usable band can be narrower than a step): the
-                    // next pass takes the peak there
-                    let usable = |q: &LoopPosture, rho: f64| {
-                        rho.abs() <= rate_limit * (1.0 - LIMIT_SLACK)
-                            && match HalfProfile::solve(
-                                (q[J9], q[J4], rho),
-                                (lm.q[J9], lm.q[J4]),
-                                target,
-                            ) {
-                                Ok(p) => p.acceleration.abs() <= amax_placed,
-                                Err(ProfileShortfall::Unreached { .. }) => true,
-                                Err(ProfileShortfall::TooSlow) => false,
-                            }
-                    };
-                    points[mover] = move_until(
+                    points[mover] = move_to_peak(
                         f,
-                        &points[mover],
-                        s.side.outward_loop(),
                         lm,
-                        Some((target, amax_placed)),
+                        &sides[mover],
+                        &points[mover],
+                        target,
+                        applied,
                         window,
-                        &usable,
                     )?
                     .ok_or(not_matched(pass))?;
                     continue;
                 }
             }
         };
-        let mut halves = Vec::with_capacity(2);
-        for (h, s) in sides.iter().enumerate() {
-            let p = profile_at(f, &points[h], lm, peaks[h])?;
-            match p {
-                Ok(p) if p.acceleration.abs() <= amax * (1.0 + LIMIT_SLACK) => {
-                    halves.push(HalfPlan {
-                        start: *s,
-                        actual: points[h],
-                        profile: p,
-                        moved_rad: (points[h][J9] - s.initial[J9]).abs(),
-                    })
-                }
-                _ => return Err(not_matched(pass)),
-            }
-        }
-        if let [before, after] = halves[..] {
-            return Ok(ManeuverPlan {
-                least_max: lm.q,
-                halves: [before, after],
-                rate_limit,
-                actual_peak,
-                limit_active: (peaks[0].abs() - rate_limit).abs() <= 1e-12 * rate_limit,
-                passes: pass,
-            });
-        }
+        let Some(halves) = half_plans(f, lm, sides, &points, peaks, applied.amax)? else {
+            return Err(not_matched(pass));
+        };
+        return Ok(ManeuverPlan {
+            least_max: lm.q,
+            halves,
+            rate_limit: applied.rate_limit,
+            actual_peak,
+            limit_active: (peaks[0].abs() - applied.rate_limit).abs()
+                <= LIMIT_ACTIVE_REL * applied.rate_limit,
+            passes: pass,
+        });
     }
-    Err(PlanError::NotMatched {
-        passes: MAX_MATCHING_PASSES,
-        limit: rate_limit,
+    Err(not_matched(
+        MAX_MATCHING_PASSES,
+        applied.rate_limit,
+        &ranges,
+    ))
+}
+
+/// [`PlanError::NotMatched`] after `passes` with the halves' peak ranges `ranges`.
+fn not_matched(passes: usize, limit: f64, ranges: &[PeakRange; 2]) -> PlanError {
+    PlanError::NotMatched {
+        passes,
+        limit,
         before_mean: ranges[0].mean,
         before_natural: ranges[0].natural,
         after_mean: ranges[1].mean,
         after_natural: ranges[1].natural,
+    }
+}
+
+/// The half `s` moved on from `q` (Section 3.4.3) until the peak `target` becomes usable, or
+/// until its natural peak falls to the target (the usable band can be narrower than a step):
+/// the next matching pass takes the peak there. `None` if neither happens within `window`.
+fn move_to_peak(
+    f: &Follower,
+    lm: &LeastMax,
+    s: &SideStart,
+    q: &LoopPosture,
+    target: f64,
+    applied: &AppliedLimits,
+    window: f64,
+) -> Result<Option<LoopPosture>, SeriesError> {
+    let usable = |q: &LoopPosture, rho: f64| {
+        applied.rate_placed(rho)
+            && match HalfProfile::solve((q[J9], q[J4], rho), (lm.q[J9], lm.q[J4]), target) {
+                Ok(p) => p.acceleration.abs() <= applied.amax_placed,
+                Err(ProfileShortfall::Unreached { .. }) => true,
+                Err(ProfileShortfall::TooSlow) => false,
+            }
+    };
+    move_until(
+        f,
+        q,
+        s.side.outward_loop(),
+        lm,
+        Some((target, applied.amax_placed)),
+        window,
+        &usable,
+    )
+}
+
+/// The two halves' profiles at the matched `peaks` from their actual-path `points`; `None` if
+/// one has no profile within the acceleration limit `amax` (checked just outside it).
+fn half_plans(
+    f: &Follower,
+    lm: &LeastMax,
+    sides: &[SideStart; 2],
+    points: &[LoopPosture; 2],
+    peaks: [f64; 2],
+    amax: f64,
+) -> Result<Option<[HalfPlan; 2]>, SeriesError> {
+    let mut halves = Vec::with_capacity(2);
+    for (h, s) in sides.iter().enumerate() {
+        match profile_at(f, &points[h], lm, peaks[h])? {
+            Ok(p) if p.acceleration.abs() <= amax * (1.0 + LIMIT_SLACK) => halves.push(HalfPlan {
+                start: *s,
+                actual: points[h],
+                profile: p,
+                moved_rad: (points[h][J9] - s.initial[J9]).abs(),
+            }),
+            _ => return Ok(None),
+        }
+    }
+    Ok(match halves[..] {
+        [before, after] => Some([before, after]),
+        _ => None,
     })
 }
 
