@@ -11,6 +11,7 @@ use std::hint::black_box;
 use wristcross::case::analysis::analyze_case;
 use wristcross::case::analysis::StageTimes;
 use wristcross::kinematics::closed_loop::RobotModel;
+use wristcross::kinematics::robot::urdf::LoadOptions;
 use wristcross::task::load_task;
 
 fn benches(c: &mut Criterion) {
@@ -18,8 +19,12 @@ fn benches(c: &mut Criterion) {
     let mut work = Vec::new();
     for t in ["tasks/table2_ma1400.yaml", "tasks/table3_m710ic50e.yaml"] {
         let task = load_task(&dir.join(t)).expect("task");
-        let model =
-            RobotModel::load(&task.robot, task.tip.as_deref(), task.tool_length_m).expect("robot");
+        let model = RobotModel::load(&LoadOptions {
+            tip: task.tip.as_deref(),
+            tool_length_m: task.tool_length_m,
+            ..LoadOptions::file(&task.robot)
+        })
+        .expect("robot");
         work.push((task, model));
     }
     let run = || {

@@ -42,6 +42,7 @@ use wristcross::kinematics::closed_loop::{physical_joints, ClosedLoop, LoopPostu
 use wristcross::kinematics::joints::{
     theta9_paper, ACTUAL_BY_J4, ACTUAL_BY_J9, J4, J9, LOOP_JOINTS,
 };
+use wristcross::kinematics::robot::urdf::LoadOptions;
 use wristcross::kinematics::screw::Screw;
 use wristcross::method::least_max::{least_max, STATIONARITY_TOL};
 use wristcross::method::locate::{actual_path_points, locate};
@@ -105,8 +106,12 @@ fn cases() -> Vec<Case> {
         ("tasks/table3_m710ic50e.yaml", "M-710iC/50E"),
     ] {
         let task = load_task(&dir.join(t)).expect("task");
-        let model =
-            RobotModel::load(&task.robot, task.tip.as_deref(), task.tool_length_m).expect("robot");
+        let model = RobotModel::load(&LoadOptions {
+            tip: task.tip.as_deref(),
+            tool_length_m: task.tool_length_m,
+            ..LoadOptions::file(&task.robot)
+        })
+        .expect("robot");
         for case in &task.cases {
             let lp = model.closed_loop(case_setup(&task, case));
             let f = Follower::new(&lp);

@@ -16,6 +16,7 @@ use wristcross::case::setup::case_setup;
 use wristcross::engine::follow::{FollowSettings, Follower};
 use wristcross::kinematics::closed_loop::{ClosedLoop, RobotModel};
 use wristcross::kinematics::joints::J9;
+use wristcross::kinematics::robot::urdf::LoadOptions;
 use wristcross::method::least_max::{least_max, STATIONARITY_TOL};
 use wristcross::method::locate::locate;
 use wristcross::method::maneuver::execute::{actual_segments, execute_maneuver, Span};
@@ -31,8 +32,12 @@ fn benches(c: &mut Criterion) {
     let mut loops = Vec::new();
     for t in ["tasks/table2_ma1400.yaml", "tasks/table3_m710ic50e.yaml"] {
         let task = load_task(&dir.join(t)).expect("task");
-        let model =
-            RobotModel::load(&task.robot, task.tip.as_deref(), task.tool_length_m).expect("robot");
+        let model = RobotModel::load(&LoadOptions {
+            tip: task.tip.as_deref(),
+            tool_length_m: task.tool_length_m,
+            ..LoadOptions::file(&task.robot)
+        })
+        .expect("robot");
         for case in &task.cases {
             let lp = model.closed_loop(case_setup(&task, case));
             let limits = ManeuverLimits {

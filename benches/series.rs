@@ -13,6 +13,7 @@ use std::hint::black_box;
 use wristcross::engine::follow::Follower;
 use wristcross::engine::series::expand;
 use wristcross::kinematics::closed_loop::{ClosedLoop, LoopSetup, TiltCentre, DEFAULT_PIVOT_M};
+use wristcross::kinematics::robot::urdf::LoadOptions;
 use wristcross::method::least_max::{least_max, least_max_roles};
 use wristcross::method::locate::actual_path_points;
 use wristcross::method::trace::{actual_path_by_j9, trace_actual};
@@ -25,7 +26,7 @@ fn ma1400(deflection_deg: f64) -> ClosedLoop {
         tilt: TiltCentre::Tcp,
         seam: None,
     };
-    ClosedLoop::from_urdf(&path, None, 0.0, setup).expect("loop")
+    ClosedLoop::from_urdf(&LoadOptions::file(&path), setup).expect("loop")
 }
 
 fn benches(c: &mut Criterion) {

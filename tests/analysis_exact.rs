@@ -13,6 +13,8 @@ use wristcross::kinematics::closed_loop::{
     ClosedLoop, LoopSetup, RobotModel, TiltCentre, DEFAULT_PIVOT_M,
 };
 use wristcross::kinematics::joints::{angle_diff, J7, J9};
+use wristcross::kinematics::robot::urdf::LoadOptions;
+use wristcross::kinematics::robot::Robot;
 use wristcross::method::classes::{
     actual_path_class, class_boundaries, classifying, path_class, PathClass,
 };
@@ -25,7 +27,8 @@ use wristcross::{case::batch::Overrides, commands::analyze::analyze};
 const WINDOW_DEG: f64 = 30.0;
 
 fn model(urdf: &str) -> RobotModel {
-    RobotModel::load(&common::repo_file(urdf), None, 0.0).expect("model")
+    let path = common::repo_file(urdf);
+    RobotModel::load(&LoadOptions::file(&path)).expect("model")
 }
 
 fn make_loop(m: &RobotModel, deflection: f64) -> ClosedLoop {
@@ -278,13 +281,7 @@ fn the_class_does_not_depend_on_the_window() {
     let from = r#"<origin xyz="-0.045 0 0" rpy="0 0 0"/>"#;
     assert_eq!(text.matches(from).count(), 1);
     let text = text.replace(from, r#"<origin xyz="-0.045 0 0.010" rpy="0 0 0"/>"#);
-    let robot = wristcross::kinematics::robot::urdf::load_robot_str(
-        &text,
-        "offset.urdf".as_ref(),
-        None,
-        0.0,
-    )
-    .unwrap();
+    let robot = Robot::load(&LoadOptions::text(&text, "offset.urdf".as_ref())).unwrap();
     let m = RobotModel::from_robot(robot).unwrap();
     let lp = make_loop(&m, 0.3f64.to_radians());
     let f = Follower::new(&lp);

@@ -20,7 +20,8 @@ use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 use wristcross::case::plan::plan_case;
 use wristcross::kinematics::closed_loop::RobotModel;
-use wristcross::kinematics::robot::urdf::load_robot_str;
+use wristcross::kinematics::robot::urdf::LoadOptions;
+use wristcross::kinematics::robot::Robot;
 use wristcross::task::{parse_task, Task};
 
 /// Mutations of a CI run.
@@ -363,14 +364,22 @@ fn library(text: String, file: String, is_task: bool, rng_pick: usize) -> Result
             Ok(t) => t,
             Err(e) => return error("task", &e, nan),
         };
-        let model = match RobotModel::load(&task.robot, task.tip.as_deref(), task.tool_length_m) {
+        let model = match RobotModel::load(&LoadOptions {
+            tip: task.tip.as_deref(),
+            tool_length_m: task.tool_length_m,
+            ..LoadOptions::file(&task.robot)
+        }) {
             Ok(m) => m,
             Err(e) => return error("robot", &e, nan),
         };
         plan_first(&model, &task)
     } else {
         let tip = [None, Some("tcp"), Some("tool0")][rng_pick % 3];
-        let robot = match load_robot_str(&text, &path, tip, 0.1 * (rng_pick % 4) as f64) {
+        let robot = match Robot::load(&LoadOptions {
+            tip,
+            tool_length_m: 0.1 * (rng_pick % 4) as f64,
+            ..LoadOptions::text(&text, &path)
+        }) {
             Ok(r) => r,
             Err(e) => return error("urdf", &e, nan),
         };
@@ -542,7 +551,7 @@ fn an_axis_with_a_huge_component_is_its_direction() {
             axis6,
             &format!("<axis xyz=\"{axis}\"/>\n    <limit lower=\"-3.4906585\""),
         );
-        load_robot_str(&text, Path::new("huge.urdf"), None, 0.0)
+        Robot::load(&LoadOptions::text(&text, Path::new("huge.urdf")))
     };
     let huge = with("0 1e308 1").expect("a valid axis direction");
     let plain = with("0 1 0").expect("the same direction");

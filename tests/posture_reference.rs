@@ -18,18 +18,24 @@ use wristcross::kinematics::robot::posture::{
     arm_measures, axes_4_6, check_limits, named_posture, nearest_parallel_theta5, reference_near,
     singularity_warnings, solve_tcp, PostureError,
 };
-use wristcross::kinematics::robot::urdf::{load_robot, load_robot_rooted};
+use wristcross::kinematics::robot::urdf::LoadOptions;
 use wristcross::kinematics::robot::Robot;
 
 const UR5: &str = "tests/data/ur5_robot.urdf";
 const TOL: f64 = 1e-5;
 
 fn ur5() -> Robot {
-    load_robot(&repo_file(UR5), Some("tool0"), 0.0).expect("the UR5 loads")
+    let path = repo_file(UR5);
+    Robot::load(&LoadOptions {
+        tip: Some("tool0"),
+        ..LoadOptions::file(&path)
+    })
+    .expect("the UR5 loads")
 }
 
 fn m710() -> Robot {
-    load_robot(&repo_file("urdf/m710ic50e.urdf"), None, 0.0).expect("the M-710iC/50E loads")
+    let path = repo_file("urdf/m710ic50e.urdf");
+    Robot::load(&LoadOptions::file(&path)).expect("the M-710iC/50E loads")
 }
 
 fn deg(q: [f64; 6]) -> [f64; 6] {
@@ -364,7 +370,12 @@ fn a_robot_on_a_linear_track_plans_from_its_base_with_root() {
         .code(exit_codes::OK);
     let csv = String::from_utf8_lossy(&a.get_output().stdout).into_owned();
     assert!(csv.lines().count() > 10, "{csv}");
-    let robot = load_robot_rooted(&urdf, Some("base_link"), Some("tool0"), 0.0).unwrap();
+    let robot = Robot::load(&LoadOptions {
+        root: Some("base_link"),
+        tip: Some("tool0"),
+        ..LoadOptions::file(&urdf)
+    })
+    .unwrap();
     assert_eq!(robot.root_link, "base_link");
     assert!(robot
         .chain
@@ -440,7 +451,11 @@ fn a_tcp_posture_in_the_task_is_solved_then_joint5_moved() {
         );
         let task_path = write_task(&dir, UR5, &body);
         let mut task = wristcross::task::load_task(&task_path).unwrap();
-        let model = RobotModel::load(&repo_file(UR5), Some("tool0"), 0.0).unwrap();
+        let model = RobotModel::load(&LoadOptions {
+            tip: Some("tool0"),
+            ..LoadOptions::file(&repo_file(UR5))
+        })
+        .unwrap();
         let warnings = wristcross::task::resolve_postures(&mut task, &model).unwrap();
         assert!(warnings.is_empty(), "{label}: {warnings:?}");
         let r = task.cases[0].reference_rad.expect("resolved");
@@ -493,7 +508,11 @@ fn the_ur5_at_a_bent_elbow_plans_every_deflection_without_reversal() {
     let summary = Csv::read(&out.join("summary.csv"));
     assert_eq!(summary.rows.len(), 41, "−10° … 10° by 0.5°");
     // the loop as the task builds it: the UR5 at its bent-elbow posture, joint 5 at ω4 ∥ ω6
-    let model = RobotModel::load(&repo_file(UR5), Some("tool0"), 0.0).unwrap();
+    let model = RobotModel::load(&LoadOptions {
+        tip: Some("tool0"),
+        ..LoadOptions::file(&repo_file(UR5))
+    })
+    .unwrap();
     let robot = &model.robot;
     let given = named_posture(
         robot,

@@ -42,7 +42,8 @@ use wristcross::case::{
 use wristcross::engine::follow::{FollowSettings, Follower};
 use wristcross::kinematics::closed_loop::RobotModel;
 use wristcross::kinematics::joints::J7;
-use wristcross::kinematics::robot::urdf::load_robot_str;
+use wristcross::kinematics::robot::urdf::LoadOptions;
+use wristcross::kinematics::robot::Robot;
 use wristcross::method::least_max::{least_max, STATIONARITY_TOL};
 use wristcross::method::locate::locate;
 use wristcross::report;
@@ -313,14 +314,23 @@ fn tally(f: impl FnOnce(&mut Tally)) {
 fn property(p: Params) -> Result<(), TestCaseError> {
     let task = Arc::new(task_of(&p));
     let (urdf, tip) = ROBOTS[p.robot];
-    let original = RobotModel::load(&repo_file(urdf), Some(tip), p.tool_length_m)
-        .map_err(|e| TestCaseError::fail(format!("the original robot: {e}")))?;
+    let path = repo_file(urdf);
+    let original = RobotModel::load(&LoadOptions {
+        tip: Some(tip),
+        tool_length_m: p.tool_length_m,
+        ..LoadOptions::file(&path)
+    })
+    .map_err(|e| TestCaseError::fail(format!("the original robot: {e}")))?;
     let text = std::fs::read_to_string(repo_file(urdf)).expect("read the shipped URDF");
     let mut rng = common::Rng(p.frames_seed);
     let re = reframe(&text, tip, &mut rng, 1.0, 2.0);
     let name = std::path::Path::new("reframed.urdf");
-    let robot = load_robot_str(&re.text, name, Some(tip), p.tool_length_m)
-        .map_err(|e| TestCaseError::fail(format!("the re-expressed robot: {e}\n{}", re.text)))?;
+    let robot = Robot::load(&LoadOptions {
+        tip: Some(tip),
+        tool_length_m: p.tool_length_m,
+        ..LoadOptions::text(&re.text, name)
+    })
+    .map_err(|e| TestCaseError::fail(format!("the re-expressed robot: {e}\n{}", re.text)))?;
     let moved = RobotModel::from_robot(robot)
         .map_err(|e| TestCaseError::fail(format!("the re-expressed robot: {e}")))?;
     let (original, moved) = (Arc::new(original), Arc::new(moved));
@@ -466,18 +476,22 @@ fn reframing_keeps_the_forward_kinematics() {
     // postures, so that a failure of the property above is the planner's, not the rewrite's
     for (urdf, tip) in ROBOTS {
         let text = std::fs::read_to_string(repo_file(urdf)).expect("read");
-        let a = wristcross::kinematics::robot::urdf::load_robot_str(
-            &text,
-            &repo_file(urdf),
-            Some(tip),
-            0.1,
-        )
+        let path = repo_file(urdf);
+        let a = Robot::load(&LoadOptions {
+            tip: Some(tip),
+            tool_length_m: 0.1,
+            ..LoadOptions::text(&text, &path)
+        })
         .expect("original");
         for seed in 1..=20u64 {
             let mut rng = common::Rng(seed);
             let re = reframe(&text, tip, &mut rng, 1.0, 2.0);
-            let b = load_robot_str(&re.text, std::path::Path::new("r.urdf"), Some(tip), 0.1)
-                .unwrap_or_else(|e| panic!("{urdf} seed {seed}: {e}\n{}", re.text));
+            let b = Robot::load(&LoadOptions {
+                tip: Some(tip),
+                tool_length_m: 0.1,
+                ..LoadOptions::text(&re.text, std::path::Path::new("r.urdf"))
+            })
+            .unwrap_or_else(|e| panic!("{urdf} seed {seed}: {e}\n{}", re.text));
             for _ in 0..10 {
                 let q = rng.posture();
                 let (xa, xb) = (a.tcp_frame(&q), re.base * b.tcp_frame(&q));

@@ -10,6 +10,7 @@ use nalgebra::{Point3, Unit, UnitQuaternion, Vector3};
 use wristcross::case::plan::plan_case;
 use wristcross::kinematics::closed_loop::RobotModel;
 use wristcross::kinematics::joints::J5;
+use wristcross::kinematics::robot::urdf::LoadOptions;
 use wristcross::task::parse_task;
 
 const ROBOTS: [&str; 2] = ["urdf/ma1400.urdf", "urdf/m710ic50e.urdf"];
@@ -36,7 +37,7 @@ fn v3(v: &Vector3<f64>) -> String {
 #[test]
 fn the_paper_construction_as_an_arc_reproduces_the_deflection_case() {
     for urdf in ROBOTS {
-        let model = RobotModel::load(&repo_file(urdf), None, 0.0).unwrap();
+        let model = RobotModel::load(&LoadOptions::file(&repo_file(urdf))).unwrap();
         let mut cases = String::from("cases:\n");
         for deg in [-8.0, -1.0, 0.5, 4.0] {
             let (p, a) = paper_arc(&model, deg, 0.3);
@@ -97,7 +98,7 @@ fn line_near(model: &RobotModel, deg: f64, half: f64) -> (Point3<f64>, Point3<f6
 fn straight_lines_near_the_singularity_are_planned_and_checked_by_forward_kinematics() {
     let (rate_limit, accel_limit, c9) = (48.0, 5000.0, 0.25);
     for urdf in ROBOTS {
-        let model = RobotModel::load(&repo_file(urdf), None, 0.0).unwrap();
+        let model = RobotModel::load(&LoadOptions::file(&repo_file(urdf))).unwrap();
         let mut cases = format!(
             "traversal_rate: {c9}\nrate_limit: {rate_limit}\nacceleration_limit: {accel_limit}\ncases:\n"
         );
@@ -204,7 +205,7 @@ fn straight_lines_near_the_singularity_are_planned_and_checked_by_forward_kinema
 #[test]
 fn the_pivot_construction_as_an_arc_with_its_radius_reproduces_the_deflection_case() {
     for urdf in ROBOTS {
-        let model = RobotModel::load(&repo_file(urdf), None, 0.0).unwrap();
+        let model = RobotModel::load(&LoadOptions::file(&repo_file(urdf))).unwrap();
         let x = model.robot.tcp_frame(&model.reference);
         let w6 = x.rotation * Vector3::z();
         let w5 = model.robot.joint_screws(&model.reference)[J5].w;
@@ -240,7 +241,7 @@ fn the_pivot_construction_as_an_arc_with_its_radius_reproduces_the_deflection_ca
 #[test]
 fn an_arc_with_from_and_to_covers_exactly_that_part() {
     let urdf = ROBOTS[1];
-    let model = RobotModel::load(&repo_file(urdf), None, 0.0).unwrap();
+    let model = RobotModel::load(&LoadOptions::file(&repo_file(urdf))).unwrap();
     let (p, a) = paper_arc(&model, 3.0, 0.3);
     let cases = format!(
         "cases:\n  - name: part\n    seam: {{arc: {{pivot_point: {}, pivot_direction: {}, from: \
@@ -278,7 +279,7 @@ fn an_arc_with_from_and_to_covers_exactly_that_part() {
 #[test]
 fn seams_too_short_or_beside_the_singularity_fail_their_case_clearly() {
     let urdf = ROBOTS[1];
-    let model = RobotModel::load(&repo_file(urdf), None, 0.0).unwrap();
+    let model = RobotModel::load(&LoadOptions::file(&repo_file(urdf))).unwrap();
     let (p, a) = paper_arc(&model, -2.0, 0.3);
     let (s, e, t) = line_near(&model, -2.0, 0.003);
     let cases = format!(
@@ -442,7 +443,7 @@ fn the_shipped_seam_task_plans_every_case_and_says_what_each_column_holds() {
 #[test]
 fn an_arc_whose_pivot_axis_meets_the_reference_tcp_is_refused() {
     use predicates::prelude::*;
-    let model = RobotModel::load(&repo_file(ROBOTS[0]), None, 0.0).unwrap();
+    let model = RobotModel::load(&LoadOptions::file(&repo_file(ROBOTS[0]))).unwrap();
     let tcp = model.robot.tcp_point(&model.reference);
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("out");
@@ -476,7 +477,7 @@ fn an_arc_whose_pivot_axis_meets_the_reference_tcp_is_refused() {
 /// (1, 2, 3, 7, 8 and the sliding joint 9) are singular at θ9 = 0.
 #[test]
 fn a_line_seam_failing_in_the_series_names_theta9_in_millimetres() {
-    let model = RobotModel::load(&repo_file(ROBOTS[0]), None, 0.0).unwrap();
+    let model = RobotModel::load(&LoadOptions::file(&repo_file(ROBOTS[0]))).unwrap();
     let x = model.robot.tcp_frame(&model.reference);
     let tcp = Point3::from(x.translation.vector);
     let w6 = x.rotation * Vector3::z();

@@ -3,7 +3,8 @@
 
 use nalgebra::{Point3, Vector3};
 use wristcross::kinematics::robot::dh::dh_frames;
-use wristcross::kinematics::robot::urdf::load_robot;
+use wristcross::kinematics::robot::urdf::LoadOptions;
+use wristcross::kinematics::robot::Robot;
 use wristcross::kinematics::screw::Screw;
 
 mod common;
@@ -12,7 +13,7 @@ use common::Rng;
 
 fn check(urdf: &str, robot_id: &str) {
     let path = common::repo_file(urdf);
-    let robot = load_robot(&path, None, 0.0).expect("model loads");
+    let robot = Robot::load(&LoadOptions::file(&path)).expect("model loads");
     let rows = table1(robot_id);
     assert_eq!(rows.len(), 8, "Table 1 has 8 rows per robot");
     let mut rng = Rng(42);

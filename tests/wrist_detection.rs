@@ -26,7 +26,7 @@ use std::collections::{HashMap, HashSet};
 use std::path::{Path, PathBuf};
 use urdf_rs::JointType;
 use wristcross::error::RobotError;
-use wristcross::kinematics::robot::urdf::load_robot_str;
+use wristcross::kinematics::robot::urdf::LoadOptions;
 use wristcross::kinematics::robot::{Robot, DOF};
 use wristcross::kinematics::wrist::{detect, Tolerance, WristClass, WristGeometry};
 
@@ -186,8 +186,12 @@ struct Case {
 }
 
 fn load(case: &Case, text: &str) -> Robot {
-    load_robot_str(text, &case.path, case.tip, case.tool_length)
-        .unwrap_or_else(|e| panic!("{}: {e}\n{text}", case.label))
+    Robot::load(&LoadOptions {
+        tip: case.tip,
+        tool_length_m: case.tool_length,
+        ..LoadOptions::text(text, &case.path)
+    })
+    .unwrap_or_else(|e| panic!("{}: {e}\n{text}", case.label))
 }
 
 fn assert_close(label: &str, what: &str, a: f64, b: f64, tol: f64) {
@@ -512,7 +516,7 @@ fn ur5_is_parallel_joints_234() {
 #[test]
 fn ur5_without_tip_is_ambiguous() {
     // ee_link and tool0 are both leaves after six moving joints.
-    match load_robot_str(UR5, Path::new("ur5.urdf"), None, 0.0) {
+    match Robot::load(&LoadOptions::text(UR5, Path::new("ur5.urdf"))) {
         Err(e @ RobotError::AmbiguousTip { .. }) => {
             let m = e.to_string();
             assert!(m.contains("'ee_link' (6 moving joints)"), "{m}");

@@ -7,6 +7,7 @@ use super::error::CaseError;
 use super::plan::CasePlan;
 use crate::error::{LoopError, SeriesError};
 use crate::kinematics::closed_loop::{RobotModel, TiltCentre};
+use crate::kinematics::robot::urdf::LoadOptions;
 use crate::named::named_enum;
 use crate::reference::{read_reference, row_at, PaperRow, ReferenceError};
 use crate::task::{
@@ -240,12 +241,12 @@ impl Batch {
 /// The robot model of a task: its URDF from its root to its tip with its tool. A root or tip the
 /// URDF refuses is the task's `root` or `tip` line at fault, and reported there.
 fn load_model(task: &Task) -> Result<RobotModel, BatchError> {
-    let loaded = RobotModel::load_rooted(
-        &task.robot,
-        task.root.as_deref(),
-        task.tip.as_deref(),
-        task.tool_length_m,
-    );
+    let loaded = RobotModel::load(&LoadOptions {
+        root: task.root.as_deref(),
+        tip: task.tip.as_deref(),
+        tool_length_m: task.tool_length_m,
+        ..LoadOptions::file(&task.robot)
+    });
     match loaded {
         Ok(m) => Ok(m),
         Err(LoopError::Robot(e)) if task.root.is_some() && e.concerns_root() => {

@@ -5,7 +5,7 @@ use crate::error::RobotError;
 use crate::kinematics::robot::posture::{
     arm_measures, reference_from_angles, singularity_warnings, PostureError,
 };
-use crate::kinematics::robot::{urdf::load_robot_rooted, Robot};
+use crate::kinematics::robot::{urdf::LoadOptions, Robot};
 use crate::kinematics::wrist::{detect, Tolerance};
 use crate::report::inspect::{
     clean, xyz, InspectReport, ReferenceReport, VirtualJoint, VirtualLoop,
@@ -56,12 +56,12 @@ impl InspectError {
 
 /// Loads and classifies the robot.
 pub fn inspect(opts: &InspectOptions) -> Result<InspectReport, InspectError> {
-    let robot = load_robot_rooted(
-        &opts.urdf,
-        opts.root.as_deref(),
-        opts.tip.as_deref(),
-        opts.tool_length_m,
-    )?;
+    let robot = Robot::load(&LoadOptions {
+        root: opts.root.as_deref(),
+        tip: opts.tip.as_deref(),
+        tool_length_m: opts.tool_length_m,
+        ..LoadOptions::file(&opts.urdf)
+    })?;
     let tol = Tolerance::default();
     let wrist = detect(&robot, tol);
     let reference = match &opts.posture {

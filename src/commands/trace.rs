@@ -173,12 +173,12 @@ pub fn trace(opts: &TraceOptions) -> Result<TraceReport, TraceError> {
         tilt: opts.tilt,
         seam: None,
     };
-    let model = RobotModel::load_rooted(
-        &opts.urdf,
-        opts.root.as_deref(),
-        opts.tip.as_deref(),
-        opts.tool_length_m,
-    )?;
+    let model = RobotModel::load(&crate::kinematics::robot::urdf::LoadOptions {
+        root: opts.root.as_deref(),
+        tip: opts.tip.as_deref(),
+        tool_length_m: opts.tool_length_m,
+        ..crate::kinematics::robot::urdf::LoadOptions::file(&opts.urdf)
+    })?;
     let reference = match &opts.posture {
         Some(angles) => Some(crate::kinematics::robot::posture::reference_from_angles(
             &model.robot,

@@ -23,12 +23,11 @@
 
 use crate::error::{LoopError, RobotError};
 use crate::kinematics::joints::{J1, J2, J3, J4, J5, J6, J7, J8, J9, LOOP_JOINTS};
-use crate::kinematics::robot::{urdf::load_robot_rooted, Robot, DOF};
+use crate::kinematics::robot::{urdf::LoadOptions, Robot, DOF};
 use crate::kinematics::screw::Screw;
 use crate::kinematics::wrist::{detect, Tolerance, WristGeometry};
 use nalgebra::{Isometry3, Point3, Translation3, Unit, UnitQuaternion, Vector3};
 use serde::{Deserialize, Serialize};
-use std::path::Path;
 
 /// Default distance of the joint-9 pivot beyond the TCP (Table 1, row J8: d = 0.300 m).
 pub const DEFAULT_PIVOT_M: f64 = 0.3;
@@ -290,15 +289,10 @@ impl ClosedLoop {
         Ok(Self::at_reference(robot, reference, setup))
     }
 
-    /// The loop of the robot in a URDF file (tip link `tip` or the default, `tool_length_m`
-    /// beyond it) with `setup`: [`RobotModel::load`], then [`RobotModel::closed_loop`].
-    pub fn from_urdf(
-        urdf: &Path,
-        tip: Option<&str>,
-        tool_length_m: f64,
-        setup: LoopSetup,
-    ) -> Result<Self, LoopError> {
-        Ok(RobotModel::load(urdf, tip, tool_length_m)?.closed_loop(setup))
+    /// The loop of the robot of a URDF (as [`LoadOptions`] say) with `setup`:
+    /// [`RobotModel::load`], then [`RobotModel::closed_loop`].
+    pub fn from_urdf(urdf: &LoadOptions, setup: LoopSetup) -> Result<Self, LoopError> {
+        Ok(RobotModel::load(urdf)?.closed_loop(setup))
     }
 
     /// Appends joints 7, 8, 9 with `reference` (rad) as the posture where ω4 ∥ ω6.
@@ -532,25 +526,15 @@ pub struct RobotModel {
 }
 
 impl RobotModel {
-    /// Reads `urdf` (tip link `tip` or the default, the TCP `tool_length_m` beyond it along the
-    /// joint-6 axis) and classifies its wrist with the default tolerances. Refuses a wrist with
-    /// no posture where ω4 ∥ ω6, which the method needs (Section 3.1).
-    pub fn load(urdf: &Path, tip: Option<&str>, tool_length_m: f64) -> Result<Self, LoopError> {
-        Self::load_rooted(urdf, None, tip, tool_length_m)
-    }
-
-    /// As [`RobotModel::load`], the chain starting at link `root` when given (DESIGN 13.4).
-    pub fn load_rooted(
-        urdf: &Path,
-        root: Option<&str>,
-        tip: Option<&str>,
-        tool_length_m: f64,
-    ) -> Result<Self, LoopError> {
-        let robot = load_robot_rooted(urdf, root, tip, tool_length_m).map_err(LoopError::from)?;
+    /// Reads the robot of a URDF ([`Robot::load`]: the file or text, root and tip links, tool
+    /// length of `urdf`) and classifies its wrist with the default tolerances. Refuses a wrist
+    /// with no posture where ω4 ∥ ω6, which the method needs (Section 3.1).
+    pub fn load(urdf: &LoadOptions) -> Result<Self, LoopError> {
+        let robot = Robot::load(urdf).map_err(LoopError::from)?;
         let wrist = detect(&robot, Tolerance::default());
         let Some(reference) = wrist.reference_posture() else {
             return Err(LoopError::NoParallelPostureIn {
-                urdf: urdf.to_path_buf(),
+                urdf: urdf.path().to_path_buf(),
                 class: wrist.class,
             });
         };

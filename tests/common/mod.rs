@@ -46,7 +46,12 @@ pub fn loop_with_tool(
         tilt,
         seam: None,
     };
-    ClosedLoop::from_urdf(&repo_file(urdf), None, tool_length_m, setup).expect("loop")
+    let path = repo_file(urdf);
+    let urdf = wristcross::kinematics::robot::urdf::LoadOptions {
+        tool_length_m,
+        ..wristcross::kinematics::robot::urdf::LoadOptions::file(&path)
+    };
+    ClosedLoop::from_urdf(&urdf, setup).expect("loop")
 }
 
 /// A small linear congruential generator (Knuth's MMIX constants): deterministic, no crate.
@@ -195,9 +200,11 @@ pub fn plan_task_cases(urdf: &str, body: &str) -> Vec<(String, wristcross::case:
     let text = std::fs::read_to_string(&path).expect("the task just written");
     let task = wristcross::task::parse_task(&text, &path).expect("a valid task");
     let model = wristcross::kinematics::closed_loop::RobotModel::load(
-        &task.robot,
-        task.tip.as_deref(),
-        task.tool_length_m,
+        &wristcross::kinematics::robot::urdf::LoadOptions {
+            tip: task.tip.as_deref(),
+            tool_length_m: task.tool_length_m,
+            ..wristcross::kinematics::robot::urdf::LoadOptions::file(&task.robot)
+        },
     )
     .expect("the robot loads");
     task.cases

@@ -144,7 +144,7 @@ impl Robot {
 
 #[cfg(test)]
 mod tests {
-    use crate::kinematics::robot::urdf::load_robot_str;
+    use crate::kinematics::robot::{urdf::LoadOptions, Robot};
 
     const TWO_JOINT_TAIL: &str = r#"<robot name="t">
       <link name="b"/><link name="l1"/><link name="l2"/><link name="l3"/><link name="l4"/>
@@ -173,7 +173,8 @@ mod tests {
     fn jacobian_columns_give_the_tcp_twist() {
         // Finite differences of forward kinematics against the screw columns: the spatial twist
         // Ẋ X⁻¹ must equal Σ θ̇ᵢ Tᵢ (Eq. (A1)).
-        let robot = load_robot_str(TWO_JOINT_TAIL, "inline.urdf".as_ref(), None, 0.0).unwrap();
+        let robot =
+            Robot::load(&LoadOptions::text(TWO_JOINT_TAIL, "inline.urdf".as_ref())).unwrap();
         let q = [0.3, -0.4, 0.5, 1.1, -0.7, 0.2];
         let qd = [0.9, -0.3, 0.4, 1.5, 0.8, -1.2];
         let h = 1e-6;
