@@ -44,7 +44,7 @@
 //! ([`crate::io::bounded`]).
 
 //!
-//! By concern: `schema.rs` is the file as written (serde types), `validate.rs` the checks and
+//! By concern: `schema.rs` is the file as written (serde types), `validate/` the checks and
 //! the defaults, `locate.rs` everything that depends on serde_yaml (parsing, and the position
 //! locator that reads serde_yaml's error text), `error.rs` the refusals.
 
@@ -1229,6 +1229,44 @@ mod tests {
         assert_eq!(*direction, [0.0, 0.0, -1.0], "normalised");
         assert_eq!(near[0].field, "cases[1].posture.near.joint_3");
         assert!(t.cases.iter().all(|c| c.reference_rad.is_none()));
+    }
+
+    #[test]
+    fn a_joint_given_twice_in_posture_joints_is_refused_at_the_repeat() {
+        // as `controller:` refuses a repeated joint: the second entry's line and column, not
+        // the last value silently kept
+        let e = refusal(
+            &one_case("posture:\n  joints:\n    j3: 10\n    joint_2: 5\n    j3: 20\n"),
+            &[
+                "test.yaml:6:5:",
+                "posture.joints.j3",
+                "joint 'j3' is given twice",
+            ],
+        );
+        assert!(matches!(e, TaskError::BadPosture { .. }), "{e:?}");
+        // distinct names are kept, whatever their order in the file
+        let t = parse(&one_case("posture: {joints: {j3: 10, joint_2: 5}}\n")).unwrap();
+        let Some(PostureKind::Joints(j)) = t.posture.map(|p| p.kind) else {
+            panic!("joints expected")
+        };
+        assert_eq!(j.len(), 2);
+    }
+
+    #[test]
+    fn a_joint_given_twice_in_posture_near_is_refused_at_the_repeat() {
+        let text = format!(
+            "{ROBOT}cases:\n  - deflection: 1\n    posture: {{tcp: [1, 0, 1], direction: \
+             [0, 0, 1], near: {{joint_3: 5, joint_3: 6}}}}\n"
+        );
+        let e = refusal(
+            &text,
+            &[
+                "test.yaml:4:72:",
+                "cases[0].posture.near.joint_3",
+                "joint 'joint_3' is given twice",
+            ],
+        );
+        assert!(matches!(e, TaskError::BadPosture { .. }), "{e:?}");
     }
 
     #[test]

@@ -4,7 +4,6 @@
 
 use crate::kinematics::closed_loop::TiltCentre;
 use serde::{de, Deserialize};
-use std::collections::BTreeMap;
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -56,10 +55,10 @@ pub struct Case {
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Posture {
-    pub joints: Option<BTreeMap<String, f64>>,
+    pub joints: Option<AngleMap>,
     pub tcp: Option<[f64; 3]>,
     pub direction: Option<[f64; 3]>,
-    pub near: Option<BTreeMap<String, f64>>,
+    pub near: Option<AngleMap>,
 }
 
 /// `seam:` holds exactly one of `arc` and `line` (checked in validation).
@@ -120,26 +119,48 @@ fn present<'de, D: de::Deserializer<'de>, T: Deserialize<'de>>(
     T::deserialize(d).map(Some)
 }
 
-/// `controller:`, a mapping from URDF joint names, kept in file order (for the positions of its
-/// entries in messages) and with repeated names kept (refused in validation).
-pub struct ControllerMap(pub Vec<(String, ControllerJoint)>);
+/// A mapping from URDF joint names (`controller:`, a posture's `joints:` and `near:`), kept in
+/// file order (for the positions of its entries in messages) and with repeated names kept
+/// (refused in validation, at the repeat).
+pub struct ByJoint<T>(pub Vec<(String, T)>);
 
-impl<'de> Deserialize<'de> for ControllerMap {
+/// `controller:`: each joint's sign and offset.
+pub type ControllerMap = ByJoint<ControllerJoint>;
+
+/// A posture's `joints:` or `near:`: angles (deg) by joint name.
+pub type AngleMap = ByJoint<f64>;
+
+/// What serde's messages call a [`ByJoint`] of these values ("expected ...").
+pub trait Expecting {
+    /// The phrase.
+    const EXPECTING: &'static str;
+}
+
+impl Expecting for ControllerJoint {
+    const EXPECTING: &'static str = "a mapping from URDF joint names to {sign, offset}";
+}
+
+impl Expecting for f64 {
+    // serde's own phrase for the `BTreeMap<String, f64>` that angle maps were read as
+    const EXPECTING: &'static str = "a map";
+}
+
+impl<'de, T: Deserialize<'de> + Expecting> Deserialize<'de> for ByJoint<T> {
     fn deserialize<D: de::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
-        struct V;
-        impl<'de> de::Visitor<'de> for V {
-            type Value = ControllerMap;
+        struct V<T>(std::marker::PhantomData<T>);
+        impl<'de, T: Deserialize<'de> + Expecting> de::Visitor<'de> for V<T> {
+            type Value = ByJoint<T>;
             fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
-                f.write_str("a mapping from URDF joint names to {sign, offset}")
+                f.write_str(T::EXPECTING)
             }
-            fn visit_map<A: de::MapAccess<'de>>(self, mut m: A) -> Result<ControllerMap, A::Error> {
+            fn visit_map<A: de::MapAccess<'de>>(self, mut m: A) -> Result<ByJoint<T>, A::Error> {
                 let mut out = Vec::new();
-                while let Some((k, v)) = m.next_entry::<String, ControllerJoint>()? {
+                while let Some((k, v)) = m.next_entry::<String, T>()? {
                     out.push((k, v));
                 }
-                Ok(ControllerMap(out))
+                Ok(ByJoint(out))
             }
         }
-        d.deserialize_map(V)
+        d.deserialize_map(V(std::marker::PhantomData))
     }
 }
