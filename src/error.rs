@@ -47,6 +47,20 @@ pub enum RobotError {
         /// The limit.
         limit: usize,
     },
+    /// The XML holds more nodes than [`crate::io::bounded::MAX_XML_NODES`] (checked before
+    /// parsing, whose tree of them would take gigabytes).
+    #[error(
+        "{path}: the XML holds {nodes} nodes (elements, attributes, text runs, comments); the \
+         limit is {limit} (a URDF holds a few hundred)"
+    )]
+    TooManyNodes {
+        /// The URDF file.
+        path: PathBuf,
+        /// The nodes in the file.
+        nodes: usize,
+        /// The limit.
+        limit: usize,
+    },
     /// A xacro file (or a URDF still holding `xacro:` elements) was given where an expanded URDF
     /// is needed.
     #[error(
@@ -576,6 +590,32 @@ impl SeriesError {
 }
 
 impl RobotError {
+    /// The refusal of `path`'s XML by [`crate::io::bounded::xml_check`], before parsing.
+    pub fn refused_xml(path: &std::path::Path, refusal: crate::io::bounded::XmlRefusal) -> Self {
+        use crate::io::bounded::{XmlRefusal, MAX_XML_DEPTH, MAX_XML_NODES};
+        let path = path.to_path_buf();
+        match refusal {
+            XmlRefusal::TooDeep(deep) => RobotError::TooDeep {
+                path,
+                line: deep.line,
+                depth: deep.depth,
+                limit: MAX_XML_DEPTH,
+            },
+            XmlRefusal::TooManyNodes { nodes } => RobotError::TooManyNodes {
+                path,
+                nodes,
+                limit: MAX_XML_NODES,
+            },
+            XmlRefusal::CounterOverflow { line, column } => RobotError::Malformed {
+                path,
+                message: format!(
+                    "line {line}, column {column}: 256 `]` in a row in a CDATA section, more \
+                     than the XML parser can count"
+                ),
+            },
+        }
+    }
+
     /// The process exit code for this error: always bad input.
     pub fn exit_code(&self) -> i32 {
         crate::exit_codes::BAD_INPUT

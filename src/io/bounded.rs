@@ -1,30 +1,42 @@
 //! Bounds on the input files, checked before a parser sees them.
 //!
-//! The XML parser behind urdf-rs recurses once per nested element and overflows the stack at a
-//! few ten thousand levels (the process aborts); the YAML parser takes time quadratic in the
-//! depth of nested flow collections (minutes at 100,000 levels). So the text is first measured
-//! by the linear scanners here, which count nesting without building anything:
+//! The XML parser behind urdf-rs (RustyXML) builds a tree that urdf-rs recurses over once per
+//! level, which overflows the stack at a few ten thousand levels (the process aborts), and it
+//! allocates some 600 bytes per element (5 million empty elements, 20 MB, took 3 GB); the YAML
+//! parser takes time quadratic in the depth of nested flow collections (minutes at 100,000
+//! levels). So the text is first measured by the linear scanners here, which count without
+//! building anything:
 //!
-//! - [`xml_depth`]: elements open (`<name ...>`) minus closed (`</name>`); self-closing tags
-//!   (`<name/>`), comments, CDATA sections, processing instructions, `<!DOCTYPE ...>` and
-//!   quoted attribute values (which may hold `>`) do not nest;
+//! - [`xml_check`] / [`xml_depth`]: the XML parser's own tokenizer, transcribed ([`xml`]), so
+//!   that it reads every tag, quote, comment, CDATA section, processing instruction and
+//!   declaration exactly as the parser does; it counts the elements open (an empty-element tag
+//!   `<a/>` too) and the nodes the parser allocates (elements, attributes, text runs, comments,
+//!   CDATA sections, processing instructions);
 //! - [`yaml_depth`]: block collections (one level per indentation step, and per compact
 //!   indicator `- ` / `? ` / `: ` on one line, as in `- - - x`) plus flow collections (`[`,
 //!   `{`); quoted scalars, comments, block scalars (`|`, `>`) and continuation lines of plain
-//!   scalars do not nest.
+//!   scalars do not nest. Lines end where libyaml ends them: LF, CR, CR LF, NEL, LS, PS.
 //!
-//! Both count conservatively: where unsure they count a level more, never one less, so
+//! The YAML scan counts conservatively: where unsure it counts a level more, never one less, so
 //! nothing that nests deeper reaches the parser, while real files stay far below the limits (a
 //! URDF nests about 5 levels, a task file about 3).
 //!
 //! [`read_limited`] reads a file but stops past a size limit, so that a huge file (or a device
 //! such as `/dev/zero`) is refused instead of filling memory.
 
+mod xml;
+
 use std::io::{self, Read};
 use std::path::Path;
 
 /// Deepest XML element nesting accepted in a URDF (real ones nest about 5 levels).
 pub const MAX_XML_DEPTH: usize = 64;
+/// Most XML nodes (elements, attributes, text runs, comments, CDATA sections, processing
+/// instructions) accepted in a URDF. The shipped URDFs hold 192 to 781 (a robot of a few
+/// hundred elements, their attributes and the white space between them); 100,000 is over 100
+/// times the largest, and the parser's tree of that many takes some 60 MB and 0.1 s, where the
+/// 64 MiB size limit alone let through 15 million empty elements (9.5 GB, 40 s).
+pub const MAX_XML_NODES: usize = 100_000;
 /// Deepest YAML nesting accepted in a task file (real ones nest about 3 levels).
 pub const MAX_YAML_DEPTH: usize = 64;
 /// Largest task file accepted (bytes): 4 MiB (real ones are a few kB).
@@ -138,87 +150,57 @@ impl Depth {
     }
 }
 
-/// The deepest element nesting of an XML text, or where it first exceeds `limit`. Linear in
-/// the length of the text; see the [module documentation](self) for what is counted.
+/// The deepest element nesting of a URDF's XML as its parser reads it (an empty-element tag
+/// `<a/>` is a level too), or where it first exceeds `limit`. Linear in the length of the text;
+/// see [`xml`] for why it is the parser's own count.
 pub fn xml_depth(text: &str, limit: usize) -> Result<usize, TooDeep> {
-    let b = text.as_bytes();
-    let mut depth = Depth::new(limit);
-    let mut open = 0usize;
-    let mut line = 1usize;
-    let mut line_start = 0usize;
-    let mut i = 0usize;
-    // Moves past the first `end` at or after `from` (or to the end of the text), counting lines.
-    let skip_past = |from: usize, end: &[u8], line: &mut usize, line_start: &mut usize| {
-        let stop = b[from.min(b.len())..]
-            .windows(end.len())
-            .position(|w| w == end)
-            .map_or(b.len(), |p| from + p + end.len());
-        let from = from.min(stop);
-        for (k, &c) in b[from..stop].iter().enumerate() {
-            if c == b'\n' {
-                *line += 1;
-                *line_start = from + k + 1;
-            }
-        }
-        stop
-    };
-    while i < b.len() {
-        match b[i] {
-            b'\n' => {
-                line += 1;
-                i += 1;
-                line_start = i;
-            }
-            b'<' => {
-                let rest = &b[i..];
-                if rest.starts_with(b"<!--") {
-                    i = skip_past(i + 4, b"-->", &mut line, &mut line_start);
-                } else if rest.starts_with(b"<![CDATA[") {
-                    i = skip_past(i + 9, b"]]>", &mut line, &mut line_start);
-                } else if rest.starts_with(b"<?") {
-                    i = skip_past(i + 2, b"?>", &mut line, &mut line_start);
-                } else if rest.starts_with(b"<!") {
-                    // DOCTYPE and declarations: to the first `>`, which may end an internal
-                    // subset early; what follows is then scanned as content (counts more).
-                    i = skip_past(i + 2, b">", &mut line, &mut line_start);
-                } else if rest.starts_with(b"</") {
-                    open = open.saturating_sub(1);
-                    i = skip_past(i + 2, b">", &mut line, &mut line_start);
-                } else {
-                    let (tag_line, tag_column) = (line, i - line_start + 1);
-                    let mut j = i + 1;
-                    let mut quote: Option<u8> = None;
-                    let mut self_closing = false;
-                    while j < b.len() {
-                        let c = b[j];
-                        if c == b'\n' {
-                            line += 1;
-                            line_start = j + 1;
-                        }
-                        match quote {
-                            Some(q) if c == q => quote = None,
-                            Some(_) => {}
-                            None if c == b'"' || c == b'\'' => quote = Some(c),
-                            None if c == b'>' => {
-                                self_closing = b[j - 1] == b'/';
-                                j += 1;
-                                break;
-                            }
-                            None => {}
-                        }
-                        j += 1;
-                    }
-                    i = j;
-                    if !self_closing {
-                        open += 1;
-                        depth.at(open, tag_line, tag_column);
-                    }
-                }
-            }
-            _ => i += 1,
-        }
+    xml::measure(text, limit).depth
+}
+
+/// What [`xml_check`] measured in a URDF's XML.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct XmlShape {
+    /// The deepest element nesting.
+    pub depth: usize,
+    /// Elements, attributes, text runs, comments, CDATA sections and processing instructions.
+    pub nodes: usize,
+}
+
+/// Why [`xml_check`] refuses a URDF's XML before its parser sees it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum XmlRefusal {
+    /// Elements nest deeper than [`MAX_XML_DEPTH`]: the parser's tree would overflow the stack.
+    TooDeep(TooDeep),
+    /// More than [`MAX_XML_NODES`] nodes: the parser's tree would take gigabytes.
+    TooManyNodes {
+        /// The nodes of the whole text.
+        nodes: usize,
+    },
+    /// 256 `]` in a row in a CDATA section, where the parser's 8-bit counter overflows (a
+    /// panic in a debug build; in a release build `]]>` is then taken as text).
+    CounterOverflow {
+        /// The line (from 1) of the 256th `]`.
+        line: usize,
+        /// Its column (from 1, in bytes).
+        column: usize,
+    },
+}
+
+/// Checks a URDF's XML against [`MAX_XML_DEPTH`] and [`MAX_XML_NODES`] as its parser would
+/// read it ([`xml`]), in time linear in its length; the shape where it passes.
+pub fn xml_check(text: &str) -> Result<XmlShape, XmlRefusal> {
+    let m = xml::measure(text, MAX_XML_DEPTH);
+    let depth = m.depth.map_err(XmlRefusal::TooDeep)?;
+    if let Some((line, column)) = m.overflow {
+        return Err(XmlRefusal::CounterOverflow { line, column });
     }
-    depth.result()
+    if m.nodes > MAX_XML_NODES {
+        return Err(XmlRefusal::TooManyNodes { nodes: m.nodes });
+    }
+    Ok(XmlShape {
+        depth,
+        nodes: m.nodes,
+    })
 }
 
 /// The deepest nesting of a YAML text, or where it first exceeds `limit`. Linear in the length
@@ -234,18 +216,53 @@ pub fn yaml_depth(text: &str, limit: usize) -> Result<usize, TooDeep> {
         block_scalar: None,
         plain_parent: None,
     };
-    for (n, line) in text.split('\n').enumerate() {
-        scan.line(n + 1, line.strip_suffix('\r').unwrap_or(line).as_bytes());
+    for (n, line) in yaml_lines(text.as_bytes()).enumerate() {
+        scan.line(n + 1, line);
     }
     scan.depth.result()
 }
 
-/// A block scalar (`|`, `>`) being skipped: its lines are those indented at least `indent`
-/// (found from the first non-blank line when not given), which must exceed `parent`, the
-/// column of the collection holding it (-1 at the top level).
+/// The lines of a YAML text where libyaml breaks them (unsafe-libyaml's `IS_BREAK` and
+/// `SKIP_LINE`, used by every scanner of lines, comments and scalars): LF, CR, CR LF (one
+/// break), NEL (U+0085), LS (U+2028) and PS (U+2029); without their breaks. Splitting at LF
+/// alone let `# x\r[[[…` hide a flow collection in a comment (46 s at 100,000 levels).
+fn yaml_lines(text: &[u8]) -> impl Iterator<Item = &[u8]> {
+    let mut rest = Some(text);
+    std::iter::from_fn(move || {
+        let t = rest?;
+        let mut i = 0;
+        while i < t.len() {
+            let width = match &t[i..] {
+                [b'\r', b'\n', ..] => 2,
+                [b'\r' | b'\n', ..] => 1,
+                [0xc2, 0x85, ..] => 2,
+                [0xe2, 0x80, 0xa8 | 0xa9, ..] => 3,
+                _ => 0,
+            };
+            if width > 0 {
+                rest = Some(&t[i + width..]);
+                return Some(&t[..i]);
+            }
+            i += 1;
+        }
+        rest = None;
+        Some(t)
+    })
+}
+
+/// The byte-order mark, which libyaml skips at the start of a line between tokens
+/// (`yaml_parser_scan_to_next_token`), counting it as one column.
+const BOM: &[u8] = "\u{feff}".as_bytes();
+
+/// A block scalar (`|`, `>`) being skipped: its lines are those indented at least `indent`,
+/// which when not given is libyaml's (`yaml_parser_scan_block_scalar_breaks`): the first
+/// non-blank line's, if it is at least the longest blank line before it and more than
+/// `parent`, the column of the collection holding it (-1 at the top level), and at least 1.
 struct BlockScalar {
     parent: isize,
     indent: Option<usize>,
+    /// The most spaces of a blank line before the indentation is known.
+    longest_blank: usize,
 }
 
 /// The state of [`yaml_depth`] between lines.
@@ -303,11 +320,15 @@ impl YamlScan {
         }
         if let Some(bs) = &mut self.block_scalar {
             if blank {
+                if bs.indent.is_none() {
+                    bs.longest_blank = bs.longest_blank.max(indent);
+                }
                 return;
             }
+            // (a byte-order mark is not a space: the scalar ends, as in libyaml)
             match bs.indent {
                 Some(m) if indent >= m => return,
-                None if indent as isize > bs.parent => {
+                None if indent >= bs.longest_blank.max((bs.parent + 1).max(1) as usize) => {
                     bs.indent = Some(indent);
                     return;
                 }
@@ -315,6 +336,21 @@ impl YamlScan {
             }
             self.block_scalar = None;
         }
+        match b.strip_prefix(BOM) {
+            Some(rest) if self.quote.is_none() => {
+                // skipped as one column of indentation; a plain scalar inside a collection
+                // ends there (libyaml's plain scalar needs the line indented)
+                self.plain_parent = self.plain_parent.filter(|&p| p < 0);
+                self.tokens(no, &[b" ", rest].concat());
+            }
+            _ => self.tokens(no, b),
+        }
+    }
+
+    /// [`YamlScan::line`] past markers and block scalars: the line's tokens.
+    fn tokens(&mut self, no: usize, b: &[u8]) {
+        let indent = b.iter().take_while(|&&c| c == b' ').count();
+        let blank = b[indent..].iter().all(|&c| c == b' ' || c == b'\t');
         if self.quote.is_some() || self.flow > 0 {
             self.scan(no, b, 0, self.flow_node);
             return;
@@ -427,6 +463,7 @@ impl YamlScan {
                     self.block_scalar = Some(BlockScalar {
                         parent,
                         indent: explicit.map(|m| (parent.max(0) as usize) + m),
+                        longest_blank: 0,
                     });
                     self.plain_parent = None;
                     return;
@@ -464,30 +501,8 @@ impl YamlScan {
 mod tests {
     use super::*;
 
-    fn xml(text: &str) -> usize {
-        xml_depth(text, usize::MAX).unwrap()
-    }
-
     fn yaml(text: &str) -> usize {
         yaml_depth(text, usize::MAX).unwrap()
-    }
-
-    #[test]
-    fn xml_counts_open_elements() {
-        assert_eq!(xml("<a><b><c/></b><b></b></a>"), 2);
-        assert_eq!(xml("<?xml version=\"1.0\"?>\n<robot><link/></robot>"), 1);
-        assert_eq!(xml("<a><b><c><d>x</d></c></b></a>"), 4);
-    }
-
-    #[test]
-    fn xml_skips_comments_cdata_instructions_doctype_and_quotes() {
-        assert_eq!(xml("<a><!-- <b><b><b> --></a>"), 1);
-        assert_eq!(xml("<a><![CDATA[<b><b><b>]]></a>"), 1);
-        assert_eq!(xml("<?pi <b><b> ?><a/>"), 0);
-        assert_eq!(xml("<!DOCTYPE robot><a></a>"), 1);
-        // a quoted `>` does not end the tag, a quoted `/>` does not close it
-        assert_eq!(xml(r#"<a x=">"><b y='/>'>text</b></a>"#), 2);
-        assert_eq!(xml(r#"<a x="1" /><b/>"#), 0);
     }
 
     #[test]
@@ -509,16 +524,44 @@ mod tests {
     }
 
     #[test]
-    fn shipped_urdfs_are_shallow() {
+    fn shipped_urdfs_are_shallow_and_small() {
         for f in [
             "urdf/ma1400.urdf",
             "urdf/m710ic50e.urdf",
             "tests/data/fanuc_m710ic50.urdf",
+            "tests/data/ur5_robot.urdf",
         ] {
             let p = Path::new(env!("CARGO_MANIFEST_DIR")).join(f);
-            let d = xml_depth(&std::fs::read_to_string(&p).unwrap(), MAX_XML_DEPTH).unwrap();
-            assert!((2..=6).contains(&d), "{f}: depth {d}");
+            let shape = xml_check(&std::fs::read_to_string(&p).unwrap()).unwrap();
+            assert!((2..=7).contains(&shape.depth), "{f}: {shape:?}");
+            assert!((100..1000).contains(&shape.nodes), "{f}: {shape:?}");
         }
+    }
+
+    #[test]
+    fn xml_check_refuses_depth_nodes_and_the_counter_overflow() {
+        let deep = format!("<r><x'>{}", "<b>".repeat(100));
+        assert!(matches!(
+            xml_check(&deep),
+            Err(XmlRefusal::TooDeep(TooDeep { depth: 102, .. }))
+        ));
+        let wide = format!("<r>{}</r>", "<a/>".repeat(MAX_XML_NODES));
+        assert_eq!(
+            xml_check(&wide),
+            Err(XmlRefusal::TooManyNodes {
+                nodes: MAX_XML_NODES + 1
+            })
+        );
+        let at_limit = format!("<r>{}</r>", "<a/>".repeat(MAX_XML_NODES - 1));
+        assert!(xml_check(&at_limit).is_ok());
+        let brackets = format!("<r><![CDATA[{}]]></r>", "]".repeat(300));
+        assert_eq!(
+            xml_check(&brackets),
+            Err(XmlRefusal::CounterOverflow {
+                line: 1,
+                column: 12 + 256
+            })
+        );
     }
 
     #[test]
@@ -561,6 +604,47 @@ mod tests {
         // the scalar ends at the less indented line, which then nests
         let text = format!("- - |\n    text\n  - {}x\n", "- ".repeat(100));
         assert!(yaml(&text) > 100);
+    }
+
+    #[test]
+    fn yaml_lines_break_where_libyaml_breaks_them() {
+        // the audit's bypass: a comment ended by CR, then flow collections
+        for br in ["\n", "\r", "\r\n", "\u{85}", "\u{2028}", "\u{2029}"] {
+            let text = format!("a: 1\n# x{br}{}", "[".repeat(100));
+            let e = yaml_depth(&text, MAX_YAML_DEPTH).unwrap_err();
+            assert_eq!((e.line, e.depth), (3, 101), "{br:?}");
+            // and a quoted scalar's line, a block scalar's line
+            assert_eq!(yaml(&format!("a: 'x{br}  [[[['\nb: 1\n")), 1, "{br:?}");
+            assert_eq!(yaml(&format!("a: |{br}  [[[[{br}b: [1]\n")), 2, "{br:?}");
+        }
+        // CR LF is one break, CR alone another
+        let lines: Vec<&[u8]> = yaml_lines(b"a\r\nb\rc\n\nd").collect();
+        assert_eq!(lines, [&b"a"[..], b"b", b"c", b"", b"d"]);
+        // NEL, LS and PS inside other characters are not breaks
+        assert_eq!(yaml_lines("\u{c5}\u{2027}\u{202a}".as_bytes()).count(), 1);
+    }
+
+    #[test]
+    fn yaml_a_byte_order_mark_at_a_line_start_is_skipped() {
+        // libyaml skips it between tokens: what follows nests (a second mark after the one
+        // parse_task strips at the start of the file)
+        let text = format!("\u{feff}{}", "[".repeat(100));
+        assert_eq!(yaml_depth(&text, MAX_YAML_DEPTH).unwrap_err().depth, 101);
+        assert_eq!(yaml("a:\n\u{feff} - [1]\n"), 4);
+        // in a quoted scalar it is text
+        assert_eq!(yaml("a: 'x\n\u{feff}[[[['\n"), 1);
+    }
+
+    #[test]
+    fn yaml_block_scalar_indentation_is_libyamls() {
+        // at the top level a block scalar's lines are indented at least 1: column 0 ends it
+        assert_eq!(yaml("|\n[[[[\n"), 5);
+        assert_eq!(yaml("|\n [[[[\n"), 1);
+        // a longer blank line before the first text sets the indentation
+        assert_eq!(yaml("- |\n     \n  [[[[\n"), 6);
+        assert_eq!(yaml("- |\n  \n  [[[[\n"), 2);
+        // an explicit indentation
+        assert_eq!(yaml("a: |2\n  [[[[\n   [[[[\n"), 1);
     }
 
     #[test]

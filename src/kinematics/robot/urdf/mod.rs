@@ -10,7 +10,8 @@
 //! own file, so that a file is refused by the first phase it fails:
 //!
 //! 1. `precheck`: the text read within [`crate::io::bounded::MAX_URDF_BYTES`], its nesting
-//!    within [`crate::io::bounded::MAX_XML_DEPTH`], not xacro, a `<robot>`, parsed; every
+//!    within [`crate::io::bounded::MAX_XML_DEPTH`] and its nodes within
+//!    [`crate::io::bounded::MAX_XML_NODES`], not xacro, a `<robot>`, parsed; every
 //!    joint's numbers finite and its limits a robot's;
 //! 2. `tree`: unique names, known links, one parent per link, no cycle; the root link;
 //! 3. `chain`: the six moving joints from the root to the tip, fixed joints folded, other joint

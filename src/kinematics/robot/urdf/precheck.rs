@@ -1,14 +1,15 @@
 //! Phase 1 of loading a URDF: the text within its bounds, parsed, and the numbers of every
 //! joint sane, before any link or joint is looked up.
 //!
-//! The size is checked against [`MAX_URDF_BYTES`] (a file is read no further) and the element
-//! nesting against [`MAX_XML_DEPTH`] ([`xml_depth`], linear time) before the XML parser sees the
-//! text, since that parser recurses once per level and would exhaust the stack on a deeply
-//! nested file. An unexpanded xacro file and a document that is not a `<robot>` are named as
+//! The size is checked against [`MAX_URDF_BYTES`] (a file is read no further), the element
+//! nesting against [`crate::io::bounded::MAX_XML_DEPTH`] and the nodes against
+//! [`crate::io::bounded::MAX_XML_NODES`] ([`xml_check`], linear time, reading the text as the
+//! parser reads it) before the XML parser sees the text, since the parser's tree is recursed
+//! over once per level (a deep file exhausts the stack) and takes some 600 bytes per element. An unexpanded xacro file and a document that is not a `<robot>` are named as
 //! such instead of the parser's message.
 
 use crate::error::RobotError;
-use crate::io::bounded::{read_limited, xml_depth, ReadError, MAX_URDF_BYTES, MAX_XML_DEPTH};
+use crate::io::bounded::{read_limited, xml_check, ReadError, MAX_URDF_BYTES};
 use std::path::Path;
 use urdf_rs::JointType;
 
@@ -39,14 +40,7 @@ pub(super) fn parse(text: &str, path: &Path) -> Result<urdf_rs::Robot, RobotErro
             limit: MAX_URDF_BYTES,
         });
     }
-    if let Err(deep) = xml_depth(text, MAX_XML_DEPTH) {
-        return Err(RobotError::TooDeep {
-            path: p(),
-            line: deep.line,
-            depth: deep.depth,
-            limit: MAX_XML_DEPTH,
-        });
-    }
+    xml_check(text).map_err(|r| RobotError::refused_xml(path, r))?;
     if let Some(what) = xacro_sign(text, path) {
         return Err(RobotError::Xacro { path: p(), what });
     }
