@@ -35,7 +35,7 @@ fn regenerate_docs_figures() -> Result<(), Box<dyn std::error::Error>> {
             ..PlanOverrides::default()
         };
         let report = plan(&root.join(task), &overrides, |_, _| {})?;
-        for (name, svg) in wristcross::report::figures::figures_svg(&report)? {
+        for (name, svg) in wristcross::report::svg::figures_svg(&report)? {
             let stem = name.trim_end_matches(".svg");
             let out = if name == "sweep.svg" {
                 match sweep {

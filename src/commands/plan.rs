@@ -143,7 +143,7 @@ fn finish(
     let path = io.csv_path(dir, "summary.csv")?;
     write_atomic(&path, report::summary_csv(report)?.as_bytes())?;
     let figures = if plot {
-        report::figures::figures_svg(report)?
+        report::svg::figures_svg(report)?
     } else {
         Vec::new()
     };

@@ -13,7 +13,6 @@
 //! trajectory CSV (shifted by whole turns into the URDF's range, DESIGN 11.7).
 
 use super::rows::SummaryRow;
-use super::svg::{self, FigureError};
 use crate::case::batch::Status;
 use crate::case::batch::{PlanReport, PlanResult};
 use crate::case::plan::CasePlan;
@@ -450,21 +449,6 @@ pub fn undrawn_lines(report: &PlanReport) -> usize {
         .iter()
         .filter(|c| c.outcome.as_ref().is_ok_and(|p| p.line))
         .count()
-}
-
-/// Every figure of `plan --plot` as (file name, SVG document): per planned case
-/// `<case>_theta4.svg` and `<case>_wrist.svg`, and `sweep.svg` when a case was planned.
-pub fn figures_svg(report: &PlanReport) -> Result<Vec<(String, String)>, FigureError> {
-    let mut out = Vec::new();
-    for (name, f) in case_figures(report) {
-        out.push((format!("{name}_theta4.svg"), svg::theta4_svg(&f)?));
-        out.push((format!("{name}_wrist.svg"), svg::wrist_svg(&f)?));
-    }
-    let sweep = SweepFigure::new(&report.model.robot.name, &super::summary_rows(report));
-    if !sweep.points.is_empty() {
-        out.push(("sweep.svg".into(), svg::sweep_svg(&sweep)?));
-    }
-    Ok(out)
 }
 
 #[cfg(test)]

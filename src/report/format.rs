@@ -322,6 +322,31 @@ impl<C: SerializeStruct> SerializeStruct for Compound<C> {
     }
 }
 
+/// `x` with `decimals` decimals, never `-0.000` (a value that rounds to zero is `0.000`); `-`
+/// for a value that is not finite.
+pub fn fixed(x: f64, decimals: usize) -> String {
+    if !x.is_finite() {
+        return "-".into();
+    }
+    let s = format!("{x:.decimals$}");
+    if s.starts_with('-') && s[1..].chars().all(|c| c == '0' || c == '.') {
+        s[1..].to_string()
+    } else {
+        s
+    }
+}
+
+/// A number of the URDF as short as it reads: up to 7 decimals, trailing zeros trimmed.
+pub fn short(x: f64) -> String {
+    let s = format!("{:.7}", x + 0.0);
+    let s = s.trim_end_matches('0').trim_end_matches('.');
+    if s == "-0" {
+        "0".into()
+    } else {
+        s.to_string()
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

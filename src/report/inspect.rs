@@ -2,12 +2,14 @@
 //! and offset, the joint-5 angle of ω4 ∥ ω6, the tool, the reference posture and, for a
 //! deflection, the virtual joints 7-9 of its loop.
 
+use super::format::{fixed, short};
 use crate::kinematics::closed_loop::TiltCentre;
 use crate::kinematics::robot::posture::ArmMeasures;
 use crate::kinematics::robot::Robot;
-use crate::kinematics::wrist::WristGeometry;
+use crate::kinematics::wrist::{WristClass, WristGeometry};
 use nalgebra::Isometry3;
 use serde::Serialize;
+use std::fmt::Write as _;
 
 /// The reference posture (ω4 ∥ ω6) at which the loop is built, and how near the arm's own
 /// singularities it is (DESIGN 13.5).
@@ -191,13 +193,194 @@ impl InspectReport {
         }
     }
 
-    /// The report as an aligned text listing.
-    pub fn text(&self) -> String {
-        super::text::inspect_listing(self)
-    }
-
     /// The report as JSON.
     pub fn json(&self) -> Result<String, super::format::ReportError> {
         super::json::to_json(self)
+    }
+}
+
+/// The listing of `inspect` (its text output), one function per block of lines.
+impl InspectReport {
+    /// The report as an aligned text listing.
+    pub fn text(&self) -> String {
+        let mut s = String::new();
+        self.chain_lines(&mut s);
+        self.wrist_lines(&mut s);
+        self.reference_lines(&mut s);
+        self.virtual_lines(&mut s);
+        s
+    }
+
+    /// The robot, its chain as the URDF gives it, and the axis lines of the moving joints.
+    fn chain_lines(&self, s: &mut String) {
+        let r = self;
+        let _ = writeln!(s, "robot        {} ({})", r.robot, r.file);
+        let _ = writeln!(s, "chain        {} -> {}", r.root_link, r.tip_link);
+        let _ = writeln!(
+            s,
+            "  {:<3} {:<24} {:<11} {:<44} {:<22} {:<26}",
+            "#",
+            "joint",
+            "type",
+            "origin in the URDF: xyz (m) / rpy (rad)",
+            "axis in the URDF",
+            "limits (°), velocity (rad/s)"
+        );
+        for j in &r.chain {
+            let num = j.number.map_or("-".to_string(), |n| n.to_string());
+            let (o, q) = (j.origin_xyz_m, j.origin_rpy_rad);
+            let origin = format!(
+                "{} {} {} / {} {} {}",
+                short(o[0]),
+                short(o[1]),
+                short(o[2]),
+                short(q[0]),
+                short(q[1]),
+                short(q[2])
+            );
+            let axis = j.axis_xyz.map_or(String::new(), |a| {
+                format!("{} {} {}", short(a[0]), short(a[1]), short(a[2]))
+            });
+            let limits = match (j.limits_deg, j.velocity_limit_rad_s) {
+                (Some([lo, hi]), v) => format!(
+                    "{} .. {}{}",
+                    fixed(lo, 1),
+                    fixed(hi, 1),
+                    v.map_or(String::new(), |v| format!(", {}", fixed(v, 3)))
+                ),
+                (None, Some(v)) => format!("continuous, {}", fixed(v, 3)),
+                (None, None) if j.number.is_some() => "continuous".into(),
+                _ => String::new(),
+            };
+            let _ = writeln!(
+                s,
+                "  {:<3} {:<24} {:<11} {:<44} {:<22} {:<26}",
+                num, j.name, j.kind, origin, axis, limits
+            );
+        }
+        let _ = writeln!(
+            s,
+            "axis lines at zero (root frame): a point (m) and the direction of each moving joint"
+        );
+        for j in r.chain.iter().filter(|j| j.number.is_some()) {
+            let (p, a) = (j.position_m, j.axis.unwrap_or([0.0; 3]));
+            let _ = writeln!(
+                s,
+                "  {} {:<24} ({:>8.4}, {:>8.4}, {:>8.4})  ({:>7.4}, {:>7.4}, {:>7.4})",
+                j.number.unwrap_or(0),
+                j.name,
+                p[0],
+                p[1],
+                p[2],
+                a[0],
+                a[1],
+                a[2]
+            );
+        }
+    }
+
+    /// The wrist class and offset, the axis gaps, ω4 ∥ ω6, the tool and the TCP at zero.
+    fn wrist_lines(&self, s: &mut String) {
+        let r = self;
+        let w = &r.wrist;
+        let _ = writeln!(s, "wrist        {}", r.wrist_description);
+        match w.class {
+            WristClass::Spherical => {}
+            _ => {
+                let _ = writeln!(
+                    s,
+                    "offset       {:.6} m ({:.6} m along the joint-5 axis, {:.6} m perpendicular)",
+                    w.offset_m, w.offset_along_j5_m, w.offset_perpendicular_j5_m
+                );
+            }
+        }
+        let _ = writeln!(
+            s,
+            "axis gaps    joint 4-5: {:.6} m, joint 5-6: {:.6} m",
+            w.distance_j4_j5_m, w.distance_j5_j6_m
+        );
+        match r.theta5_parallel_deg {
+            Some(t) => {
+                let _ = writeln!(s, "ω4 ∥ ω6      at joint 5 = {t:.6}° (joints 1-4, 6 at 0)");
+            }
+            None => {
+                let _ = writeln!(s, "ω4 ∥ ω6      at no joint-5 angle");
+            }
+        }
+        let _ = writeln!(
+        s,
+        "tool         {:.6} m from the wrist point on the joint-6 axis to the TCP ({:.6} m beyond \
+         the tip link)",
+        r.tool_length_m, r.tool_beyond_tip_m
+    );
+        let d = r.tool_direction_at_zero;
+        let t = r.tcp_at_zero_m;
+        let _ = writeln!(
+            s,
+            "TCP at zero  ({:.4}, {:.4}, {:.4}) m, tool direction ({:.4}, {:.4}, {:.4})",
+            t[0], t[1], t[2], d[0], d[1], d[2]
+        );
+    }
+
+    /// The reference posture (when given) and the arm's measures there, and its warnings.
+    fn reference_lines(&self, s: &mut String) {
+        let r = self;
+        if let Some(p) = r.reference_posture.as_ref().filter(|p| p.given) {
+            let angles: Vec<String> = p
+                .joints_deg
+                .iter()
+                .map(|(n, a)| format!("{n}={}", fixed(*a, 4)))
+                .collect();
+            let _ = writeln!(
+                s,
+                "reference    {} (joint 5 at ω4 ∥ ω6; deg)",
+                angles.join(" ")
+            );
+            let (t, d) = (p.tcp_m, p.tool_direction);
+            let _ = writeln!(
+                s,
+                "TCP there    ({:.4}, {:.4}, {:.4}) m, tool direction ({:.4}, {:.4}, {:.4})",
+                t[0], t[1], t[2], d[0], d[1], d[2]
+            );
+            let elbow = p
+                .measures
+                .elbow_deg
+                .map_or("-".to_string(), |e| format!("{}°", fixed(e, 3)));
+            let _ = writeln!(
+            s,
+            "arm          elbow angle {elbow} (180° stretched, 0° folded), joint-1 lever on the \
+             wrist centre {:.4} m/rad",
+            p.measures.shoulder_lever_m
+        );
+        }
+        for w in r.reference_posture.iter().flat_map(|p| &p.warnings) {
+            let _ = writeln!(s, "warning      {w}");
+        }
+    }
+
+    /// The virtual joints 7-9 of the loop at a deflection.
+    fn virtual_lines(&self, s: &mut String) {
+        let r = self;
+        if let Some(v) = &r.virtual_loop {
+            let _ = writeln!(
+            s,
+            "virtual joints at the reference posture (ω4 ∥ ω6), deflection {}°, tilt about {}, \
+             pivot {} m beyond the TCP:",
+            fixed(v.deflection_deg, 4),
+            match v.tilt {
+                crate::kinematics::closed_loop::TiltCentre::Tcp => "the TCP",
+                crate::kinematics::closed_loop::TiltCentre::Pivot => "the pivot",
+            },
+            fixed(v.pivot_m, 4)
+        );
+            for j in &v.joints {
+                let (p, a) = (j.point_m, j.axis);
+                let _ = writeln!(
+                s,
+                "  {} through ({:>8.4}, {:>8.4}, {:>8.4}) along ({:>7.4}, {:>7.4}, {:>7.4})  {}",
+                j.number, p[0], p[1], p[2], a[0], a[1], a[2], j.role
+            );
+            }
+        }
     }
 }

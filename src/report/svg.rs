@@ -14,7 +14,8 @@
 //! can map the drawn points back to data (`tests/cli_plot.rs` does). Pixel coordinates are
 //! integers: a drawn point lies within one pixel of its value.
 
-use super::figures::{CaseFigure, Point, SweepFigure};
+use super::figures::{case_figures, CaseFigure, Point, SweepFigure};
+use crate::case::batch::PlanReport;
 use crate::method::classes::PathClass;
 use plotters::coord::types::RangedCoordf64;
 use plotters::coord::Shift;
@@ -809,6 +810,21 @@ pub fn sweep_svg(s: &SweepFigure) -> Result<String, FigureError> {
         root.present().map_err(&e)?;
     }
     meta.insert(svg, FIG)
+}
+
+/// Every figure of `plan --plot` as (file name, SVG document): per planned case
+/// `<case>_theta4.svg` and `<case>_wrist.svg`, and `sweep.svg` when a case was planned.
+pub fn figures_svg(report: &PlanReport) -> Result<Vec<(String, String)>, FigureError> {
+    let mut out = Vec::new();
+    for (name, f) in case_figures(report) {
+        out.push((format!("{name}_theta4.svg"), theta4_svg(&f)?));
+        out.push((format!("{name}_wrist.svg"), wrist_svg(&f)?));
+    }
+    let sweep = SweepFigure::new(&report.model.robot.name, &super::summary_rows(report));
+    if !sweep.points.is_empty() {
+        out.push(("sweep.svg".into(), sweep_svg(&sweep)?));
+    }
+    Ok(out)
 }
 
 #[cfg(test)]

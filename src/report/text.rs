@@ -2,29 +2,13 @@
 //! shape of the paper's Tables 2/3 with the paper's values beside ours, `trace`'s one-line
 //! summary per segment, and `inspect`'s listing of the chain and wrist.
 
-use super::format::Sci;
-use super::inspect::InspectReport;
+use super::format::{fixed, Sci};
 use super::rows::{AnalysisRow, SummaryRow};
 use crate::case::batch::Status;
 use crate::kinematics::joints::{ratio_paper, theta9_paper, J9};
-use crate::kinematics::wrist::WristClass;
 use crate::method::trace::{Exit, Sample, Trace};
 use crate::task::SeamKind;
 use std::fmt::Write as _;
-
-/// `x` with `decimals` decimals, never `-0.000` (a value that rounds to zero is `0.000`); `-`
-/// for a value that is not finite.
-pub fn fixed(x: f64, decimals: usize) -> String {
-    if !x.is_finite() {
-        return "-".into();
-    }
-    let s = format!("{x:.decimals$}");
-    if s.starts_with('-') && s[1..].chars().all(|c| c == '0' || c == '.') {
-        s[1..].to_string()
-    } else {
-        s
-    }
-}
 
 /// [`fixed`] of a value that may be absent (`-`).
 fn opt(x: Option<f64>, decimals: usize) -> String {
@@ -232,176 +216,6 @@ pub fn trace_summary(segments: &[Trace]) -> String {
         );
     }
     s
-}
-
-/// `inspect`'s listing.
-pub fn inspect_listing(r: &InspectReport) -> String {
-    let mut s = String::new();
-    let _ = writeln!(s, "robot        {} ({})", r.robot, r.file);
-    let _ = writeln!(s, "chain        {} -> {}", r.root_link, r.tip_link);
-    let _ = writeln!(
-        s,
-        "  {:<3} {:<24} {:<11} {:<44} {:<22} {:<26}",
-        "#",
-        "joint",
-        "type",
-        "origin in the URDF: xyz (m) / rpy (rad)",
-        "axis in the URDF",
-        "limits (°), velocity (rad/s)"
-    );
-    for j in &r.chain {
-        let num = j.number.map_or("-".to_string(), |n| n.to_string());
-        let (o, q) = (j.origin_xyz_m, j.origin_rpy_rad);
-        let origin = format!(
-            "{} {} {} / {} {} {}",
-            short(o[0]),
-            short(o[1]),
-            short(o[2]),
-            short(q[0]),
-            short(q[1]),
-            short(q[2])
-        );
-        let axis = j.axis_xyz.map_or(String::new(), |a| {
-            format!("{} {} {}", short(a[0]), short(a[1]), short(a[2]))
-        });
-        let limits = match (j.limits_deg, j.velocity_limit_rad_s) {
-            (Some([lo, hi]), v) => format!(
-                "{} .. {}{}",
-                fixed(lo, 1),
-                fixed(hi, 1),
-                v.map_or(String::new(), |v| format!(", {}", fixed(v, 3)))
-            ),
-            (None, Some(v)) => format!("continuous, {}", fixed(v, 3)),
-            (None, None) if j.number.is_some() => "continuous".into(),
-            _ => String::new(),
-        };
-        let _ = writeln!(
-            s,
-            "  {:<3} {:<24} {:<11} {:<44} {:<22} {:<26}",
-            num, j.name, j.kind, origin, axis, limits
-        );
-    }
-    let _ = writeln!(
-        s,
-        "axis lines at zero (root frame): a point (m) and the direction of each moving joint"
-    );
-    for j in r.chain.iter().filter(|j| j.number.is_some()) {
-        let (p, a) = (j.position_m, j.axis.unwrap_or([0.0; 3]));
-        let _ = writeln!(
-            s,
-            "  {} {:<24} ({:>8.4}, {:>8.4}, {:>8.4})  ({:>7.4}, {:>7.4}, {:>7.4})",
-            j.number.unwrap_or(0),
-            j.name,
-            p[0],
-            p[1],
-            p[2],
-            a[0],
-            a[1],
-            a[2]
-        );
-    }
-    let w = &r.wrist;
-    let _ = writeln!(s, "wrist        {}", r.wrist_description);
-    match w.class {
-        WristClass::Spherical => {}
-        _ => {
-            let _ = writeln!(
-                s,
-                "offset       {:.6} m ({:.6} m along the joint-5 axis, {:.6} m perpendicular)",
-                w.offset_m, w.offset_along_j5_m, w.offset_perpendicular_j5_m
-            );
-        }
-    }
-    let _ = writeln!(
-        s,
-        "axis gaps    joint 4-5: {:.6} m, joint 5-6: {:.6} m",
-        w.distance_j4_j5_m, w.distance_j5_j6_m
-    );
-    match r.theta5_parallel_deg {
-        Some(t) => {
-            let _ = writeln!(s, "ω4 ∥ ω6      at joint 5 = {t:.6}° (joints 1-4, 6 at 0)");
-        }
-        None => {
-            let _ = writeln!(s, "ω4 ∥ ω6      at no joint-5 angle");
-        }
-    }
-    let _ = writeln!(
-        s,
-        "tool         {:.6} m from the wrist point on the joint-6 axis to the TCP ({:.6} m beyond \
-         the tip link)",
-        r.tool_length_m, r.tool_beyond_tip_m
-    );
-    let d = r.tool_direction_at_zero;
-    let t = r.tcp_at_zero_m;
-    let _ = writeln!(
-        s,
-        "TCP at zero  ({:.4}, {:.4}, {:.4}) m, tool direction ({:.4}, {:.4}, {:.4})",
-        t[0], t[1], t[2], d[0], d[1], d[2]
-    );
-    if let Some(p) = r.reference_posture.as_ref().filter(|p| p.given) {
-        let angles: Vec<String> = p
-            .joints_deg
-            .iter()
-            .map(|(n, a)| format!("{n}={}", fixed(*a, 4)))
-            .collect();
-        let _ = writeln!(
-            s,
-            "reference    {} (joint 5 at ω4 ∥ ω6; deg)",
-            angles.join(" ")
-        );
-        let (t, d) = (p.tcp_m, p.tool_direction);
-        let _ = writeln!(
-            s,
-            "TCP there    ({:.4}, {:.4}, {:.4}) m, tool direction ({:.4}, {:.4}, {:.4})",
-            t[0], t[1], t[2], d[0], d[1], d[2]
-        );
-        let elbow = p
-            .measures
-            .elbow_deg
-            .map_or("-".to_string(), |e| format!("{}°", fixed(e, 3)));
-        let _ = writeln!(
-            s,
-            "arm          elbow angle {elbow} (180° stretched, 0° folded), joint-1 lever on the \
-             wrist centre {:.4} m/rad",
-            p.measures.shoulder_lever_m
-        );
-    }
-    for w in r.reference_posture.iter().flat_map(|p| &p.warnings) {
-        let _ = writeln!(s, "warning      {w}");
-    }
-    if let Some(v) = &r.virtual_loop {
-        let _ = writeln!(
-            s,
-            "virtual joints at the reference posture (ω4 ∥ ω6), deflection {}°, tilt about {}, \
-             pivot {} m beyond the TCP:",
-            fixed(v.deflection_deg, 4),
-            match v.tilt {
-                crate::kinematics::closed_loop::TiltCentre::Tcp => "the TCP",
-                crate::kinematics::closed_loop::TiltCentre::Pivot => "the pivot",
-            },
-            fixed(v.pivot_m, 4)
-        );
-        for j in &v.joints {
-            let (p, a) = (j.point_m, j.axis);
-            let _ = writeln!(
-                s,
-                "  {} through ({:>8.4}, {:>8.4}, {:>8.4}) along ({:>7.4}, {:>7.4}, {:>7.4})  {}",
-                j.number, p[0], p[1], p[2], a[0], a[1], a[2], j.role
-            );
-        }
-    }
-    s
-}
-
-/// A number of the URDF as short as it reads: up to 7 decimals, trailing zeros trimmed.
-fn short(x: f64) -> String {
-    let s = format!("{:.7}", x + 0.0);
-    let s = s.trim_end_matches('0').trim_end_matches('.');
-    if s == "-0" {
-        "0".into()
-    } else {
-        s.to_string()
-    }
 }
 
 #[cfg(test)]
