@@ -21,15 +21,17 @@
 //! | Section 3.2: least-maximum deviation | [`method::least_max`] |
 //! | Sections 3.3, 4.1: intercepts of the actual path | [`method::intercept`] |
 //! | Section 3.4: singularities on the actual path, θ9sing | [`method::singular`], [`method::trace`] |
-//! | Sections 3.4.1-3.5: the avoidance maneuver | [`method::maneuver`] (next: `plan`) |
+//! | Sections 3.4.1-3.5: the avoidance maneuver | [`method::maneuver`] |
 //! | Section 4, Tables 2-3: classes of actual path, rate-limit rule | [`method::classes`], [`method::limits`] |
 //! | Section 4.1.1: kinematic model of path reversal | [`method::model`] |
-//! | all stages for one case | [`method::case`] |
+//! | one case end to end: setup, analysis, plan, execution, URDF limits, highest safe speed; the batch | [`case`] (DESIGN 16) |
 //!
-//! Around the method: [`task`] (task files), [`reference`] (the paper's tables), [`report`] (rows
-//! and exporters of every output), [`io::output`] (files) and [`io::sink`] (the one writer of files and
-//! the standard streams), [`io::bounded`] (size and nesting limits of the input files),
-//! [`commands`] (one per subcommand: options in, report out), [`error`] and [`exit_codes`].
+//! Around the method, in layers (DESIGN 16): [`task`] (task files) and [`reference`] (the paper's
+//! tables) in; [`case`] (one case end to end, the batch); [`report`] (typed rows and one exporter
+//! per format); [`commands`] (one per subcommand: options → batch → report → files); [`cli`] (the
+//! arguments and the terminal, called by the 14-line `main.rs`). Below them [`io::output`] and
+//! [`io::sink`] (the one writer of files and the standard streams), [`io::bounded`] (size, nesting
+//! and node limits of the input files), [`error`] and [`exit_codes`].
 //!
 //! Radians and metres inside; degrees only at the edges (CLI, CSV), where every column name
 //! carries its unit. θ9 inside has the loop sign; [`kinematics::joints`] converts to the paper's.

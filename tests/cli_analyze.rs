@@ -1,6 +1,6 @@
 //! `wristcross analyze TASK --out DIR`: malformed tasks are refused with exit code 2
 //! (`exit_codes::BAD_INPUT`), one `error: ` line naming the task file and the field (the
-//! messages of `src/task.rs`), and nothing written; a tool off the joint-6 axis is refused; the
+//! messages of `src/task/`), and nothing written; a tool off the joint-6 axis is refused; the
 //! paper's tasks run and write `analysis.csv` in the documented format; one failing case does not
 //! lose the others (exit code 1); the spherical wrist of Section 3.2 behaves as the paper says;
 //! help and unwritable outputs.

@@ -1,8 +1,9 @@
 //! `wristcross trace`: the actual path (or an adjusted path) of a robot at one tool deflection
 //! over a θ9 interval, on every inverse-kinematic branch, as CSV: the curves of Figs. 4-7.
 //!
-//! θ9 and C4/C9 are reported with the paper's sign of θ9 (the opposite of the loop sign used
-//! inside, DESIGN 3.4); joint 6 is the physical angle θ6W = θ6 + θ8.
+//! θ9 and C4/C9 are reported with the paper's sign of θ9, which is the loop's own sign (DESIGN
+//! 3.4, converted in one place, [`crate::kinematics::joints::theta9_paper`]); joint 6 is the
+//! physical angle θ6W = θ6 + θ8.
 
 use super::{CommandError, Finished};
 use crate::engine::follow::{order_is_followable, FollowSettings, Follower, MIN_FOLLOW_ORDER};

@@ -11,8 +11,8 @@
 //! The loop is closed when the frame carried by the robot and joints 7, 8,
 //! `W = X(θ1..θ6) · R7(θ7) · R8(θ8)`, equals the desired frame carried by joint 9,
 //! `D(θ9) = D0 · e^{-θ9 ξ9}` (ξ9 the joint-9 line in `D0`'s frame). The minus sign is that of the
-//! plain D-H loop `A1⋯A8·A9(θ9) = I`; the paper reports θ9 with the opposite sign
-//! ([`crate::kinematics::joints::theta9_paper`]). Deflection `δ` (rad) tilts the desired motion:
+//! plain D-H loop `A1⋯A8·A9(θ9) = I`, which is also the sign the paper's tables report θ9 in
+//! (DESIGN 3.4; the one conversion is [`crate::kinematics::joints::theta9_paper`]). Deflection `δ` (rad) tilts the desired motion:
 //!
 //! - [`TiltCentre::Tcp`] (DESIGN 3.3 `tcp`): `D0 = X_ref · R7(δ)`, a tilt about ω7 through the TCP.
 //!   The loop closes at the reference posture with θ7 = δ, θ8 = θ9 = 0.

@@ -13,7 +13,8 @@
 //! | 4 | [`classes`] | Through, s-curves, Reversal, Inflected, Bifurcated; class boundaries |
 //! | 4.1.1 | [`model`] | the fit of Eqs. (4)-(5), the real roots of Eq. (6) |
 //! | 4 | [`limits`] | the rate-limit rule (48 halved below the peak) |
-//! | 3.4.1-3.5 | [`maneuver`] | the avoidance maneuver (filled by `plan`) |
+//! | 3.4.1-3.5 | [`maneuver`] | the avoidance maneuver: start points, profile, limits and matching, execution, samples |
+//! | 15 (DESIGN) | [`seam`] | a seam in the cell's coordinates (an arc or a line) as joint 9 |
 
 pub mod classes;
 pub mod intercept;
