@@ -54,6 +54,33 @@ const MAX_STEPS: usize = 1000;
 /// Samples of `f` on the remaining interval when the bound iteration gives no root.
 const SAMPLES: usize = 64;
 
+/// Most roots [`roots_in`] reports in one interval (its caller, the event search of a trace
+/// step, looks for turning points and inflections, a few a step at most); the value is
+/// empirical.
+const MAX_ROOTS_IN: usize = 8;
+
+/// [`roots_in`] restarts its search this far past a root found, relative to the interval's
+/// length `h` (dimensionless): far above the rounding of the root, far below the distance
+/// between two events of one step; the value is empirical.
+const ROOT_RESTART_REL: f64 = 1e-9;
+
+/// The least interval length the restart of [`ROOT_RESTART_REL`] is taken of (in the unit of
+/// the series' parameter), so that an interval shortened to rounding still moves the search
+/// past its root; the value is empirical.
+const ROOT_RESTART_MIN_SPAN: f64 = 1e-12;
+
+/// Most outward moves of an analytic bracket end by `nudge_nonpositive` (each by
+/// [`NUDGE_REL`]): a few ulps in all, as its documentation says; the value is empirical.
+const NUDGE_PASSES: usize = 8;
+
+/// One outward move of `nudge_nonpositive`, relative to the bracket end (dimensionless): four
+/// machine epsilons, a few ulps.
+const NUDGE_REL: f64 = 4.0 * EPS;
+
+/// Safety factor on the rounding bound `(n + 1) ε (|f[0]| + Σ |f[i]| limitⁱ)` of the two
+/// sides compared by `certainly_no_root` (dimensionless); the value is empirical.
+const NO_ROOT_NOISE_FACTOR: f64 = 4.0;
+
 /// Which case of Fig. 10 applied, read from the quadratic part `q(x) = f0 + f1 x + f2 x²` of the
 /// normalised polynomial (`f0 > 0`).
 ///
@@ -233,7 +260,7 @@ fn certainly_no_root(f: &[f64], limit: f64) -> bool {
         rest = (rest + c.abs()) * limit;
     }
     let f0 = f[0].abs();
-    let noise = 4.0 * (f.len() + 1) as f64 * EPS * (f0 + rest);
+    let noise = NO_ROOT_NOISE_FACTOR * (f.len() + 1) as f64 * EPS * (f0 + rest);
     rest.is_finite() && f0 - rest > noise
 }
 
@@ -336,18 +363,18 @@ impl BoundFn {
 }
 
 /// The roots in `(0, h]` of the polynomial `f`, root by root with [`first_root_in`], each
-/// search restarted just past the previous root (at most 8).
+/// search restarted just past the previous root (at most `MAX_ROOTS_IN`, 8).
 pub fn roots_in(f: &[f64], h: f64) -> Vec<f64> {
     let mut out = Vec::new();
     let mut base = 0.0;
     let mut g = f.to_vec();
-    for _ in 0..8 {
+    for _ in 0..MAX_ROOTS_IN {
         match first_root_in(&g, h - base) {
             Some(r) if r > 0.0 => {
                 base += r;
                 out.push(base);
                 // continue just past this root
-                let nudge = 1e-9 * h.max(1e-12);
+                let nudge = ROOT_RESTART_REL * h.max(ROOT_RESTART_MIN_SPAN);
                 base += nudge;
                 if base >= h {
                     break;
@@ -425,11 +452,11 @@ fn doubling_bracket(func: &BoundFn, lo: f64, start: f64) -> Option<(f64, f64)> {
 /// not admit a second root.
 fn nudge_nonpositive(func: &BoundFn, hi: f64) -> f64 {
     let mut h = hi;
-    for _ in 0..8 {
+    for _ in 0..NUDGE_PASSES {
         if func.eval(h).0 <= 0.0 {
             return h;
         }
-        let next = h * (1.0 + 4.0 * EPS);
+        let next = h * (1.0 + NUDGE_REL);
         if !next.is_finite() {
             break;
         }

@@ -28,6 +28,7 @@
 // equations do; iterator chains would hide the correspondence with the paper.
 #![allow(clippy::needless_range_loop)]
 
+use crate::engine::follow::DIVISOR_FLOOR;
 use crate::error::SeriesError;
 use crate::kinematics::closed_loop::LoopPosture;
 use crate::kinematics::joints::{JointSet, Theta9Display, J1, J7, J9, LOOP_JOINTS};
@@ -43,6 +44,12 @@ pub const MAX_GUIDED: usize = 3;
 
 const N: usize = LOOP_JOINTS;
 const K: usize = MAX_ORDER + 2;
+
+/// With one guided side condition, its 1×1 system (`solve_small`: the target joint's virtual
+/// rate per unit guiding coefficient) is singular when that coefficient is below this in
+/// magnitude (in its unit): near the bottom of the normal `f64` range, so that only a
+/// coefficient that is zero but for rounding is refused; the value is empirical.
+const SINGLE_GUIDE_ZERO: f64 = 1e-300;
 
 /// What a joint does in an expansion.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -297,7 +304,7 @@ impl PassiveSolver {
             .iter()
             .flatten()
             .fold(0.0_f64, |m, x| m.max(x.abs()))
-            .max(1e-300);
+            .max(DIVISOR_FLOOR);
         let mut perm = [0, 1, 2, 3, 4, 5];
         let mut smallest = f64::INFINITY;
         for i in 0..6 {
@@ -756,7 +763,7 @@ fn solve_small(m: &Matrix3<f64>, b: &Vector3<f64>, n: usize) -> Option<[f64; 3]>
     match n {
         0 => Some(out),
         1 => {
-            if m[(0, 0)].abs() < 1e-300 {
+            if m[(0, 0)].abs() < SINGLE_GUIDE_ZERO {
                 return None;
             }
             out[0] = b[0] / m[(0, 0)];
