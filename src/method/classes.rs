@@ -17,7 +17,9 @@ use crate::kinematics::joints::{J7, J9};
 use crate::method::least_max::{least_max, LeastMax, STATIONARITY_TOL};
 use crate::method::locate::locate;
 use crate::method::singular::{located, smallest_actual_path_sigma, BIFURCATION_SIGMA};
-use crate::method::trace::{actual_path_segments, EventKind, Exit, Trace};
+use crate::method::trace::{
+    actual_path_segments, EventKind, Exit, Trace, SINGULAR_INFLECTION_RATIO,
+};
 
 /// A least-maximum deviation below this (rad) is a numerical zero: the path meets a true
 /// singularity (DESIGN 7.8).
@@ -289,7 +291,9 @@ pub fn classify(segments: &[Trace], min_sigma: f64, deviation: f64) -> PathClass
         let inflected = reversal.iter().any(|s| {
             s.events
                 .iter()
-                .filter(|e| e.kind == EventKind::Inflection && e.ratio.abs() > 1.0)
+                .filter(|e| {
+                    e.kind == EventKind::Inflection && e.ratio.abs() > SINGULAR_INFLECTION_RATIO
+                })
                 .count()
                 >= 2
                 && s.count(EventKind::Turning) >= 1

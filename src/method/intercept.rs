@@ -41,6 +41,11 @@ pub const INTERCEPT_RATIO: f64 = 6.0;
 /// [`INTERCEPT_RATIO`] on each rejection, Section 4.1).
 pub const MIN_INTERCEPT_RATIO: f64 = 0.1;
 
+/// An intercept within this of its adjusted path's start in θ9 (rad, or m on a line seam) is
+/// the start itself: θ7 was zero there already, and there is no intercept away from it. The
+/// value is empirical.
+const INTERCEPT_AT_START: f64 = 1e-9;
+
 /// An accepted intercept of the actual path.
 #[derive(Clone, Copy, Debug)]
 pub struct Intercept {
@@ -152,7 +157,7 @@ pub fn intercept(
     let Some(mut p) = f.find_zero_angle_derivative(start, &roles, J7, 0, 0.0, travel, true)? else {
         return Ok(None);
     };
-    if (p[J9] - start[J9]).abs() < 1e-9 {
+    if (p[J9] - start[J9]).abs() < INTERCEPT_AT_START {
         // θ7 is already zero at the start: no intercept away from it
         return Ok(None);
     }

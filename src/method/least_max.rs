@@ -14,6 +14,7 @@
 //! bifurcation of Tables 2 and 3), by secant iteration.
 
 use crate::engine::follow::{Follower, MIN_STEP};
+use crate::engine::march::{MAX_RESTORE_PASSES, MAX_STEP_GROWTH, RESTORE_AGREEMENT};
 use crate::engine::series::{
     expand, Expansion, Role, Roles, SideCondition, StepStart, VirtualDisplacement, VirtualDriver,
 };
@@ -25,6 +26,28 @@ use crate::method::locate::locate;
 /// Stationarity residual at which the least-maximum search stops: the largest
 /// |∂θ7/∂θ4|, |∂θ7/∂θ5|, |∂θ7/∂θ6p| left (dimensionless).
 pub const STATIONARITY_TOL: f64 = 1e-12;
+
+/// The restoring length (and planned corrector length) of the least-maximum search's first
+/// step, and the longest it plans for a later one (in the series' parameter); the value is
+/// empirical.
+const MAX_RESTORE_OVER: f64 = 1.0;
+
+/// [`restored_exactly`] gives up where one pass shortens the step to less than this fraction
+/// of the restoring length it was expanded with (dimensionless): the step then shrinks faster
+/// than the length (at low orders on the MA1400) and the passes would not settle. The value is
+/// empirical.
+const RESTORE_MIN_SHRINK: f64 = 0.5;
+
+/// The first secant step of [`zero_deviation_deflection`] (rad of deflection): the second
+/// point is this far above the guess. The value is empirical.
+const ZERO_DEVIATION_SECANT_STEP_RAD: f64 = 1e-4;
+
+/// Most secant iterations of [`zero_deviation_deflection`]; the value is empirical.
+const ZERO_DEVIATION_SECANT_ITERATIONS: usize = 30;
+
+/// [`zero_deviation_deflection`] stops once the least-maximum deviation |θ7| is below this
+/// (rad); the value is empirical.
+const ZERO_DEVIATION_SECANT_TOL_RAD: f64 = 1e-13;
 
 /// The result of the least-maximum search.
 #[derive(Clone, Copy, Debug)]
@@ -77,16 +100,16 @@ fn restored_exactly(
     h: f64,
 ) -> Result<Option<(Expansion, f64)>, SeriesError> {
     let mut h = h;
-    if h >= over * (1.0 - 1e-12) {
+    if h >= over * (1.0 - RESTORE_AGREEMENT) {
         return Ok(None);
     }
-    for _ in 0..8 {
+    for _ in 0..MAX_RESTORE_PASSES {
         let e = expand(&st.planned_over(h), &least_max_roles(h), f.settings.order)?;
         let h2 = f.allowed_step(&e, h);
-        if h2 >= h * (1.0 - 1e-12) {
+        if h2 >= h * (1.0 - RESTORE_AGREEMENT) {
             return Ok(Some((e, h)));
         }
-        if h2 < 0.5 * h || h2 < MIN_STEP {
+        if h2 < RESTORE_MIN_SHRINK * h || h2 < MIN_STEP {
             return Ok(None);
         }
         h = h2;
@@ -100,7 +123,7 @@ fn restored_exactly(
 /// closed to [`CLOSED_AT_LEAST_MAX`].
 pub fn least_max(f: &Follower, start: &LoopPosture, tol: f64) -> Result<LeastMax, SeriesError> {
     let mut q = *start;
-    let mut over = 1.0;
+    let mut over = MAX_RESTORE_OVER;
     for steps in 0..f.settings.max_steps {
         let st = f.step_start(&q, over);
         let e = expand(&st, &least_max_roles(over), f.settings.order)?;
@@ -124,7 +147,7 @@ pub fn least_max(f: &Follower, start: &LoopPosture, tol: f64) -> Result<LeastMax
         let step = f.finish_step(&q, e, &mut h)?;
         q = step.end;
         // plan the next restore over twice this step (a step may at most double), at most 1
-        over = (2.0 * step.h).min(1.0);
+        over = (MAX_STEP_GROWTH * step.h).min(MAX_RESTORE_OVER);
     }
     Err(SeriesError::TooManySteps {
         what: Move::LeastMax,
@@ -166,11 +189,11 @@ pub fn zero_deviation_deflection(
     least_max_at: &dyn Fn(f64) -> Result<LeastMax, SeriesError>,
     guess: f64,
 ) -> Result<(f64, LeastMax), SeriesError> {
-    let (mut a, mut b) = (guess, guess + 1e-4);
+    let (mut a, mut b) = (guess, guess + ZERO_DEVIATION_SECANT_STEP_RAD);
     let (mut fa, mut lb) = (least_max_at(a)?.q[J7], least_max_at(b)?);
-    for _ in 0..30 {
+    for _ in 0..ZERO_DEVIATION_SECANT_ITERATIONS {
         let fb = lb.q[J7];
-        if fb.abs() < 1e-13 || fb == fa {
+        if fb.abs() < ZERO_DEVIATION_SECANT_TOL_RAD || fb == fa {
             break;
         }
         let c = b - fb * (b - a) / (fb - fa);

@@ -3,6 +3,10 @@
 //! actual path, otherwise, the avoidance maneuver isn't needed". The maneuver's own limits
 //! (Eqs. (1)-(3)) belong to [`crate::method::maneuver`].
 
+/// [`halving_limit`] halves the rate limit no further than this (|C4/C9|, dimensionless), so
+/// that a zero peak ends the halving; the value is empirical.
+const MIN_HALVED_LIMIT: f64 = 1e-6;
+
 /// The paper's Limit rule for a through path (DESIGN 4.5): the rate limit (|C4/C9|,
 /// dimensionless) halved until it is below the peak |C4/C9| of the actual path, with the sign
 /// against the peak's: the maneuver's own C4/C9, which joins the actual path's two branches
@@ -10,7 +14,7 @@
 /// of Table 2, sign included.
 pub fn halving_limit(rate_limit: f64, peak: f64) -> f64 {
     let mut limit = rate_limit;
-    while limit > peak.abs() && limit > 1e-6 {
+    while limit > peak.abs() && limit > MIN_HALVED_LIMIT {
         limit *= 0.5;
     }
     -limit * peak.signum()

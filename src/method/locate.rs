@@ -7,12 +7,18 @@
 //! the tool on the actual path. Angles in radians, θ9 in the loop sign.
 
 use crate::engine::follow::{Follower, Step};
+use crate::engine::march::NOTHING_TO_MOVE_RAD;
 use crate::engine::series::Roles;
 use crate::error::SeriesError;
 use crate::kinematics::closed_loop::{LoopPosture, CLOSED_TO_ROUNDING};
 use crate::kinematics::joints::{
     angle_diff, wrap_wrist_rolls, ADJUSTED, J4, J5, J6, J7, J9, LEAST_MAX, ROBOT,
 };
+
+/// The flipped wrist's point on the actual path is a second inverse-kinematic branch when its
+/// θ4 differs from the first's by more than this (rad; the two branches are about π apart);
+/// nearer, the Newton corrector has returned to the first branch. The value is empirical.
+const DISTINCT_BRANCH_RAD: f64 = 0.5;
 
 /// A closed posture of the loop to start from: the construction posture, which is exact for the
 /// `tcp` tilt; for `pivot` it is corrected with joints 1, 2, 3, 5, 7, 8 (joints 4, 6, 9 held),
@@ -31,7 +37,7 @@ pub fn closed_start(f: &Follower) -> Result<LoopPosture, SeriesError> {
 pub fn locate(f: &Follower) -> Result<LoopPosture, SeriesError> {
     let q = closed_start(f)?;
     let target = f.lp.reference[J5];
-    if (q[J5] - target).abs() < 1e-15 {
+    if (q[J5] - target).abs() < NOTHING_TO_MOVE_RAD {
         return Ok(q);
     }
     let roles = Roles::with_passive(&LEAST_MAX);
@@ -54,7 +60,7 @@ pub fn actual_path_points(f: &Follower, theta9: f64) -> Result<Vec<LoopPosture>,
     let b = f.correct(&flipped_wrist(&a), &ROBOT)?;
     let mut out = vec![wrap_wrist_rolls(a)];
     let b = wrap_wrist_rolls(b);
-    if (angle_diff(b[J4], a[J4])).abs() > 0.5 {
+    if (angle_diff(b[J4], a[J4])).abs() > DISTINCT_BRANCH_RAD {
         out.push(b);
     }
     Ok(out)

@@ -9,6 +9,50 @@ use crate::method::trace::Trace;
 use nalgebra::{Matrix4, Vector4};
 use serde::Serialize;
 
+/// The model is fitted over the inner third of the window (DESIGN 7.11): the samples with
+/// |s| ≤ window / this (dimensionless), where Fig. 7(b) fits it locally.
+const INNER_WINDOW_DIVISOR: f64 = 3.0;
+
+/// The coarse scan of the θ4 offset: this many grid points either side of zero
+/// ([`OFFSET_COARSE_GRID_DEG`] apart, so ±90°); the value is empirical.
+const OFFSET_COARSE_STEPS: i32 = 18;
+
+/// Spacing of the coarse scan of the θ4 offset (deg); the value is empirical.
+const OFFSET_COARSE_GRID_DEG: f64 = 5.0;
+
+/// Spacings of the two refinements of the θ4 offset about the best so far (deg); the values
+/// are empirical.
+const OFFSET_REFINE_GRIDS_DEG: [f64; 2] = [0.5, 0.05];
+
+/// Grid points either side of the best offset in each refinement of
+/// [`OFFSET_REFINE_GRIDS_DEG`] (a refinement spans ± the previous grid's spacing); the value
+/// is empirical.
+const OFFSET_REFINE_STEPS: i32 = 10;
+
+/// Values of s at which Eq. (6)'s real roots are counted against the traced points (DESIGN
+/// 7.11).
+const ROOT_COUNT_POINTS: usize = 61;
+
+/// The s values of the root count span this fraction of the inner window either side of zero
+/// (dimensionless): just inside it, so that the end samples do not count twice; the value is
+/// empirical.
+const ROOT_COUNT_SPAN: f64 = 0.98;
+
+/// Samples with |cos θ| below this (dimensionless; θ within about 10° of a pole of tan θ) are
+/// left out of the fit; the value is empirical.
+const MIN_ABS_COS: f64 = 0.17;
+
+/// Fewest samples a fit of the four coefficients is made from; the value is empirical.
+const MIN_FIT_POINTS: usize = 8;
+
+/// A coefficient of Eq. (6) below this in magnitude (rad) is zero: the leading one, s, gives a
+/// root t = 0 and a polynomial of lower degree; the value is empirical.
+const NEGLIGIBLE_COEFF: f64 = 1e-15;
+
+/// An eigenvalue of the companion matrix of Eq. (6) is a real root when its imaginary part is
+/// within this of max(1, |real part|) (dimensionless); the value is empirical.
+const REAL_ROOT_IM_REL: f64 = 1e-7;
+
 /// Fit of the kinematic model of Section 4.1.1: `s − s0 = d(θ) tan θ`,
 /// `d = d0 + dc cos θ + ds sin θ` (rad), with `θ = θ4 − θ4ref − offset` and `s = θ9 − θ9ref`
 /// (paper sign): linear least squares over the inner third of the window for each θ4 offset of
@@ -68,24 +112,25 @@ pub fn fit_model(segments: &[Trace], lm: &LoopPosture, window: f64) -> Option<Mo
             }
         }
     };
-    for k in -18..18 {
-        consider((5.0 * k as f64).to_radians(), &mut best);
+    for k in -OFFSET_COARSE_STEPS..OFFSET_COARSE_STEPS {
+        consider((OFFSET_COARSE_GRID_DEG * k as f64).to_radians(), &mut best);
     }
-    for grid in [0.5f64, 0.05] {
+    for grid in OFFSET_REFINE_GRIDS_DEG {
         let centre = best.as_ref()?.0;
-        for k in -10..=10 {
+        for k in -OFFSET_REFINE_STEPS..=OFFSET_REFINE_STEPS {
             consider(centre + (grid * k as f64).to_radians(), &mut best);
         }
     }
     let (offset, x, rms) = best?;
     let (d0, dc, ds, s0) = (x[0], x[1], x[2], x[3]);
-    let n = 61;
+    let n = ROOT_COUNT_POINTS;
     let mut agree = 0;
     let mut max_roots = 0;
     let mut max_traced = 0;
     for i in 0..n {
         // stay just inside the window so the end samples do not count twice
-        let s = (-0.98 + 1.96 * i as f64 / (n - 1) as f64) * window / 3.0;
+        let s = (-ROOT_COUNT_SPAN + 2.0 * ROOT_COUNT_SPAN * i as f64 / (n - 1) as f64) * window
+            / INNER_WINDOW_DIVISOR;
         let roots = quartic_real_roots(s - s0, d0, dc, ds);
         let traced: usize = segments
             .iter()
@@ -147,7 +192,7 @@ fn model_points(segments: &[Trace], s_ref: f64, window: f64) -> Vec<(f64, f64, f
         .flat_map(|seg| seg.samples.iter())
         .filter_map(|smp| {
             let s = theta9_paper(smp.q[J9]) - s_ref;
-            (s.abs() <= window / 3.0).then(|| {
+            (s.abs() <= window / INNER_WINDOW_DIVISOR).then(|| {
                 let (sin, cos) = smp.q[J4].sin_cos();
                 (sin, cos, s)
             })
@@ -157,7 +202,7 @@ fn model_points(segments: &[Trace], s_ref: f64, window: f64) -> Vec<(f64, f64, f
 
 /// Linear least squares of `s = s0 + d0 tan θ + dc sin θ + ds sin θ tan θ` with
 /// `θ = θ4 − theta4_ref`, over the [`model_points`] away from the poles of tan θ
-/// (|cos θ| ≥ 0.17); the coefficients `(d0, dc, ds, s0)` and the RMS residual.
+/// (|cos θ| ≥ [`MIN_ABS_COS`]); the coefficients `(d0, dc, ds, s0)` and the RMS residual.
 fn fit_model_at(points: &[(f64, f64, f64)], theta4_ref: f64) -> Option<(Vector4<f64>, f64)> {
     let (sr, cr) = theta4_ref.sin_cos();
     let mut ata = Matrix4::<f64>::zeros();
@@ -167,7 +212,7 @@ fn fit_model_at(points: &[(f64, f64, f64)], theta4_ref: f64) -> Option<(Vector4<
         // θ = θ4 − θ4ref: sin θ = sin θ4 cos θ4ref − cos θ4 sin θ4ref, and so on
         let sin = sa * cr - ca * sr;
         let cos = ca * cr + sa * sr;
-        if cos.abs() < 0.17 {
+        if cos.abs() < MIN_ABS_COS {
             continue;
         }
         let tan = sin / cos;
@@ -176,7 +221,7 @@ fn fit_model_at(points: &[(f64, f64, f64)], theta4_ref: f64) -> Option<(Vector4<
         atb += row * s;
         rows.push((row, s));
     }
-    if rows.len() < 8 {
+    if rows.len() < MIN_FIT_POINTS {
         return None;
     }
     let x = ata.lu().solve(&atb)?;
@@ -194,11 +239,11 @@ pub fn quartic_real_roots(s: f64, d0: f64, dc: f64, ds: f64) -> usize {
     let c = [-s, 2.0 * (d0 + dc), 4.0 * ds, 2.0 * (d0 - dc), s];
     // leading coefficient s; for s = 0 the polynomial has a root at t = 0 and lower degree
     let lead = c[4];
-    if lead.abs() < 1e-15 {
+    if lead.abs() < NEGLIGIBLE_COEFF {
         // s = 0: t = 0 and the roots of 2(d0 − dc) t² + 4 ds t + 2(d0 + dc)
         let (a, b, cc) = (c[3], c[2], c[1]);
-        return 1 + if a.abs() < 1e-15 {
-            usize::from(b.abs() > 1e-15)
+        return 1 + if a.abs() < NEGLIGIBLE_COEFF {
+            usize::from(b.abs() > NEGLIGIBLE_COEFF)
         } else if b * b - 4.0 * a * cc >= 0.0 {
             2
         } else {
@@ -215,7 +260,7 @@ pub fn quartic_real_roots(s: f64, d0: f64, dc: f64, ds: f64) -> usize {
     ]);
     let ev = m.complex_eigenvalues();
     ev.iter()
-        .filter(|z| z.im.abs() <= 1e-7 * z.re.abs().max(1.0))
+        .filter(|z| z.im.abs() <= REAL_ROOT_IM_REL * z.re.abs().max(1.0))
         .count()
 }
 

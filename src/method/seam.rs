@@ -18,6 +18,18 @@ use crate::kinematics::robot::DOF;
 use crate::method::least_max::{least_max, STATIONARITY_TOL};
 use crate::method::locate::locate;
 
+/// The first secant step of [`equivalent_deflection`] (rad of deflection): the second point is
+/// this far above δ = θ7*. The value is empirical.
+const EQUIVALENT_SECANT_STEP_RAD: f64 = 1e-3;
+
+/// Most secant iterations of [`equivalent_deflection`] before it gives up (the deviation is
+/// then not monotone there); the value is empirical.
+const EQUIVALENT_SECANT_ITERATIONS: usize = 40;
+
+/// [`equivalent_deflection`] has converged when the deviation at its deflection is within this
+/// of the seam's (rad of deviation); the value is empirical.
+const EQUIVALENT_SECANT_TOL_RAD: f64 = 1e-12;
+
 /// The least-maximum deviation θ7* (rad, signed) of the paper's `tcp` construction at
 /// deflection `deflection_rad` with `pivot_m`, at the reference posture `reference` (the
 /// model's where `None`).
@@ -56,10 +68,10 @@ pub fn equivalent_deflection(
     let g = |d: f64| -> Result<f64, SeriesError> {
         Ok(deviation_at(model, reference, settings, pivot_m, d)? - deviation_rad)
     };
-    let (mut a, mut b) = (deviation_rad, deviation_rad + 1e-3);
+    let (mut a, mut b) = (deviation_rad, deviation_rad + EQUIVALENT_SECANT_STEP_RAD);
     let (mut ga, mut gb) = (g(a)?, g(b)?);
-    for _ in 0..40 {
-        if gb.abs() < 1e-12 {
+    for _ in 0..EQUIVALENT_SECANT_ITERATIONS {
+        if gb.abs() < EQUIVALENT_SECANT_TOL_RAD {
             return Ok(Some(b));
         }
         if gb == ga {

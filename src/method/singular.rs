@@ -28,6 +28,12 @@ pub use crate::method::region::{
 /// singularity (a numerical zero for unit screws with moments of order 1 m).
 pub const BIFURCATION_SIGMA: f64 = 1e-7;
 
+/// Relative margin (dimensionless) taken off the Cholesky lower bound on a Gram matrix's
+/// smallest eigenvalue in [`smallest_actual_path_sigma`], for the rounding of the
+/// factorisation, so that the bound stays below the eigenvalue it skips; the value is
+/// empirical.
+const GRAM_BOUND_MARGIN: f64 = 1e-9;
+
 /// `f` with the least-maximum point of `lm` as its singular point: its actual-path steps are
 /// then limited as Section 3.4 says.
 pub fn located<'a>(f: &Follower<'a>, lm: &LeastMax) -> Follower<'a> {
@@ -149,8 +155,7 @@ pub fn smallest_actual_path_sigma(
                     let inv = c.inverse();
                     let norm = (inv * inv).norm();
                     if norm.is_finite() && norm > 0.0 {
-                        // a relative margin for the rounding of the factorisation
-                        norm.sqrt().recip() * (1.0 - 1e-9)
+                        norm.sqrt().recip() * (1.0 - GRAM_BOUND_MARGIN)
                     } else {
                         0.0
                     }

@@ -68,6 +68,11 @@ pub const SWITCH_TO_J9: f64 = 1.5;
 /// Below this |θ7| (rad) the adjusted path's virtual displacement is driven by joint 6p.
 pub const USE_6P_BELOW: f64 = 1e-3;
 
+/// An inflection is a singular feature of Section 3.4 (and counts towards an inflected class)
+/// where |C4/C9| peaks above this (dimensionless): joint 4 turning faster than joint 9; the
+/// far-field extrema of a gently varying slope stay below it.
+pub(crate) const SINGULAR_INFLECTION_RATIO: f64 = 1.0;
+
 /// θ9 within this of an end of a trace's interval is at it (rad, or m on a line seam): a
 /// trace driven by joint 4 stops its last step this far outside the interval, and one driven
 /// by joint 9 that comes this close has left it; well above the rounding of θ9 (1e-16 at
@@ -142,7 +147,7 @@ impl Event {
     pub fn is_singular_feature(&self) -> bool {
         match self.kind {
             EventKind::Turning => true,
-            EventKind::Inflection => self.steepest && self.ratio.abs() > 1.0,
+            EventKind::Inflection => self.steepest && self.ratio.abs() > SINGULAR_INFLECTION_RATIO,
         }
     }
 }

@@ -59,6 +59,18 @@ pub const MAX_MATCHING_PASSES: usize = 16;
 /// The matched peak is the rate limit (the plan's `limit_active`) when within this of it,
 /// relative (dimensionless): the rounding of a peak clipped to the limit.
 pub const LIMIT_ACTIVE_REL: f64 = 1e-12;
+/// The nudges tried past the root of `F(τ)` that `first_feasible` finds by Appendix B's
+/// lower-bound iteration, in turn until the point is usable (relative to max(1, h), h the
+/// step): the root meets the acceleration limit exactly, and the least nudge past it makes it
+/// hold. The values are empirical.
+const ROOT_NUDGES: [f64; 4] = [0.0, 1e-14, 1e-12, 1e-10];
+/// Most halvings of `first_feasible`'s bisection: about 50 bring the bracket to
+/// [`FEASIBLE_BISECTION_REL`] of the step, so the cap does not end it on finite input; the
+/// value is empirical.
+const FEASIBLE_BISECTIONS: usize = 100;
+/// `first_feasible`'s bisection stops at a bracket this small relative to the step h
+/// (dimensionless): a few ulps of the step parameter.
+const FEASIBLE_BISECTION_REL: f64 = 1e-15;
 
 /// The limits of the maneuver, in the paper's normalised form (Section 4): at a traversal rate
 /// C9 = 1 rad/s.
@@ -497,7 +509,7 @@ fn first_feasible(
             }
             if let Some(t) = crate::engine::roots::first_root_in(&fc[..=p], h) {
                 // the root meets the limit exactly; the least nudge past it makes it hold
-                for nudge in [0.0, 1e-14, 1e-12, 1e-10] {
+                for nudge in ROOT_NUDGES {
                     let t1 = (t + nudge * h.max(1.0)).min(h);
                     if ok(t1) {
                         return t1;
@@ -507,14 +519,14 @@ fn first_feasible(
         }
     }
     let (mut lo, mut hi) = (0.0, h);
-    for _ in 0..100 {
+    for _ in 0..FEASIBLE_BISECTIONS {
         let mid = 0.5 * (lo + hi);
         if ok(mid) {
             hi = mid;
         } else {
             lo = mid;
         }
-        if hi - lo <= 1e-15 * h {
+        if hi - lo <= FEASIBLE_BISECTION_REL * h {
             break;
         }
     }

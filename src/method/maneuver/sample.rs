@@ -41,6 +41,11 @@ impl TrajectorySample {
 /// The most samples one trajectory may have: at 1 ms, some 28 hours of motion.
 pub const MAX_SAMPLES: usize = 100_000_000;
 
+/// Added to the number of sample periods in the crossing's duration before it is rounded down
+/// (periods): a duration that is a whole number of periods but for rounding keeps its last
+/// sample. The value is empirical.
+const SAMPLE_COUNT_SLACK: f64 = 1e-9;
+
 /// Samples the crossing every `period_s` seconds at traversal rate `c9` (rad/s), from its first
 /// step's start to its last step's end; `None` where that would be more than [`MAX_SAMPLES`].
 pub fn sample_crossing(
@@ -55,7 +60,7 @@ pub fn sample_crossing(
     let theta9_0 = first.entry_exit(sigma).0;
     let theta9_end = last.entry_exit(sigma).1;
     let duration = (theta9_end - theta9_0) * sigma / c9;
-    let n = duration / period_s + 1e-9;
+    let n = duration / period_s + SAMPLE_COUNT_SLACK;
     if n.is_nan() || n >= MAX_SAMPLES as f64 {
         return None;
     }
@@ -151,6 +156,18 @@ fn evaluate(
 /// the largest.
 pub const PEAK_SCAN_POINTS: usize = 64;
 
+/// Relative margin (dimensionless) added to `rate_bound`'s `Σ |cₖ| hᵏ`, for the rounding of
+/// the bound and of the evaluated rates; the value is empirical.
+const RATE_BOUND_MARGIN: f64 = 1e-12;
+
+/// `golden_max` stops once its bracket is this small relative to the interval it started from
+/// (dimensionless; DESIGN 14.2).
+const GOLDEN_TOL_REL: f64 = 1e-13;
+
+/// Most golden-section iterations of `golden_max` (each shrinks the bracket by 0.618, so some
+/// 62 reach [`GOLDEN_TOL_REL`]); the value is empirical.
+const GOLDEN_MAX_ITERATIONS: usize = 200;
+
 /// The largest |dθj/dθ9| of a physical joint over the crossing.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct PeakRate {
@@ -240,19 +257,18 @@ fn rate_bound(e: &Expansion, j: usize, roll_sign: f64, h: f64) -> f64 {
     for k in (0..p).rev() {
         bound = bound * h + coefficient(k).abs();
     }
-    // a margin for the rounding of the bound and of the evaluated rates
-    bound * (1.0 + 1e-12)
+    bound * (1.0 + RATE_BOUND_MARGIN)
 }
 
-/// The maximum of `f` on `[a, b]` by golden-section search (to 1e-13 of the interval), with
+/// The maximum of `f` on `[a, b]` by golden-section search (to [`GOLDEN_TOL_REL`] of the interval), with
 /// where it is: `f` is taken to be unimodal there (a neighbourhood of the scan's largest value).
 fn golden_max(f: impl Fn(f64) -> f64, mut a: f64, mut b: f64) -> (f64, f64) {
     let g = 0.5 * (5f64.sqrt() - 1.0);
-    let tol = 1e-13 * (b - a).abs().max(f64::MIN_POSITIVE);
+    let tol = GOLDEN_TOL_REL * (b - a).abs().max(f64::MIN_POSITIVE);
     let mut c = b - g * (b - a);
     let mut d = a + g * (b - a);
     let (mut fc, mut fd) = (f(c), f(d));
-    for _ in 0..200 {
+    for _ in 0..GOLDEN_MAX_ITERATIONS {
         if (b - a).abs() <= tol {
             break;
         }
