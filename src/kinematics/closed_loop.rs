@@ -32,6 +32,17 @@ use serde::{Deserialize, Serialize};
 /// Default distance of the joint-9 pivot beyond the TCP (Table 1, row J8: d = 0.300 m).
 pub const DEFAULT_PIVOT_M: f64 = 0.3;
 
+/// An arc seam's circle starts in the direction from its pivot axis to the reference TCP
+/// (DESIGN 15.1); where the TCP is nearer the axis than this (m) that direction is undefined and
+/// any normal of the axis is taken. (Loading a task refuses a pivot axis within 1e-6 m of the
+/// TCP, DESIGN 15.1.) The value is empirical.
+const MIN_RADIAL_M: f64 = 1e-12;
+
+/// `any_normal` crosses its vector with the x axis when the vector's |x| component is below
+/// this (dimensionless, of a unit vector), else with the y axis, so that the two are never
+/// near parallel; the value is empirical.
+const ANY_NORMAL_SWITCH: f64 = 0.9;
+
 /// A posture of the loop: θ1..θ5, the combined θ6, θ7, θ8, θ9 (rad, D-H loop sign), indexed by
 /// [`crate::kinematics::joints`]' `J1` … `J9`.
 pub type LoopPosture = [f64; LOOP_JOINTS];
@@ -116,7 +127,7 @@ impl Seam {
                 let radial = radial_from_axis(&pivot_point, &a, &tcp);
                 let r = radius_m.unwrap_or_else(|| radial.norm());
                 let out = radial
-                    .try_normalize(1e-12)
+                    .try_normalize(MIN_RADIAL_M)
                     .unwrap_or_else(|| any_normal(&a));
                 let tcp0 = pivot_point + out * r;
                 let frame = aim(x_ref, &w6, &(-out), &tcp0);
@@ -169,7 +180,7 @@ fn aim(
 
 /// A unit vector normal to `v`.
 fn any_normal(v: &Vector3<f64>) -> Vector3<f64> {
-    let t = if v.x.abs() < 0.9 {
+    let t = if v.x.abs() < ANY_NORMAL_SWITCH {
         Vector3::x()
     } else {
         Vector3::y()

@@ -12,6 +12,18 @@
 use nalgebra::{Isometry3, Point3, Translation3, Unit, UnitQuaternion, Vector3, Vector6};
 use std::ops::{Add, AddAssign, Mul, Neg, Sub, SubAssign};
 
+/// Two unit axis directions are parallel (or anti-parallel) to rounding when the length of
+/// their cross product, the sine of the angle between them, is below this (dimensionless): then
+/// [`line_distance`] measures the distance between parallel lines, and the maneuver's
+/// `align_virtual_wrist` finds the direction ω6 × ω5 undefined and leaves the virtual wrist as
+/// it is. The value is empirical.
+pub(crate) const PARALLEL_SINE: f64 = 1e-12;
+
+/// [`closest_points`] takes two lines as parallel when `|a|²|b|² − (a·b)²` of their directions
+/// `a`, `b` (that is `|a × b|²`, the squared sine of their angle for unit directions) is below
+/// this (dimensionless; a sine below 1e-7). The value is empirical.
+const PARALLEL_SINE_SQUARED: f64 = 1e-14;
+
 /// A screw `(ω; v)`; see the module documentation for the units of each kind of screw.
 #[derive(Clone, Copy, Debug, PartialEq, Default)]
 pub struct Screw {
@@ -186,7 +198,7 @@ pub fn line_distance(a: &Screw, b: &Screw) -> f64 {
     let pb = b.point_on_line();
     let n = a.w.cross(&b.w);
     let d = pb - pa;
-    if n.norm() < 1e-12 {
+    if n.norm() < PARALLEL_SINE {
         (d - a.w * d.dot(&a.w)).norm()
     } else {
         d.dot(&n).abs() / n.norm()
@@ -202,7 +214,7 @@ pub fn closest_points(a: &Screw, b: &Screw) -> Option<(Point3<f64>, Point3<f64>)
     let r = pa - pb;
     let (uu, uw, ww) = (u.dot(&u), u.dot(&w), w.dot(&w));
     let den = uu * ww - uw * uw;
-    if den.abs() < 1e-14 {
+    if den.abs() < PARALLEL_SINE_SQUARED {
         return None;
     }
     let (ur, wr) = (u.dot(&r), w.dot(&r));

@@ -19,6 +19,15 @@ use crate::kinematics::screw::{closest_points, line_distance, Screw};
 use nalgebra::{Point3, Vector3};
 use serde::Serialize;
 
+/// The default [`Tolerance::length_m`] (m): 10 µm (DESIGN 2.4), well below any wrist offset of
+/// an industrial robot and well above the rounding of vendor URDFs (`rpy` written to 4-10
+/// digits).
+const DEFAULT_LENGTH_TOL_M: f64 = 1e-5;
+
+/// The default [`Tolerance::angle_rad`] (rad): 10 µrad (DESIGN 2.4), for the same reasons as
+/// [`DEFAULT_LENGTH_TOL_M`].
+const DEFAULT_ANGLE_TOL_RAD: f64 = 1e-5;
+
 /// Tolerances of the classification.
 #[derive(Clone, Copy, Debug)]
 pub struct Tolerance {
@@ -33,8 +42,8 @@ impl Default for Tolerance {
     /// the rounding of vendor URDFs (`rpy` written to 4-10 digits).
     fn default() -> Self {
         Tolerance {
-            length_m: 1e-5,
-            angle_rad: 1e-5,
+            length_m: DEFAULT_LENGTH_TOL_M,
+            angle_rad: DEFAULT_ANGLE_TOL_RAD,
         }
     }
 }

@@ -76,6 +76,11 @@ pub enum PostureError {
 /// limit in degrees.
 pub const LIMIT_SLACK_RAD: f64 = 1e-9;
 
+/// Two candidate joint-5 angles of [`nearest_parallel_theta5`] as near as each other to the
+/// given θ5 within this (rad) are a tie, which goes to the one found first (ω6 = +ω4, then the
+/// smaller angle; DESIGN 13.3). The value is empirical.
+const THETA5_TIE_RAD: f64 = 1e-12;
+
 /// The index (0-5) of a chain joint named `name`: its URDF name, or `j1` … `j6` by number
 /// where no moving joint of the chain has that name.
 pub fn joint_index(robot: &Robot, name: &str) -> Result<usize, PostureError> {
@@ -117,6 +122,19 @@ pub fn named_posture(robot: &Robot, angles: &[(&str, f64)]) -> Result<[f64; DOF]
 pub const IK_TOLERANCE: f64 = 1e-12;
 /// Most damped Newton iterations of [`solve_tcp`].
 pub const IK_MAX_ITERATIONS: usize = 500;
+/// The damping λ the Levenberg-Marquardt iteration of [`solve_tcp`] starts from (DESIGN 13.2;
+/// in the unit of JᵀJ).
+const IK_INITIAL_DAMPING: f64 = 1e-3;
+/// λ is multiplied by this after a step that lowers |r| (DESIGN 13.2).
+const IK_DAMPING_DECREASE: f64 = 0.1;
+/// λ is multiplied by this after a step that does not lower |r|, or whose system is singular
+/// (DESIGN 13.2).
+const IK_DAMPING_INCREASE: f64 = 10.0;
+/// Most increases of λ in one iteration before [`solve_tcp`] gives up (DESIGN 13.2: up to 30).
+const IK_DAMPING_TRIES: usize = 30;
+/// The least damping λ (same unit as [`IK_INITIAL_DAMPING`]): the decreases stop here; the
+/// value is empirical.
+const IK_MIN_DAMPING: f64 = 1e-15;
 
 /// Inverse kinematics on position and direction (DESIGN 13.2): the posture nearest `seed` in
 /// the sense of damped Newton (Levenberg-Marquardt) from it, whose TCP is `tcp` (m, root frame)
@@ -140,7 +158,7 @@ pub fn solve_tcp(
     };
     let mut q = *seed;
     let mut r = residual(&q);
-    let mut lambda = 1e-3;
+    let mut lambda = IK_INITIAL_DAMPING;
     let mut iterations = 0;
     let done = |r: &Vector6<f64>| {
         r.fixed_rows::<3>(0).norm() < IK_TOLERANCE && r.fixed_rows::<3>(3).norm() < IK_TOLERANCE
@@ -162,10 +180,10 @@ pub fn solve_tcp(
         });
         let jt = j.transpose();
         let mut improved = false;
-        for _ in 0..30 {
+        for _ in 0..IK_DAMPING_TRIES {
             let a = jt * j + Matrix6::identity() * lambda;
             let Some(step) = a.lu().solve(&(jt * r)) else {
-                lambda *= 10.0;
+                lambda *= IK_DAMPING_INCREASE;
                 continue;
             };
             let trial: [f64; DOF] = std::array::from_fn(|i| q[i] - step[i]);
@@ -173,11 +191,11 @@ pub fn solve_tcp(
             if rt.norm() < r.norm() {
                 q = trial;
                 r = rt;
-                lambda = (lambda * 0.1).max(1e-15);
+                lambda = (lambda * IK_DAMPING_DECREASE).max(IK_MIN_DAMPING);
                 improved = true;
                 break;
             }
-            lambda *= 10.0;
+            lambda *= IK_DAMPING_INCREASE;
         }
         if !improved {
             break;
@@ -241,7 +259,7 @@ pub fn nearest_parallel_theta5(robot: &Robot, theta5: f64, tol_rad: f64) -> Opti
             let cand = (!inside(v), (v - theta5).abs(), v);
             let better = match best {
                 None => true,
-                Some(b) => (!cand.0 && b.0) || (cand.0 == b.0 && cand.1 < b.1 - 1e-12),
+                Some(b) => (!cand.0 && b.0) || (cand.0 == b.0 && cand.1 < b.1 - THETA5_TIE_RAD),
             };
             if better {
                 best = Some(cand);
@@ -330,6 +348,9 @@ pub struct ArmMeasures {
 pub const ELBOW_WARN_DEG: f64 = 10.0;
 /// Warn when the shoulder lever is below this (m).
 pub const SHOULDER_WARN_M: f64 = 0.05;
+/// Joints 2 and 3 are parallel, and the elbow angle is measured, when the sine of the angle
+/// between their axes is below this (dimensionless); the value is empirical.
+const ARM_PARALLEL_SINE: f64 = 1e-6;
 
 /// The wrist centre at `q`: the point of the joint-4 axis nearest the joint-5 axis (m).
 pub fn wrist_centre(robot: &Robot, q: &[f64; DOF]) -> Point3<f64> {
@@ -342,7 +363,7 @@ pub fn arm_measures(robot: &Robot, q: &[f64; DOF]) -> ArmMeasures {
     let s = robot.joint_screws(q);
     let w = wrist_centre(robot, q);
     let (s1, s2, s3) = (s[0], s[1], s[2]);
-    let parallel = s2.w.cross(&s3.w).norm() < 1e-6;
+    let parallel = s2.w.cross(&s3.w).norm() < ARM_PARALLEL_SINE;
     let elbow_deg = parallel.then(|| {
         // in the plane normal to ω3: the feet of the joint-2 axis and of W from the joint-3 axis
         let n = s3.w;

@@ -22,6 +22,7 @@ use crate::engine::series::{Role, Roles};
 use crate::error::SeriesError;
 use crate::kinematics::closed_loop::{ClosedLoop, ClosureError, LoopPosture};
 use crate::kinematics::joints::{angle_diff, J4, J5, J6, J7, J8, J9, ROBOT};
+use crate::kinematics::screw::PARALLEL_SINE;
 use crate::method::least_max::STATIONARITY_TOL;
 use crate::method::region::Side;
 use crate::method::trace::adjusted_roles;
@@ -37,10 +38,6 @@ pub const ACCELERATING_STEP_FRACTION: f64 = 0.3;
 /// accelerates all the way) is θ9ref; the rounding of the profile's knee and of a step's end,
 /// far below any step.
 pub const PHASE_BOUNDARY: f64 = 1e-12;
-/// Below this length of `ω6 × ω5` (dimensionless: the sine of the angle between the unit axes
-/// of joints 5 and 6) joint 7's direction target is undefined and [`align_virtual_wrist`]
-/// leaves the virtual wrist as it is: the two axes are parallel to rounding.
-pub const ALIGN_MIN_NORM: f64 = 1e-12;
 
 /// The part of the crossing a step or sample belongs to.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
@@ -211,7 +208,8 @@ pub fn align_virtual_wrist(lp: &ClosedLoop, q: &LoopPosture) -> LoopPosture {
     let (w5, a6, w7) = (s[J5].w, s[J6].w, s[J7].w);
     let w6 = s[J8].w;
     let target = w6.cross(&w5);
-    if target.norm() < ALIGN_MIN_NORM {
+    // joints 5 and 6 parallel to rounding: joint 7's direction target is undefined
+    if target.norm() < PARALLEL_SINE {
         return *q;
     }
     let target = target.normalize();

@@ -11,6 +11,10 @@ use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
 use std::path::Path;
 use urdf_rs::JointType;
 
+/// A joint axis written with a length below this (in the file's numbers) is zero and refused;
+/// the value is empirical.
+const ZERO_AXIS_NORM: f64 = 1e-12;
+
 /// The six moving joints of the span, every joint of it for listings, and the tip link frame
 /// at the zero posture (in the root frame).
 pub(super) struct Chain {
@@ -147,7 +151,7 @@ fn revolute(
     path: &Path,
 ) -> Result<RevoluteJoint, RobotError> {
     let a = Vector3::from(joint.axis.xyz.0);
-    if a.norm() < 1e-12 {
+    if a.norm() < ZERO_AXIS_NORM {
         return Err(RobotError::ZeroAxis {
             path: path.to_path_buf(),
             joint: joint.name.clone(),

@@ -18,6 +18,28 @@ pub const TOOL_AXIS_TOLERANCE_M: f64 = 1e-6;
 /// times the reach of the largest industrial arms.
 pub const MAX_REACH_M: f64 = 100.0;
 
+/// [`tool_direction`] takes the tip link origin's side of the wrist along the joint-6 axis when
+/// it is farther than this from the wrist point (m); nearer, the tip link's +z decides. The
+/// value is empirical.
+const TIP_ALONG_MIN_M: f64 = 1e-9;
+
+/// [`tool_direction`] takes the sense of the tip link's +z along the joint-6 axis when their
+/// dot product is larger than this in magnitude (dimensionless, unit vectors); smaller, the
+/// axis as written. The value is empirical.
+const TIP_Z_MIN: f64 = 1e-9;
+
+/// `align_rotation` returns the identity when the cross product of its two unit vectors is
+/// shorter than this (dimensionless, the sine of their angle) and they point the same way:
+/// near the bottom of the normal `f64` range, a sine that is zero but for rounding. The value
+/// is empirical.
+const NO_TURN_SINE: f64 = 1e-300;
+
+/// `align_rotation` turns about the cross product of its two unit vectors where its length, the
+/// sine of their angle, exceeds this times max(1, |cos|) (dimensionless), or where they point
+/// the same way; otherwise (opposite to rounding) about the fallback axis. The value is
+/// empirical.
+const CROSS_AXIS_MIN_SINE: f64 = 1e-12;
+
 /// A tool length (m) the TCP can be moved by: finite and not negative.
 pub(super) fn check_length(tool_length_m: f64, path: &Path) -> Result<(), RobotError> {
     if !tool_length_m.is_finite() || tool_length_m < 0.0 {
@@ -164,9 +186,9 @@ pub fn tool_direction(j5: &Screw, j6: &Screw, tip: &Isometry3<f64>) -> Vector3<f
     };
     let along = (tip_point - wrist).dot(&j6.w);
     let tip_z = (tip.rotation * Vector3::z()).dot(&j6.w);
-    if along.abs() > 1e-9 {
+    if along.abs() > TIP_ALONG_MIN_M {
         j6.w * along.signum()
-    } else if tip_z.abs() > 1e-9 {
+    } else if tip_z.abs() > TIP_Z_MIN {
         j6.w * tip_z.signum()
     } else {
         j6.w
@@ -184,10 +206,10 @@ fn align_rotation(
     let cross = from.cross(to);
     let sin = cross.norm();
     let cos = from.dot(to);
-    if sin < 1e-300 && cos > 0.0 {
+    if sin < NO_TURN_SINE && cos > 0.0 {
         return UnitQuaternion::identity();
     }
-    let axis = if sin > 1e-12 * cos.abs().max(1.0) || cos > 0.0 {
+    let axis = if sin > CROSS_AXIS_MIN_SINE * cos.abs().max(1.0) || cos > 0.0 {
         Unit::new_normalize(cross)
     } else {
         Unit::new_normalize(*fallback)
