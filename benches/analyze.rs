@@ -8,10 +8,10 @@
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use std::hint::black_box;
-use wristcross::case::analysis::analyze_case;
-use wristcross::case::analysis::StageTimes;
-use wristcross::kinematics::closed_loop::RobotModel;
-use wristcross::kinematics::robot::urdf::LoadOptions;
+use wristcross::case::analyze_case;
+use wristcross::case::StageTimes;
+use wristcross::kinematics::LoadOptions;
+use wristcross::kinematics::RobotModel;
 use wristcross::task::load_task;
 
 fn benches(c: &mut Criterion) {

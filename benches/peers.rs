@@ -35,21 +35,21 @@ use criterion::{criterion_group, criterion_main, Criterion};
 use nalgebra::{Isometry3, Matrix6, Vector6};
 use std::hint::black_box;
 use std::time::{Duration, Instant};
-use wristcross::case::setup::case_setup;
-use wristcross::engine::follow::{FollowSettings, Follower};
-use wristcross::engine::series::expand;
-use wristcross::kinematics::closed_loop::{physical_joints, ClosedLoop, LoopPosture, RobotModel};
+use wristcross::case::case_setup;
+use wristcross::engine::expand;
+use wristcross::engine::{FollowSettings, Follower};
 use wristcross::kinematics::joints::{
     theta9_paper, ACTUAL_BY_J4, ACTUAL_BY_J9, J4, J9, LOOP_JOINTS,
 };
-use wristcross::kinematics::robot::urdf::LoadOptions;
-use wristcross::kinematics::screw::Screw;
-use wristcross::method::least_max::{least_max, STATIONARITY_TOL};
-use wristcross::method::locate::{actual_path_points, locate};
-use wristcross::method::maneuver::execute::execute_maneuver;
-use wristcross::method::maneuver::plan::{plan_maneuver, ManeuverLimits};
-use wristcross::method::singular::located;
-use wristcross::method::trace::{actual_path_by_j4, actual_path_by_j9, trace_actual, Exit, Trace};
+use wristcross::kinematics::LoadOptions;
+use wristcross::kinematics::Screw;
+use wristcross::kinematics::{physical_joints, ClosedLoop, LoopPosture, RobotModel};
+use wristcross::method::execute_maneuver;
+use wristcross::method::located;
+use wristcross::method::{actual_path_by_j4, actual_path_by_j9, trace_actual, Exit, Trace};
+use wristcross::method::{actual_path_points, locate};
+use wristcross::method::{least_max, STATIONARITY_TOL};
+use wristcross::method::{plan_maneuver, ManeuverLimits};
 use wristcross::task::load_task;
 
 /// The series orders compared (the list).

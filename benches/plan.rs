@@ -12,16 +12,16 @@
 use criterion::{criterion_group, criterion_main, Criterion};
 use std::hint::black_box;
 use std::time::Instant;
-use wristcross::case::setup::case_setup;
-use wristcross::engine::follow::{FollowSettings, Follower};
-use wristcross::kinematics::closed_loop::{ClosedLoop, RobotModel};
+use wristcross::case::case_setup;
+use wristcross::engine::{FollowSettings, Follower};
 use wristcross::kinematics::joints::J9;
-use wristcross::kinematics::robot::urdf::LoadOptions;
-use wristcross::method::least_max::{least_max, STATIONARITY_TOL};
-use wristcross::method::locate::locate;
-use wristcross::method::maneuver::execute::{actual_segments, execute_maneuver, Span};
-use wristcross::method::maneuver::plan::{plan_maneuver, ManeuverLimits};
-use wristcross::method::singular::located;
+use wristcross::kinematics::LoadOptions;
+use wristcross::kinematics::{ClosedLoop, RobotModel};
+use wristcross::method::locate;
+use wristcross::method::located;
+use wristcross::method::{actual_segments, execute_maneuver, Span};
+use wristcross::method::{least_max, STATIONARITY_TOL};
+use wristcross::method::{plan_maneuver, ManeuverLimits};
 use wristcross::task::load_task;
 
 /// Stage times of one case (s): locate, plan, execute, actual path either side.

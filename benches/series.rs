@@ -10,13 +10,13 @@
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use std::hint::black_box;
-use wristcross::engine::follow::Follower;
-use wristcross::engine::series::expand;
-use wristcross::kinematics::closed_loop::{ClosedLoop, LoopSetup, TiltCentre, DEFAULT_PIVOT_M};
-use wristcross::kinematics::robot::urdf::LoadOptions;
-use wristcross::method::least_max::{least_max, least_max_roles};
-use wristcross::method::locate::actual_path_points;
-use wristcross::method::trace::{actual_path_by_j9, trace_actual};
+use wristcross::engine::expand;
+use wristcross::engine::Follower;
+use wristcross::kinematics::LoadOptions;
+use wristcross::kinematics::{ClosedLoop, LoopSetup, TiltCentre, DEFAULT_PIVOT_M};
+use wristcross::method::actual_path_points;
+use wristcross::method::{actual_path_by_j9, trace_actual};
+use wristcross::method::{least_max, least_max_roles};
 
 fn ma1400(deflection_deg: f64) -> ClosedLoop {
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("urdf/ma1400.urdf");

@@ -8,21 +8,17 @@
 
 mod common;
 
-use wristcross::engine::follow::Follower;
-use wristcross::kinematics::closed_loop::{
-    ClosedLoop, LoopSetup, RobotModel, TiltCentre, DEFAULT_PIVOT_M,
-};
+use wristcross::engine::Follower;
 use wristcross::kinematics::joints::{angle_diff, J7, J9};
-use wristcross::kinematics::robot::urdf::LoadOptions;
-use wristcross::kinematics::robot::Robot;
-use wristcross::method::classes::{
-    actual_path_class, class_boundaries, classifying, path_class, PathClass,
-};
-use wristcross::method::least_max::{least_max_of, zero_deviation_deflection, Saddle};
-use wristcross::method::limits::halving_limit;
-use wristcross::method::singular::{located, BIFURCATION_SIGMA};
-use wristcross::method::trace::{EventKind, Trace};
-use wristcross::{case::batch::Overrides, commands::analyze::analyze};
+use wristcross::kinematics::LoadOptions;
+use wristcross::kinematics::Robot;
+use wristcross::kinematics::{ClosedLoop, LoopSetup, RobotModel, TiltCentre, DEFAULT_PIVOT_M};
+use wristcross::method::halving_limit;
+use wristcross::method::{actual_path_class, class_boundaries, classifying, path_class, PathClass};
+use wristcross::method::{least_max_of, zero_deviation_deflection, Saddle};
+use wristcross::method::{located, BIFURCATION_SIGMA};
+use wristcross::method::{EventKind, Trace};
+use wristcross::{case::Overrides, commands::analyze};
 
 const WINDOW_DEG: f64 = 30.0;
 
@@ -302,10 +298,10 @@ fn the_class_does_not_depend_on_the_window() {
 /// through, s-curve and reversal paths of both robots.
 #[test]
 fn smallest_sigma_equals_the_point_by_point_minimum() {
-    use wristcross::method::least_max::{least_max, STATIONARITY_TOL};
-    use wristcross::method::locate::locate;
-    use wristcross::method::singular::{actual_path_sigma, located, smallest_actual_path_sigma};
-    use wristcross::method::trace::actual_path_segments;
+    use wristcross::method::actual_path_segments;
+    use wristcross::method::locate;
+    use wristcross::method::{actual_path_sigma, located, smallest_actual_path_sigma};
+    use wristcross::method::{least_max, STATIONARITY_TOL};
     for (urdf, deflections) in [
         ("urdf/ma1400.urdf", [-8.0, -1.0, 0.5, 4.0]),
         ("urdf/m710ic50e.urdf", [-4.0, 1.0, 2.0, 8.0]),

@@ -137,7 +137,7 @@ fn the_json_export_reproduces_the_csv_and_the_speed_sets_the_time_base() {
     let lp = common::loop_of(
         "urdf/ma1400.urdf",
         -8.0,
-        wristcross::kinematics::closed_loop::TiltCentre::Tcp,
+        wristcross::kinematics::TiltCentre::Tcp,
     );
     let v4 = lp.robot.joints[3].limits.velocity.unwrap();
     let limit = summary.num(0, "limit_c4_per_c9").abs();

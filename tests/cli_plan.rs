@@ -12,8 +12,8 @@ use common::{loop_of, wristcross, write_task};
 use std::collections::HashMap;
 use tempfile::TempDir;
 use wristcross::exit_codes;
-use wristcross::kinematics::closed_loop::TiltCentre;
 use wristcross::kinematics::joints::theta9_loop;
+use wristcross::kinematics::TiltCentre;
 
 fn task(dir: &TempDir, body: &str) -> std::path::PathBuf {
     write_task(dir, "urdf/ma1400.urdf", body)

@@ -14,7 +14,7 @@ use common::{wristcross, write_task};
 use std::collections::HashMap;
 use std::path::Path;
 use tempfile::TempDir;
-use wristcross::report::svg::METADATA_NS;
+use wristcross::report::METADATA_NS;
 
 /// One axis transform: data values `d` at pixels `p`.
 #[derive(Clone, Copy, Debug)]

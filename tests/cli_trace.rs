@@ -6,8 +6,8 @@ mod common;
 
 use common::{repo_file as repo, wristcross};
 use tempfile::TempDir;
-use wristcross::kinematics::closed_loop::{ClosedLoop, TiltCentre};
-use wristcross::kinematics::screw::{line_distance, Screw};
+use wristcross::kinematics::{line_distance, Screw};
+use wristcross::kinematics::{ClosedLoop, TiltCentre};
 
 struct Csv {
     header: Vec<String>,

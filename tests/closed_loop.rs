@@ -6,10 +6,10 @@ mod common;
 
 use common::table1::table1;
 use nalgebra::{DMatrix, Point3, Vector3};
-use wristcross::kinematics::closed_loop::TiltCentre;
+use wristcross::kinematics::dh_frames;
 use wristcross::kinematics::joints::J9;
-use wristcross::kinematics::robot::dh::dh_frames;
-use wristcross::kinematics::screw::{line_distance, Screw};
+use wristcross::kinematics::TiltCentre;
+use wristcross::kinematics::{line_distance, Screw};
 
 const MODELS: [(&str, &str); 2] = [
     ("urdf/ma1400.urdf", "ma1400"),
@@ -137,9 +137,9 @@ fn loop_screws_keep_closure_to_first_order() {
 /// joint-6 axis points into the flange).
 #[test]
 fn physical_joints_reproduce_the_tool_frame_roll_included() {
-    use wristcross::engine::follow::Follower;
+    use wristcross::engine::Follower;
     use wristcross::kinematics::joints::J8;
-    use wristcross::method::trace::actual_path_segments;
+    use wristcross::method::actual_path_segments;
     for (urdf, tool, sign) in [
         ("urdf/ma1400.urdf", 0.0, 1.0),
         ("urdf/m710ic50e.urdf", 0.0, 1.0),

@@ -10,7 +10,7 @@
 mod render;
 
 use std::path::Path;
-use wristcross::{case::batch::Overrides as PlanOverrides, commands::plan::plan};
+use wristcross::{case::Overrides as PlanOverrides, commands::plan};
 
 /// (task, figures kept from it: a file name prefix each, `sweep.svg` as `sweep_<name>`).
 const TASKS: [(&str, &[&str], Option<&str>); 3] = [
@@ -35,7 +35,7 @@ fn regenerate_docs_figures() -> Result<(), Box<dyn std::error::Error>> {
             ..PlanOverrides::default()
         };
         let report = plan(&root.join(task), &overrides, |_, _| {})?;
-        for (name, svg) in wristcross::report::svg::figures_svg(&report)? {
+        for (name, svg) in wristcross::report::figures_svg(&report)? {
             let stem = name.trim_end_matches(".svg");
             let out = if name == "sweep.svg" {
                 match sweep {

@@ -18,10 +18,10 @@ use common::{repo_file, wristcross, Rng};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
-use wristcross::case::plan::plan_case;
-use wristcross::kinematics::closed_loop::RobotModel;
-use wristcross::kinematics::robot::urdf::LoadOptions;
-use wristcross::kinematics::robot::Robot;
+use wristcross::case::plan_case;
+use wristcross::kinematics::LoadOptions;
+use wristcross::kinematics::Robot;
+use wristcross::kinematics::RobotModel;
 use wristcross::task::{parse_task, Task};
 
 /// Mutations of a CI run.

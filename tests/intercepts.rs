@@ -5,17 +5,17 @@
 mod common;
 
 use common::loop_of;
-use wristcross::engine::follow::Follower;
-use wristcross::kinematics::closed_loop::{ClosedLoop, LoopPosture, TiltCentre};
+use wristcross::engine::Follower;
 use wristcross::kinematics::joints::{J7, J9, ROBOT};
-use wristcross::method::intercept::{find_intercept, intercept, verdict, Verdict};
-use wristcross::method::least_max::{least_max, LeastMax, STATIONARITY_TOL};
-use wristcross::method::locate::locate;
-use wristcross::method::singular::{located, Side};
-use wristcross::method::trace::{
+use wristcross::kinematics::{ClosedLoop, LoopPosture, TiltCentre};
+use wristcross::method::locate;
+use wristcross::method::{
     adjusted_roles, same_robot_posture, trace_actual, trace_actual_to_event, trace_adjusted,
     EventKind,
 };
+use wristcross::method::{find_intercept, intercept, verdict, Verdict};
+use wristcross::method::{least_max, LeastMax, STATIONARITY_TOL};
+use wristcross::method::{located, Side};
 
 const WINDOW: f64 = 30.0 * std::f64::consts::PI / 180.0;
 

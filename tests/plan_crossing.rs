@@ -8,15 +8,15 @@ mod common;
 
 use common::fk::{angle, fk_errors};
 use common::{loop_of, newton};
-use wristcross::engine::follow::Follower;
-use wristcross::kinematics::closed_loop::{ClosedLoop, LoopPosture, TiltCentre};
+use wristcross::engine::Follower;
 use wristcross::kinematics::joints::{J4, J5, J6, J7, J8, J9, ROBOT};
-use wristcross::method::least_max::{least_max, LeastMax, STATIONARITY_TOL};
-use wristcross::method::locate::locate;
-use wristcross::method::maneuver::execute::{execute_crossing, Crossing, ExecStep, Segment, Span};
-use wristcross::method::maneuver::plan::{plan_maneuver, ManeuverLimits, ManeuverPlan};
-use wristcross::method::maneuver::sample::sample_crossing;
-use wristcross::method::singular::located;
+use wristcross::kinematics::{ClosedLoop, LoopPosture, TiltCentre};
+use wristcross::method::locate;
+use wristcross::method::located;
+use wristcross::method::sample_crossing;
+use wristcross::method::{execute_crossing, Crossing, ExecStep, Segment, Span};
+use wristcross::method::{least_max, LeastMax, STATIONARITY_TOL};
+use wristcross::method::{plan_maneuver, ManeuverLimits, ManeuverPlan};
 
 const WINDOW: f64 = 30.0 * std::f64::consts::PI / 180.0;
 const PAPER_LIMITS: ManeuverLimits = ManeuverLimits {
@@ -415,7 +415,7 @@ fn the_virtual_wrist_is_turned_without_moving_the_robot() {
     let mut q = lp.construction_posture();
     q[J7] = 0.0;
     q[J6] += 1.9;
-    let a = wristcross::method::maneuver::execute::align_virtual_wrist(&lp, &q);
+    let a = wristcross::method::align_virtual_wrist(&lp, &q);
     assert!((a[J6] + a[J8] - q[J6] - q[J8]).abs() < 1e-15);
     let (w0, w1) = (lp.chain_frame(&q), lp.chain_frame(&a));
     assert!((w0.translation.vector - w1.translation.vector).norm() < 1e-15);
@@ -439,7 +439,7 @@ fn where_neither_rate_limit_is_active_the_accelerations_are_adjusted() {
         assert_eq!(b.peak_ratio, a.peak_ratio, "δ = {defl}: one peak at θ9ref");
         assert!(b.peak_ratio.abs() < 48.0);
         // one half accelerates over all of its length (R = Δ), the other over part of it
-        let frac = |h: &wristcross::method::maneuver::profile::HalfProfile| {
+        let frac = |h: &wristcross::method::HalfProfile| {
             h.span_rad / (h.theta9_ref_rad - h.theta9_actual_rad)
         };
         let (fb, fa) = (frac(&b), frac(&a));
@@ -499,7 +499,7 @@ fn vendor_m710ic50_plans_with_its_roll_and_each_branch_once() {
 /// with that reason, not creep on to steps of 1e-83 and non-finite angles (issue 12).
 #[test]
 fn order_4_least_maximum_stops_at_the_step_floor() {
-    use wristcross::engine::follow::{FollowSettings, MIN_STEP};
+    use wristcross::engine::{FollowSettings, MIN_STEP};
     use wristcross::error::SeriesError;
     for d in [-8.0, -1.0, 4.0] {
         let lp = make_loop("urdf/ma1400.urdf", d, TiltCentre::Tcp);
@@ -533,7 +533,7 @@ fn order_4_least_maximum_stops_at_the_step_floor() {
 /// crept below the step floor.
 #[test]
 fn the_least_maximum_search_restores_exactly_and_falls_back_at_low_order() {
-    use wristcross::engine::follow::FollowSettings;
+    use wristcross::engine::FollowSettings;
     for d in [-8.0, -1.0, 4.0] {
         let lp = make_loop("urdf/ma1400.urdf", d, TiltCentre::Tcp);
         let at = |order: usize| {

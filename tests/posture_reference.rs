@@ -12,14 +12,14 @@ use common::{repo_file, wristcross, write_task, Rng};
 use nalgebra::{Point3, Vector3};
 use tempfile::TempDir;
 use wristcross::exit_codes;
-use wristcross::kinematics::closed_loop::{LoopSetup, RobotModel, TiltCentre, DEFAULT_PIVOT_M};
 use wristcross::kinematics::joints::theta9_loop;
-use wristcross::kinematics::robot::posture::{
+use wristcross::kinematics::LoadOptions;
+use wristcross::kinematics::Robot;
+use wristcross::kinematics::{
     arm_measures, axes_4_6, check_limits, named_posture, nearest_parallel_theta5, reference_near,
     singularity_warnings, solve_tcp, PostureError,
 };
-use wristcross::kinematics::robot::urdf::LoadOptions;
-use wristcross::kinematics::robot::Robot;
+use wristcross::kinematics::{LoopSetup, RobotModel, TiltCentre, DEFAULT_PIVOT_M};
 
 const UR5: &str = "tests/data/ur5_robot.urdf";
 const TOL: f64 = 1e-5;

@@ -34,18 +34,14 @@ use proptest::prelude::*;
 use proptest::test_runner::{Config, RngSeed};
 use std::sync::Arc;
 use std::time::{Duration, Instant};
-use wristcross::case::{
-    batch::{PlanReport, PlanResult as PlanCaseResult},
-    plan::{plan_case, CasePlan},
-    setup::case_setup,
-};
-use wristcross::engine::follow::{FollowSettings, Follower};
-use wristcross::kinematics::closed_loop::RobotModel;
+use wristcross::case::{case_setup, plan_case, CasePlan, PlanReport, PlanResult as PlanCaseResult};
+use wristcross::engine::{FollowSettings, Follower};
 use wristcross::kinematics::joints::J7;
-use wristcross::kinematics::robot::urdf::LoadOptions;
-use wristcross::kinematics::robot::Robot;
-use wristcross::method::least_max::{least_max, STATIONARITY_TOL};
-use wristcross::method::locate::locate;
+use wristcross::kinematics::LoadOptions;
+use wristcross::kinematics::Robot;
+use wristcross::kinematics::RobotModel;
+use wristcross::method::locate;
+use wristcross::method::{least_max, STATIONARITY_TOL};
 use wristcross::report;
 use wristcross::task::{parse_task, Task};
 
@@ -223,9 +219,9 @@ fn plan_guarded(
         Ran::Done(Ok(c)) => Ok((Outcome::Planned(Box::new(c)), secs)),
         Ran::Done(Err(e)) => {
             let kind = match &e {
-                wristcross::case::error::CaseError::Series(_) => "series",
-                wristcross::case::error::CaseError::Plan(_) => "plan",
-                wristcross::case::error::CaseError::TooManySamples { .. } => "samples",
+                wristcross::case::CaseError::Series(_) => "series",
+                wristcross::case::CaseError::Plan(_) => "plan",
+                wristcross::case::CaseError::TooManySamples { .. } => "samples",
                 _ => "other",
             };
             Ok((Outcome::Failed(e.to_string(), kind), secs))

@@ -9,9 +9,9 @@
 mod common;
 
 use common::repo_file;
-use wristcross::case::batch::{Batch, Overrides};
-use wristcross::case::plan::{plan_case, CasePlan};
-use wristcross::kinematics::robot::{Robot, DOF};
+use wristcross::case::{plan_case, CasePlan};
+use wristcross::case::{Batch, Overrides};
+use wristcross::kinematics::{Robot, DOF};
 use wristcross::task::Task;
 
 /// Relative allowance of a central difference over the rate it approximates: the joint
@@ -181,9 +181,7 @@ fn the_highest_safe_speed_is_safe_and_ten_percent_more_is_not_for_every_shipped_
             let v = over
                 .violations
                 .iter()
-                .find(|v| {
-                    v.kind == wristcross::case::checks::LimitKind::Velocity && v.joint == safe.joint
-                })
+                .find(|v| v.kind == wristcross::case::LimitKind::Velocity && v.joint == safe.joint)
                 .unwrap_or_else(|| panic!("{what}: {:?}", over.violations));
             // the count reported is that of the trajectory's own samples beyond the limit
             // (as a reader of the CSV counts them), not of the step ends checked beside them

@@ -7,10 +7,10 @@ mod common;
 
 use common::{plan_task_cases as plan_all, repo_file, write_task};
 use nalgebra::{Point3, Unit, UnitQuaternion, Vector3};
-use wristcross::case::plan::plan_case;
-use wristcross::kinematics::closed_loop::RobotModel;
+use wristcross::case::plan_case;
 use wristcross::kinematics::joints::J5;
-use wristcross::kinematics::robot::urdf::LoadOptions;
+use wristcross::kinematics::LoadOptions;
+use wristcross::kinematics::RobotModel;
 use wristcross::task::parse_task;
 
 const ROBOTS: [&str; 2] = ["urdf/ma1400.urdf", "urdf/m710ic50e.urdf"];
@@ -174,7 +174,7 @@ fn straight_lines_near_the_singularity_are_planned_and_checked_by_forward_kinema
                 let d1 = (w[1].joints_rad[3] - w[0].joints_rad[3]) / h;
                 rate = rate.max(d1.abs());
                 if w.iter()
-                    .all(|x| x.segment == wristcross::method::maneuver::execute::Segment::Avoid)
+                    .all(|x| x.segment == wristcross::method::Segment::Avoid)
                 {
                     let d2 = (w[2].joints_rad[3] - 2.0 * w[1].joints_rad[3] + w[0].joints_rad[3])
                         / (h * h);

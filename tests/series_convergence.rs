@@ -5,11 +5,11 @@
 
 mod common;
 
-use wristcross::engine::follow::Follower;
-use wristcross::engine::series::{expand, StepStart};
-use wristcross::kinematics::closed_loop::{ClosedLoop, LoopPosture, TiltCentre};
-use wristcross::method::locate::actual_path_points;
-use wristcross::method::trace::actual_path_by_j9;
+use wristcross::engine::Follower;
+use wristcross::engine::{expand, StepStart};
+use wristcross::kinematics::{ClosedLoop, LoopPosture, TiltCentre};
+use wristcross::method::actual_path_by_j9;
+use wristcross::method::actual_path_points;
 
 fn ma1400(deflection_deg: f64) -> ClosedLoop {
     common::loop_of("urdf/ma1400.urdf", deflection_deg, TiltCentre::Tcp)

@@ -14,13 +14,13 @@
 mod common;
 
 use common::newton;
-use wristcross::engine::follow::Follower;
-use wristcross::engine::series::{expand, Roles};
-use wristcross::kinematics::closed_loop::{ClosedLoop, LoopPosture, TiltCentre};
+use wristcross::engine::Follower;
+use wristcross::engine::{expand, Roles};
 use wristcross::kinematics::joints::{angle_diff, J7, J8, J9};
-use wristcross::method::least_max::least_max;
-use wristcross::method::locate::actual_path_points;
-use wristcross::method::trace::{actual_path_by_j4, actual_path_by_j9, trace_adjusted};
+use wristcross::kinematics::{ClosedLoop, LoopPosture, TiltCentre};
+use wristcross::method::actual_path_points;
+use wristcross::method::least_max;
+use wristcross::method::{actual_path_by_j4, actual_path_by_j9, trace_adjusted};
 
 const MA1400: &str = "urdf/ma1400.urdf";
 const M50E: &str = "urdf/m710ic50e.urdf";
@@ -439,7 +439,7 @@ fn adjusted_path_restores_stationarity_from_a_non_stationary_start() {
 /// (DESIGN 11.5).
 #[test]
 fn executed_maneuver_keeps_theta7_stationary_in_theta6() {
-    use wristcross::method::maneuver::execute::Segment;
+    use wristcross::method::Segment;
     let mut failures = Vec::new();
     for (urdf, deflection) in [(MA1400, -8.0), (MA1400, 2.0), (M50E, 4.0)] {
         let lp = make_loop(urdf, 0.0, deflection);
@@ -508,7 +508,7 @@ fn least_max_starts(lp: &ClosedLoop) -> [(&'static str, LoopPosture); 2] {
     [("construction", q0), ("off-reference", off)]
 }
 
-fn least_max_from(lp: &ClosedLoop, start: &LoopPosture) -> wristcross::method::least_max::LeastMax {
+fn least_max_from(lp: &ClosedLoop, start: &LoopPosture) -> wristcross::method::LeastMax {
     least_max(&Follower::new(lp), start, 1e-12).expect("least-max search")
 }
 

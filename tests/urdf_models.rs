@@ -2,10 +2,10 @@
 //! (`tests/data/table1_dh.csv`, transcribed from the paper) at many random postures.
 
 use nalgebra::{Point3, Vector3};
-use wristcross::kinematics::robot::dh::dh_frames;
-use wristcross::kinematics::robot::urdf::LoadOptions;
-use wristcross::kinematics::robot::Robot;
-use wristcross::kinematics::screw::Screw;
+use wristcross::kinematics::dh_frames;
+use wristcross::kinematics::LoadOptions;
+use wristcross::kinematics::Robot;
+use wristcross::kinematics::Screw;
 
 mod common;
 use common::table1::table1;

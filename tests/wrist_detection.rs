@@ -26,9 +26,9 @@ use std::collections::{HashMap, HashSet};
 use std::path::{Path, PathBuf};
 use urdf_rs::JointType;
 use wristcross::error::RobotError;
-use wristcross::kinematics::robot::urdf::LoadOptions;
-use wristcross::kinematics::robot::{Robot, DOF};
-use wristcross::kinematics::wrist::{detect, Tolerance, WristClass, WristGeometry};
+use wristcross::kinematics::LoadOptions;
+use wristcross::kinematics::{detect, Tolerance, WristClass, WristGeometry};
+use wristcross::kinematics::{Robot, DOF};
 
 /// URDF `origin` as a rigid displacement: `R = Rz(yaw)·Ry(pitch)·Rx(roll)`.
 fn pose(p: &urdf_rs::Pose) -> Isometry3<f64> {

@@ -10,13 +10,13 @@
 mod common;
 
 use common::newton;
-use wristcross::engine::follow::Follower;
-use wristcross::kinematics::closed_loop::{ClosedLoop, LoopPosture, TiltCentre};
+use wristcross::engine::Follower;
 use wristcross::kinematics::joints::{J7, J9};
-use wristcross::method::intercept::intercept;
-use wristcross::method::least_max::least_max;
-use wristcross::method::locate::actual_path_points;
-use wristcross::method::trace::{actual_path_by_j4, actual_path_by_j9};
+use wristcross::kinematics::{ClosedLoop, LoopPosture, TiltCentre};
+use wristcross::method::actual_path_points;
+use wristcross::method::intercept;
+use wristcross::method::least_max;
+use wristcross::method::{actual_path_by_j4, actual_path_by_j9};
 
 fn make_loop(urdf: &str, deflection_deg: f64) -> ClosedLoop {
     common::loop_of(urdf, deflection_deg, TiltCentre::Tcp)
@@ -45,8 +45,7 @@ fn turning_point_of_the_50e_reversal() {
     let q0 = actual_path_points(&f, 10f64.to_radians()).unwrap()[0];
     // joint 4 drives towards the turning point: the direction in which θ9 (loop) decreases
     let e =
-        wristcross::engine::series::expand(&f.step_start(&q0, 0.0), &actual_path_by_j4(1.0), 10)
-            .unwrap();
+        wristcross::engine::expand(&f.step_start(&q0, 0.0), &actual_path_by_j4(1.0), 10).unwrap();
     let dir = -e.c[J9][0].signum();
     let roles = |_: &LoopPosture, _: f64| actual_path_by_j4(dir);
     let q = f

@@ -20,7 +20,7 @@ use std::time::Instant;
 
 /// Settings of the analysis.
 #[derive(Clone, Copy, Debug)]
-pub struct AnalysisSettings {
+pub(crate) struct AnalysisSettings {
     /// Half-width of the θ9 window traced around θ9ref (rad).
     pub window_rad: f64,
 }
@@ -132,7 +132,7 @@ pub fn analyze_case(
 
 /// Analyses one case (all stages) on its loop; [`CaseAnalysis::limit_paper`] is left `None`
 /// (it needs the case's rate limit: [`analyze_case`]).
-pub fn analyze_loop(
+pub(crate) fn analyze_loop(
     f: &Follower,
     settings: &AnalysisSettings,
 ) -> Result<CaseAnalysis, SeriesError> {

@@ -78,7 +78,7 @@ pub struct CaseResult<T, E> {
 }
 
 /// One case of `analyze`.
-pub type AnalysisResult = CaseResult<CaseAnalysis, SeriesError>;
+pub(crate) type AnalysisResult = CaseResult<CaseAnalysis, SeriesError>;
 /// One case of `plan`.
 pub type PlanResult = CaseResult<CasePlan, CaseError>;
 
@@ -118,7 +118,7 @@ pub struct BatchReport<T, E> {
 }
 
 /// `analyze`'s results.
-pub type AnalyzeReport = BatchReport<CaseAnalysis, SeriesError>;
+pub(crate) type AnalyzeReport = BatchReport<CaseAnalysis, SeriesError>;
 /// `plan`'s results.
 pub type PlanReport = BatchReport<CasePlan, CaseError>;
 

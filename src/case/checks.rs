@@ -56,7 +56,7 @@ impl std::fmt::Display for LimitViolation {
 /// joint with limits cannot. Each is shifted by the whole number of turns that puts the
 /// trajectory's range best into the URDF's `[lower, upper]` (its middle nearest the middle of
 /// the range), one shift for the whole trajectory so that it stays continuous.
-pub fn shift_wrist_rolls(
+pub(crate) fn shift_wrist_rolls(
     robot: &Robot,
     samples: &mut [TrajectorySample],
     also: &mut [TrajectorySample],
@@ -86,14 +86,14 @@ pub fn shift_wrist_rolls(
 /// maneuver's constant-rate phase at the rate limit, when the traversal rate is chosen from the
 /// URDF's velocity limit) lands on it only to rounding, and a sample 1e-15 over it is not a
 /// violation. Positions are given the same slack relative to max(1, |limit|) rad.
-pub const LIMIT_CHECK_SLACK: f64 = 1e-9;
+pub(crate) const LIMIT_CHECK_SLACK: f64 = 1e-9;
 
 /// The URDF position and velocity limits exceeded (by more than [`LIMIT_CHECK_SLACK`]) by the
 /// trajectory's regular `samples` (the CSV's rows) or at the maneuver's step `ends`: the first
 /// point in time beyond each limit, per joint and kind, in that order, with the number of
 /// regular samples beyond it. The step ends find peaks between samples; they are not counted,
 /// since how many there are follows the step control, not the trajectory.
-pub fn check_limits(
+pub(crate) fn check_limits(
     robot: &Robot,
     samples: &[TrajectorySample],
     ends: &[TrajectorySample],

@@ -5,10 +5,17 @@
 //! task's cases run as a batch ([`batch`]). Callable from tests and benches without the
 //! commands; the reports read its results.
 
-pub mod analysis;
-pub mod batch;
-pub mod checks;
-pub mod error;
-pub mod plan;
-pub mod safe_speed;
-pub mod setup;
+pub(crate) mod analysis;
+pub(crate) mod batch;
+pub(crate) mod checks;
+pub(crate) mod error;
+pub(crate) mod plan;
+pub(crate) mod safe_speed;
+pub(crate) mod setup;
+
+pub use analysis::{analyze_case, StageTimes};
+pub use batch::{Batch, Overrides, PlanReport, PlanResult};
+pub use checks::LimitKind;
+pub use error::CaseError;
+pub use plan::{plan_case, CasePlan};
+pub use setup::case_setup;

@@ -21,13 +21,13 @@ pub struct SafeSpeed {
 /// to the CSV's decimals: the rates of the samples are computed in floating point from the
 /// same series, and where the binding joint's peak is a plateau (joint 4 at a constant C4/C9)
 /// many samples reach it exactly.
-pub const SAFE_SPEED_MARGIN: f64 = 1e-9;
+pub(crate) const SAFE_SPEED_MARGIN: f64 = 1e-9;
 
 /// The highest safe TCP speed of a crossing (m/s) from the joints' peak |dθj/dθ9| and the TCP's
 /// travel per radian of θ9 (`travel_m`): joint j's rate is |dθj/dθ9| · C9 and C9 = speed /
 /// travel, so it stays within its limit vⱼ up to speed vⱼ · travel / peakⱼ. `None` where no
 /// joint with a velocity limit moves.
-pub fn highest_safe_speed(
+pub(crate) fn highest_safe_speed(
     robot: &Robot,
     peaks: &[PeakRate; DOF],
     travel_m: f64,

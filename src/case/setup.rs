@@ -9,12 +9,12 @@ use nalgebra::Point3;
 
 /// The loop of one case: the robot model's at the case's reference posture, with the case's
 /// setup ([`case_setup`]).
-pub fn case_loop(model: &RobotModel, task: &Task, case: &Case) -> ClosedLoop {
+pub(crate) fn case_loop(model: &RobotModel, task: &Task, case: &Case) -> ClosedLoop {
     model.loop_at(case.reference_rad.as_ref(), case_setup(task, case))
 }
 
 /// The follower settings of a task: its series order, the defaults otherwise.
-pub fn follow_settings(task: &Task) -> FollowSettings {
+pub(crate) fn follow_settings(task: &Task) -> FollowSettings {
     FollowSettings {
         order: task.order,
         ..FollowSettings::default()
@@ -35,7 +35,7 @@ pub fn case_setup(task: &Task, case: &Case) -> LoopSetup {
 /// The part of a case's seam the crossing covers (loop sign of θ9; DESIGN 15.2): θ9ref ± the
 /// task's window for the paper's construction and an arc without `from`/`to`; the arc's
 /// `from`..`to`; the line from its start point to its end point.
-pub fn case_span(lp: &ClosedLoop, task: &Task, case: &Case, theta9_ref: f64) -> Span {
+pub(crate) fn case_span(lp: &ClosedLoop, task: &Task, case: &Case, theta9_ref: f64) -> Span {
     let Some(seam) = case.seam else {
         return Span::around(theta9_ref, task.window_rad);
     };

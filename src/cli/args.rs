@@ -73,7 +73,7 @@ pub struct RobotArgs {
 pub struct Posture(pub Vec<(String, f64)>);
 
 /// Parses `--posture NAME=DEG,...` into angles in radians by joint name.
-pub fn parse_posture(s: &str) -> Result<Posture, String> {
+pub(crate) fn parse_posture(s: &str) -> Result<Posture, String> {
     let mut out = Vec::new();
     for item in s.split(',').map(str::trim).filter(|i| !i.is_empty()) {
         let Some((name, deg)) = item.split_once('=') else {
@@ -228,10 +228,10 @@ pub enum Command {
 
 /// The largest |C4/C9| `trace --ratio` takes: a thousand times the paper's highest limit (48)
 /// and more than any wrist turns.
-pub const MAX_RATIO: f64 = 1e4;
+pub(crate) const MAX_RATIO: f64 = 1e4;
 
 /// Parses `FROM:TO` (degrees).
-pub fn parse_range(s: &str) -> Result<(f64, f64), String> {
+pub(crate) fn parse_range(s: &str) -> Result<(f64, f64), String> {
     let (a, b) = s
         .split_once(':')
         .ok_or_else(|| format!("'{s}' is not FROM:TO"))?;

@@ -2,8 +2,8 @@
 //! command run, and what it leaves shown on the terminal ([`terminal`]). `main.rs` only parses
 //! and hands over.
 
-pub mod args;
-pub mod terminal;
+pub(crate) mod args;
+pub(crate) mod terminal;
 
 use crate::case::batch::Overrides;
 use crate::commands::{

@@ -21,7 +21,7 @@ use std::process::ExitCode;
 /// Shows what a command left for the terminal: its standard output, then its lines on standard
 /// error; a failure to print standard output (other than a reader gone) comes before the
 /// command's own outcome.
-pub fn show(finished: Finished) -> Result<(), CommandError> {
+pub(crate) fn show(finished: Finished) -> Result<(), CommandError> {
     let printed = if finished.stdout.is_empty() {
         Ok(())
     } else {
@@ -52,7 +52,7 @@ fn stdout_result(written: std::io::Result<()>) -> Result<(), OutputError> {
 }
 
 /// A line on standard error; never panics (a failure to write it is ignored).
-pub fn note(line: &str) {
+pub(crate) fn note(line: &str) {
     write_stderr(&format!("{line}\n"));
 }
 
@@ -95,7 +95,7 @@ fn exit_code(code: i32) -> ExitCode {
 }
 
 /// A progress bar on standard error while a batch runs, where standard error is a terminal.
-pub struct Progress(Option<indicatif::ProgressBar>);
+pub(crate) struct Progress(Option<indicatif::ProgressBar>);
 
 impl Default for Progress {
     /// A bar if standard error is a terminal, else nothing.
@@ -114,7 +114,7 @@ impl Default for Progress {
 
 impl Progress {
     /// Shows `done` of `total` cases.
-    pub fn update(&self, done: usize, total: usize) {
+    pub(crate) fn update(&self, done: usize, total: usize) {
         if let Some(b) = &self.0 {
             b.set_length(total as u64);
             b.set_position(done as u64);

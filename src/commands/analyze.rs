@@ -26,7 +26,11 @@ pub fn analyze(
 }
 
 /// `analyze`: every case analysed, `analysis.csv` written, then the table for the terminal.
-pub fn run(task: &Path, overrides: &Overrides, io: &BatchIo) -> Result<Finished, CommandError> {
+pub(crate) fn run(
+    task: &Path,
+    overrides: &Overrides,
+    io: &BatchIo,
+) -> Result<Finished, CommandError> {
     let report = analyze(task, overrides, io.progress)?;
     for w in &report.warnings {
         (io.note)(&w.to_string());

@@ -14,7 +14,7 @@ use std::path::PathBuf;
 
 /// The result of `compare`: each task analysed and planned under `tcp` and under `pivot`.
 #[derive(Debug)]
-pub struct CompareReport {
+pub(crate) struct CompareReport {
     /// Per task, the `tcp` and the `pivot` analysis.
     pub tasks: Vec<[AnalyzeReport; 2]>,
     /// Per task, the `tcp` and the `pivot` plan.
@@ -23,7 +23,7 @@ pub struct CompareReport {
 
 impl CompareReport {
     /// Number of failed case analyses, over both constructions.
-    pub fn failures(&self) -> usize {
+    pub(crate) fn failures(&self) -> usize {
         self.tasks
             .iter()
             .flatten()
@@ -38,7 +38,7 @@ impl CompareReport {
     }
 
     /// The comparison as Markdown.
-    pub fn markdown(&self) -> String {
+    pub(crate) fn markdown(&self) -> String {
         let tasks: Vec<Comparison> = self
             .tasks
             .iter()
@@ -82,7 +82,7 @@ impl CompareReport {
 }
 
 /// Analyses and plans each task under both deflection constructions.
-pub fn compare(tasks: &[PathBuf]) -> Result<CompareReport, BatchError> {
+pub(crate) fn compare(tasks: &[PathBuf]) -> Result<CompareReport, BatchError> {
     let mut out = Vec::new();
     let mut plans = Vec::new();
     for t in tasks {
@@ -109,7 +109,7 @@ pub fn compare(tasks: &[PathBuf]) -> Result<CompareReport, BatchError> {
 
 /// `compare`: the Markdown for standard output; [`CommandError::AnalysesFailed`] where some case
 /// analyses failed (they are marked in the table).
-pub fn run(tasks: &[PathBuf]) -> Result<Finished, CommandError> {
+pub(crate) fn run(tasks: &[PathBuf]) -> Result<Finished, CommandError> {
     let report = compare(tasks)?;
     let result = match report.failures() {
         0 => Ok(()),

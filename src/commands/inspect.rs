@@ -14,7 +14,7 @@ use std::path::PathBuf;
 
 /// What to inspect.
 #[derive(Clone, Debug)]
-pub struct InspectOptions {
+pub(crate) struct InspectOptions {
     /// The URDF file.
     pub urdf: PathBuf,
     /// Tip link, if not the default.
@@ -55,7 +55,7 @@ impl InspectError {
 }
 
 /// Loads and classifies the robot.
-pub fn inspect(opts: &InspectOptions) -> Result<InspectReport, InspectError> {
+pub(crate) fn inspect(opts: &InspectOptions) -> Result<InspectReport, InspectError> {
     let robot = Robot::load(&LoadOptions {
         root: opts.root.as_deref(),
         tip: opts.tip.as_deref(),
@@ -145,7 +145,10 @@ fn virtual_loop(
 }
 
 /// `inspect`: the listing, or its JSON, for standard output.
-pub fn run(opts: &InspectOptions, json: bool) -> Result<super::Finished, super::CommandError> {
+pub(crate) fn run(
+    opts: &InspectOptions,
+    json: bool,
+) -> Result<super::Finished, super::CommandError> {
     let report = inspect(opts)?;
     Ok(super::Finished::ok(if json {
         report.json()?

@@ -4,11 +4,14 @@
 //! command line ([`crate::cli`]) parses the arguments into the options, prints the
 //! [`Finished`] and exits with the error's own [`CommandError::exit_code`].
 
-pub mod analyze;
-pub mod compare;
-pub mod inspect;
-pub mod plan;
-pub mod trace;
+pub(crate) mod analyze;
+pub(crate) mod compare;
+pub(crate) mod inspect;
+pub(crate) mod plan;
+pub(crate) mod trace;
+
+pub use analyze::analyze;
+pub use plan::plan;
 
 use crate::case::batch::BatchError;
 use std::path::{Path, PathBuf};

@@ -19,7 +19,7 @@ use std::path::Path;
 
 /// How `plan` treats each case's files.
 #[derive(Clone, Copy, Debug)]
-pub struct CaseFiles {
+pub(crate) struct CaseFiles {
     /// Write each case's trajectory CSV (and export); `false` (`plan --summary-only`): the
     /// trajectories are planned, sampled and checked, then dropped unwritten.
     pub write: bool,
@@ -65,7 +65,7 @@ pub fn plan(
 /// directory as soon as it is planned ([`CaseFiles`]), then `summary.csv` and the figures, then
 /// the table for the terminal. The first case file that could not be written fails the
 /// command once every case is planned and written that could be.
-pub fn run(
+pub(crate) fn run(
     task: &Path,
     overrides: &Overrides,
     files: CaseFiles,

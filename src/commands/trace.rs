@@ -21,7 +21,7 @@ use std::path::PathBuf;
 
 /// Which path to trace.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub enum PathKind {
+pub(crate) enum PathKind {
     /// θ7 = 0.
     Actual,
     /// Constant C4/C9, θ7 free and stationary in θ6.
@@ -33,7 +33,7 @@ pub enum PathKind {
 
 /// Options of `trace`.
 #[derive(Clone, Debug)]
-pub struct TraceOptions {
+pub(crate) struct TraceOptions {
     /// The URDF.
     pub urdf: PathBuf,
     /// Tip link.
@@ -131,7 +131,7 @@ impl TraceError {
 
 /// The result of `trace`.
 #[derive(Clone, Debug)]
-pub struct TraceReport {
+pub(crate) struct TraceReport {
     /// The loop traced.
     pub lp: ClosedLoop,
     /// Segments, each a connected piece of path.
@@ -139,7 +139,7 @@ pub struct TraceReport {
 }
 
 /// Runs the trace.
-pub fn trace(opts: &TraceOptions) -> Result<TraceReport, TraceError> {
+pub(crate) fn trace(opts: &TraceOptions) -> Result<TraceReport, TraceError> {
     let (from, to) = opts.theta9_paper_rad;
     if !(from.is_finite() && to.is_finite()) || from >= to {
         return Err(TraceError::Interval {
@@ -219,13 +219,13 @@ pub fn trace(opts: &TraceOptions) -> Result<TraceReport, TraceError> {
 
 impl TraceReport {
     /// The samples as CSV (θ9 in the paper's sign).
-    pub fn csv(&self) -> Result<String, ReportError> {
+    pub(crate) fn csv(&self) -> Result<String, ReportError> {
         let rows = TraceRow::rows(&self.segments, self.lp.roll_sign());
         to_csv(&TraceRow::header(&self.lp.robot.joint_names()), &rows)
     }
 
     /// A one-line summary per segment.
-    pub fn summary(&self) -> String {
+    pub(crate) fn summary(&self) -> String {
         text::trace_summary(&self.segments)
     }
 }
@@ -233,7 +233,10 @@ impl TraceReport {
 /// `trace`: the CSV written to `out` (a regular file replaced atomically, a device or FIFO in
 /// place, `-` standard output) or handed back for standard output, and the summary, one line
 /// per segment, for standard error whether or not the CSV could be written.
-pub fn run(opts: &TraceOptions, out: Option<&std::path::Path>) -> Result<Finished, CommandError> {
+pub(crate) fn run(
+    opts: &TraceOptions,
+    out: Option<&std::path::Path>,
+) -> Result<Finished, CommandError> {
     let report = trace(opts)?;
     let csv = report.csv()?;
     let notes = report.summary().lines().map(String::from).collect();

@@ -35,7 +35,7 @@ use nalgebra::Matrix6;
 /// the last two series terms, and below 4 the steps that keep it under tolerance are too short
 /// to cross a window (the expansion itself works at any order from 1 to
 /// [`crate::engine::series::MAX_ORDER`]).
-pub const MIN_FOLLOW_ORDER: usize = 4;
+pub(crate) const MIN_FOLLOW_ORDER: usize = 4;
 
 /// Smallest step the series may impose before the path is declared singular for its roles
 /// (path parameter, rad of the driving joint at unit rate; DESIGN 6.4): a step this short
@@ -47,52 +47,52 @@ pub const MIN_STEP: f64 = 1e-10;
 /// size the last two angle terms of the series may reach at the step's length (DESIGN 6.2), a
 /// root-test estimate of the truncation error three orders below the closure error accepted
 /// after a step ([`CLOSED_AFTER_STEP`], 1e-9), so that the closure check seldom has to halve.
-pub const TRUNCATION_TOL_RAD: f64 = 1e-12;
+pub(crate) const TRUNCATION_TOL_RAD: f64 = 1e-12;
 
 /// How many of the last angle terms of a step's series the truncation estimate looks at: the
 /// last two (a single term can vanish by symmetry while the series goes on).
-pub const TRUNCATION_TERMS: usize = 2;
+pub(crate) const TRUNCATION_TERMS: usize = 2;
 
 /// Default largest change of any joint in one step (rad, [`FollowSettings::max_joint_change_rad`]):
 /// Section 3.5, "consider 1 rad (57.3°) to be its effective value where convergence becomes
 /// impractically slow" for the sine and cosine of joint rotation.
-pub const MAX_JOINT_CHANGE_RAD: f64 = 1.0;
+pub(crate) const MAX_JOINT_CHANGE_RAD: f64 = 1.0;
 
 /// Factor by which [`Follower::allowed_step`] shrinks a step that turns some joint by more
 /// than the 1-rad rule allows (dimensionless): cut by 30 % a pass, the step ends within 30 %
 /// of the longest one that meets the rule (a halving could lose half of it).
-pub const ONE_RAD_SHRINK: f64 = 0.7;
+pub(crate) const ONE_RAD_SHRINK: f64 = 0.7;
 
 /// Most shrinks of the 1-rad rule ([`ONE_RAD_SHRINK`]): 0.7⁶⁰ ≈ 5e-10, so a step is cut to
 /// below [`MIN_STEP`] before the passes run out.
-pub const ONE_RAD_SHRINK_PASSES: usize = 60;
+pub(crate) const ONE_RAD_SHRINK_PASSES: usize = 60;
 
 /// Default largest step in the path parameter (rad of the driving joint at unit rate,
 /// [`FollowSettings::max_step_rad`]; DESIGN 6.2): half the 1-rad rule, a bound for paths on
 /// which the series itself would allow more.
-pub const MAX_STEP_RAD: f64 = 0.5;
+pub(crate) const MAX_STEP_RAD: f64 = 0.5;
 
 /// Default most steps of one move ([`FollowSettings::max_steps`]): at order 4 a 60° trace
 /// takes tens of thousands; the budget is there to end a loop that no longer advances.
-pub const MAX_STEPS: usize = 200_000;
+pub(crate) const MAX_STEPS: usize = 200_000;
 
 /// Most halvings of a step whose closure error exceeds the threshold (DESIGN 6.2): 2⁻¹⁰ of the
 /// step; a path that still does not close is failing, not stepping too long.
-pub const CLOSURE_HALVINGS: usize = 10;
+pub(crate) const CLOSURE_HALVINGS: usize = 10;
 
 /// Most Newton iterations of [`Follower::correct`] before it accepts [`CLOSED_AFTER_NEWTON`]:
 /// the corrections are damped ([`NEWTON_MAX_CHANGE_RAD`]) far from the loop and converge
 /// quadratically on it, a few iterations from a guess within the damping.
-pub const NEWTON_ITERATIONS: usize = 50;
+pub(crate) const NEWTON_ITERATIONS: usize = 50;
 
 /// Largest joint change of one Newton iteration (rad): larger corrections are scaled down to
 /// it, to stay where the first-order model of the corrector holds.
-pub const NEWTON_MAX_CHANGE_RAD: f64 = 0.5;
+pub(crate) const NEWTON_MAX_CHANGE_RAD: f64 = 0.5;
 
 /// A floor for divisors that may be zero (in the divisor's unit): near the bottom of the
 /// normal `f64` range (2.2e-308) and far below every quantity of the method, so it changes no
 /// quotient but turns an exact zero into a huge, finite one.
-pub const DIVISOR_FLOOR: f64 = 1e-300;
+pub(crate) const DIVISOR_FLOOR: f64 = 1e-300;
 
 /// A located singular point (θ9ref, θ4ref; Section 3.4), which bounds the region of convergence
 /// of actual-path steps ([`crate::method::region::step_fraction_cap`]).
@@ -141,7 +141,7 @@ impl Default for FollowSettings {
 
 /// Whether `order` is one path following accepts ([`MIN_FOLLOW_ORDER`] to
 /// [`crate::engine::series::MAX_ORDER`]): the one source of the order limits of tasks and options.
-pub fn order_is_followable(order: usize) -> bool {
+pub(crate) fn order_is_followable(order: usize) -> bool {
     (MIN_FOLLOW_ORDER..=MAX_ORDER).contains(&order)
 }
 
@@ -297,8 +297,8 @@ impl<'a> Follower<'a> {
 
     /// Newton corrector: moves the `passive` joints (six, 0-based) from a guess `q` until the
     /// loop closes to rounding ([`CLOSED_TO_ROUNDING`]); after [`NEWTON_ITERATIONS`] it accepts
-    /// [`CLOSED_AFTER_NEWTON`]. A singular solve is reported with the joints involved, unless
-    /// the loop is already closed to [`CLOSED_AFTER_NEWTON`] there.
+    /// `CLOSED_AFTER_NEWTON`. A singular solve is reported with the joints involved, unless
+    /// the loop is already closed to `CLOSED_AFTER_NEWTON` there.
     pub fn correct(
         &self,
         q: &LoopPosture,

@@ -36,57 +36,57 @@ use std::ops::ControlFlow;
 /// rate). A move starts on the loop, so the corrector term is rounding either way; what the
 /// value sets is the first step, at most [`MAX_STEP_GROWTH`] times it, 0.1 rad, from which the
 /// series' own estimate takes over as the steps double.
-pub const INITIAL_PLAN_STEP: f64 = 0.05;
+pub(crate) const INITIAL_PLAN_STEP: f64 = 0.05;
 
 /// The first corrector length of the method's path traces ([`March::trace`]: the actual and
 /// adjusted paths of Sections 3-3.4, the moves of Section 3.4.2, the maneuver's phases of
 /// Section 3.5) (rad of the driving joint at unit rate). They start where the path is steep or
 /// about to be (an intercept, the least-maximum point, the Start), and take a first step of at
 /// most 0.02 rad before the steps double up to what the series allows.
-pub const INITIAL_TRACE_PLAN_STEP: f64 = 0.01;
+pub(crate) const INITIAL_TRACE_PLAN_STEP: f64 = 0.01;
 
 /// The least corrector length planned after a step (rad of the driving joint at unit rate): a
 /// step shortened to rounding (the last step of a move a few ulps short of its goal, or one
 /// the closure check halved ten times) would otherwise make `−ε/h_plan` of the next step
 /// enormous and its growth limit vanish; at 1e-9 the term stays within 1e9 ε and the next step
 /// may still reach 2e-9.
-pub const MIN_PLAN_STEP: f64 = 1e-9;
+pub(crate) const MIN_PLAN_STEP: f64 = 1e-9;
 
 /// How much longer than the planned corrector length `h_plan` a step may be (dimensionless;
 /// Appendix A's corrector, DESIGN 6.2): the step removes `(h/h_plan) ε` of the residual `ε`,
 /// so at most twice it, which overshoots by at most `ε` itself.
-pub const MAX_STEP_GROWTH: f64 = 2.0;
+pub(crate) const MAX_STEP_GROWTH: f64 = 2.0;
 
 /// A path's driving joint within this of its goal has reached it (rad, or m for a prismatic
 /// joint 9): some 50 ulps at angles of order 1, the rounding a step's series evaluation at
 /// exactly the remaining distance leaves. A move's last step is placed on its target from
 /// there; an adjusted path or a maneuver phase that is there takes no more steps.
-pub const GOAL_REACHED: f64 = 1e-14;
+pub(crate) const GOAL_REACHED: f64 = 1e-14;
 
 /// A move whose joint is within this of its target (rad) takes no step at all: the target is
 /// the joint's angle to a few ulps.
-pub const NOTHING_TO_MOVE_RAD: f64 = 1e-15;
+pub(crate) const NOTHING_TO_MOVE_RAD: f64 = 1e-15;
 
 /// Appendix B's stop on the value: `findZeroAngleDerivative` has arrived when
 /// `θz1 θz0 ≤ |θz0| 10⁻¹⁰`, the value on the side of its initial value no more than 1e-10 (in
 /// the unit of the d-th derivative: rad, rad per unit path parameter, …) or past zero.
-pub const ZERO_VALUE_TOL: f64 = 1e-10;
+pub(crate) const ZERO_VALUE_TOL: f64 = 1e-10;
 
 /// Appendix B's stop on the step: `findZeroAngleDerivative` has arrived when the first root of
 /// the truncated series is closer than this (`t0 > 10⁻¹²` continues the loop; path parameter,
 /// rad of the driving joint at unit rate).
-pub const ZERO_STEP_TOL: f64 = 1e-12;
+pub(crate) const ZERO_STEP_TOL: f64 = 1e-12;
 
 /// Most re-expansions of a stage that restores a guided side condition over exactly the step
 /// it takes (the adjusted paths, the least-maximum search, the maneuver; DESIGN 6.1, 11.5): a
 /// shorter restoring length makes the series larger, which may shorten the step again, and
 /// where the two do not settle within a few passes the last expansion is taken.
-pub const MAX_RESTORE_PASSES: usize = 8;
+pub(crate) const MAX_RESTORE_PASSES: usize = 8;
 
 /// Relative agreement (dimensionless) at which the step the series allows is the restoring
 /// length it was expanded with (`h2 ≥ h (1 − 1e-12)`): a few thousand ulps, far below any
 /// change the restoring length makes to the step.
-pub const RESTORE_AGREEMENT: f64 = 1e-12;
+pub(crate) const RESTORE_AGREEMENT: f64 = 1e-12;
 
 /// The smaller of the stage's `cap` and the growth limit, [`MAX_STEP_GROWTH`] `h_plan`.
 fn grown(cap: f64, h_plan: f64) -> f64 {
@@ -117,7 +117,7 @@ impl Follower<'_> {
 /// taken, advanced one step at a time by the stage that drives it (see the
 /// [module documentation](self)).
 #[derive(Clone, Debug)]
-pub struct March<'f, 'a> {
+pub(crate) struct March<'f, 'a> {
     f: &'f Follower<'a>,
     q: LoopPosture,
     h_plan: f64,
@@ -127,12 +127,12 @@ pub struct March<'f, 'a> {
 impl<'f, 'a> March<'f, 'a> {
     /// An engine move's march from `start` (first corrector length [`INITIAL_PLAN_STEP`], at
     /// most the largest step).
-    pub fn new(f: &'f Follower<'a>, start: &LoopPosture) -> Self {
+    pub(crate) fn new(f: &'f Follower<'a>, start: &LoopPosture) -> Self {
         Self::planned(f, start, f.settings.max_step_rad.min(INITIAL_PLAN_STEP))
     }
 
     /// A path trace's march from `start` (first corrector length [`INITIAL_TRACE_PLAN_STEP`]).
-    pub fn trace(f: &'f Follower<'a>, start: &LoopPosture) -> Self {
+    pub(crate) fn trace(f: &'f Follower<'a>, start: &LoopPosture) -> Self {
         Self::planned(f, start, INITIAL_TRACE_PLAN_STEP)
     }
 
@@ -146,57 +146,61 @@ impl<'f, 'a> March<'f, 'a> {
     }
 
     /// The follower it steps with.
-    pub fn follower(&self) -> &'f Follower<'a> {
+    pub(crate) fn follower(&self) -> &'f Follower<'a> {
         self.f
     }
 
     /// The current posture (rad, loop sign): the start, then the end of the last step.
-    pub fn posture(&self) -> &LoopPosture {
+    pub(crate) fn posture(&self) -> &LoopPosture {
         &self.q
     }
 
     /// The corrector length planned for the next step (the last step, at least
     /// [`MIN_PLAN_STEP`]).
-    pub fn h_plan(&self) -> f64 {
+    pub(crate) fn h_plan(&self) -> f64 {
         self.h_plan
     }
 
     /// Steps taken.
-    pub fn steps(&self) -> usize {
+    pub(crate) fn steps(&self) -> usize {
         self.steps
     }
 
     /// The start of the next step, its corrector planned over `h_plan`.
-    pub fn start(&self) -> StepStart {
+    pub(crate) fn start(&self) -> StepStart {
         self.start_over(self.h_plan)
     }
 
     /// The start of the next step, its corrector planned over `over` (a stage that restores a
     /// side condition over exactly the step it takes plans both over that step).
-    pub fn start_over(&self, over: f64) -> StepStart {
+    pub(crate) fn start_over(&self, over: f64) -> StepStart {
         self.f.step_start(&self.q, over)
     }
 
     /// The series from `start` with `roles`, at the follower's order.
-    pub fn expand(&self, start: &StepStart, roles: &Roles) -> Result<Expansion, SeriesError> {
+    pub(crate) fn expand(
+        &self,
+        start: &StepStart,
+        roles: &Roles,
+    ) -> Result<Expansion, SeriesError> {
         expand(start, roles, self.f.settings.order)
     }
 
     /// The stage's `cap` within the growth limit, [`MAX_STEP_GROWTH`] `h_plan`.
-    pub fn cap(&self, cap: f64) -> f64 {
+    pub(crate) fn cap(&self, cap: f64) -> f64 {
         grown(cap, self.h_plan)
     }
 
     /// The step the series `e` allows from the current posture within the stage's `cap` and
     /// the growth limit ([`Follower::series_step`]).
-    pub fn series_step(&self, e: &Expansion, cap: f64) -> Result<f64, SeriesError> {
+    pub(crate) fn series_step(&self, e: &Expansion, cap: f64) -> Result<f64, SeriesError> {
         self.f.series_step(e, self.cap(cap), &self.q)
     }
 
     /// Takes the step of length `h` (or shorter, halved on excess closure error) along `e`
     /// from the current posture, and advances: the posture to its end, `h_plan` to its length
     /// (at least [`MIN_PLAN_STEP`]).
-    pub fn take(&mut self, e: Expansion, h: f64) -> Result<Step, SeriesError> {
+    pub(crate) fn take(&mut self, e: Expansion, h: f64) -> Result<Step, SeriesError> {
         let mut h = h;
         let step = self.f.finish_step(&self.q, e, &mut h)?;
         self.advance(&step);
@@ -213,7 +217,7 @@ impl<'f, 'a> March<'f, 'a> {
 
     /// One whole step with `roles`, at most `cap`: [`March::series_step`] on the expansion
     /// planned over `h_plan`, then [`March::take`].
-    pub fn step(&mut self, roles: &Roles, cap: f64) -> Result<Step, SeriesError> {
+    pub(crate) fn step(&mut self, roles: &Roles, cap: f64) -> Result<Step, SeriesError> {
         let step = self.f.step(&self.q, roles, cap, self.h_plan)?;
         self.advance(&step);
         Ok(step)
@@ -221,7 +225,7 @@ impl<'f, 'a> March<'f, 'a> {
 
     /// Places joint `joint` at `value` at the end of the step just taken, `step`, and so at
     /// the current posture (a goal reached to rounding, [`GOAL_REACHED`]).
-    pub fn land(&mut self, step: &mut Step, joint: usize, value: f64) {
+    pub(crate) fn land(&mut self, step: &mut Step, joint: usize, value: f64) {
         step.end[joint] = value;
         self.q[joint] = value;
     }
@@ -230,7 +234,7 @@ impl<'f, 'a> March<'f, 'a> {
     /// ([`crate::engine::follow::FollowSettings::max_steps`] calls); `None` when the budget
     /// runs out (the stage's error is then [`March::exhausted`], or its own "not found"). Each
     /// call that continues takes one step.
-    pub fn run<T, E>(
+    pub(crate) fn run<T, E>(
         &mut self,
         mut stage: impl FnMut(&mut Self) -> Result<ControlFlow<T>, E>,
     ) -> Result<Option<T>, E> {
@@ -243,7 +247,7 @@ impl<'f, 'a> March<'f, 'a> {
     }
 
     /// The error of a march that ran out of its step budget doing `what`, at its posture.
-    pub fn exhausted(&self, what: Move) -> SeriesError {
+    pub(crate) fn exhausted(&self, what: Move) -> SeriesError {
         SeriesError::TooManySteps {
             what,
             steps: self.f.settings.max_steps,

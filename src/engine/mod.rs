@@ -4,7 +4,10 @@
 //! moves built on it, [`march`]) and the root bounding of a truncated series ([`roots`],
 //! Appendix B).
 
-pub mod follow;
-pub mod march;
-pub mod roots;
-pub mod series;
+pub(crate) mod follow;
+pub(crate) mod march;
+pub(crate) mod roots;
+pub(crate) mod series;
+
+pub use follow::{FollowSettings, Follower, MIN_STEP};
+pub use series::{expand, Roles, StepStart};

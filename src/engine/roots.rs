@@ -89,7 +89,7 @@ const NO_ROOT_NOISE_FACTOR: f64 = 4.0;
 /// between cases a, b, c and d (only the change to e or [`BoundCase::NoRoot`] is a jump, and that
 /// is the paper's own heuristic).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum BoundCase {
+pub(crate) enum BoundCase {
     /// `f[0] == 0` exactly (or the zero polynomial, an empty slice): the root is at `x = 0`.
     AlreadyZero,
     /// (a) `f1 < 0`, `f2 ≤ 0`: negative slope and curvature. `q` is decreasing on `x ≥ 0`, so is
@@ -133,7 +133,7 @@ pub enum BoundCase {
 
 /// The result of [`t_zero_bound`].
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct RootBound {
+pub(crate) struct RootBound {
     /// Which case of Fig. 10 applied.
     pub case: BoundCase,
     /// Lower bound on the first positive real root of `f`: the left end of the final bracket on
@@ -170,7 +170,7 @@ pub struct RootBound {
 ///   `(|f1| − 2√f0√f2)(|f1| + 2√f0√f2)` (or a `hypot`) so neither it nor the roots of `q`
 ///   overflow or underflow before the quadratic's scale does. An analytic bracket end that still
 ///   overflows is replaced by a doubling search for a non-positive value of the bound function.
-pub fn t_zero_bound(f: &[f64]) -> RootBound {
+pub(crate) fn t_zero_bound(f: &[f64]) -> RootBound {
     analyse(f).bound
 }
 
@@ -196,7 +196,7 @@ pub fn t_zero_bound(f: &[f64]) -> RootBound {
 ///
 /// Returns `Some(0.0)` when `f[0] == 0` (the paper: "the first root is already located"),
 /// `None` for `limit < 0`, a NaN `limit`, or a non-finite coefficient.
-pub fn first_root_in(f: &[f64], limit: f64) -> Option<f64> {
+pub(crate) fn first_root_in(f: &[f64], limit: f64) -> Option<f64> {
     if limit.is_nan() || limit < 0.0 || f.iter().any(|c| !c.is_finite()) {
         return None;
     }
@@ -364,7 +364,7 @@ impl BoundFn {
 
 /// The roots in `(0, h]` of the polynomial `f`, root by root with [`first_root_in`], each
 /// search restarted just past the previous root (at most `MAX_ROOTS_IN`, 8).
-pub fn roots_in(f: &[f64], h: f64) -> Vec<f64> {
+pub(crate) fn roots_in(f: &[f64], h: f64) -> Vec<f64> {
     let mut out = Vec::new();
     let mut base = 0.0;
     let mut g = f.to_vec();

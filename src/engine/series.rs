@@ -40,7 +40,7 @@ pub const MAX_ORDER: usize = 24;
 /// Default order (the paper's, Section 1.1: "a 10th-order expansion").
 pub const DEFAULT_ORDER: usize = 10;
 /// Most guiding coefficients / virtual displacements at once.
-pub const MAX_GUIDED: usize = 3;
+pub(crate) const MAX_GUIDED: usize = 3;
 
 const N: usize = LOOP_JOINTS;
 const K: usize = MAX_ORDER + 2;
@@ -250,7 +250,7 @@ impl AnglePolynomials {
 }
 
 /// Evaluates `Σ c[k] xᵏ`.
-pub fn horner(c: &[f64], x: f64) -> f64 {
+pub(crate) fn horner(c: &[f64], x: f64) -> f64 {
     c.iter().rev().fold(0.0, |acc, &a| acc * x + a)
 }
 

@@ -30,19 +30,19 @@ use std::io::{self, Read};
 use std::path::Path;
 
 /// Deepest XML element nesting accepted in a URDF (real ones nest about 5 levels).
-pub const MAX_XML_DEPTH: usize = 64;
+pub(crate) const MAX_XML_DEPTH: usize = 64;
 /// Most XML nodes (elements, attributes, text runs, comments, CDATA sections, processing
 /// instructions) accepted in a URDF. The shipped URDFs hold 192 to 781 (a robot of a few
 /// hundred elements, their attributes and the white space between them); 100,000 is over 100
 /// times the largest, and the parser's tree of that many takes some 60 MB and 0.1 s, where the
 /// 64 MiB size limit alone let through 15 million empty elements (9.5 GB, 40 s).
-pub const MAX_XML_NODES: usize = 100_000;
+pub(crate) const MAX_XML_NODES: usize = 100_000;
 /// Deepest YAML nesting accepted in a task file (real ones nest about 3 levels).
-pub const MAX_YAML_DEPTH: usize = 64;
+pub(crate) const MAX_YAML_DEPTH: usize = 64;
 /// Largest task file accepted (bytes): 4 MiB (real ones are a few kB).
-pub const MAX_TASK_BYTES: u64 = 4 << 20;
+pub(crate) const MAX_TASK_BYTES: u64 = 4 << 20;
 /// Largest URDF accepted (bytes): 64 MiB (vendor files are a few MB, meshes referenced).
-pub const MAX_URDF_BYTES: u64 = 64 << 20;
+pub(crate) const MAX_URDF_BYTES: u64 = 64 << 20;
 
 /// Where nesting first went past a limit, and the deepest it went.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -57,7 +57,7 @@ pub struct TooDeep {
 
 /// Why [`read_limited`] returned no text.
 #[derive(Debug)]
-pub enum ReadError {
+pub(crate) enum ReadError {
     /// The operating system's reason, or text that is not UTF-8.
     Io(io::Error),
     /// More bytes than the limit; `bytes` is the file's size where it is known (a regular file).
@@ -68,7 +68,7 @@ pub enum ReadError {
 }
 
 /// Reads `path` as UTF-8 text of at most `limit` bytes, reading no more than `limit + 1`.
-pub fn read_limited(path: &Path, limit: u64) -> Result<String, ReadError> {
+pub(crate) fn read_limited(path: &Path, limit: u64) -> Result<String, ReadError> {
     if path == Path::new("-") {
         return read_limited_from(std::io::stdin().lock(), limit, None);
     }
@@ -108,7 +108,7 @@ fn read_limited_from(
 }
 
 /// A size in bytes as a user reads it, e.g. `4194304 bytes (4.0 MiB)`.
-pub fn bytes_text(bytes: u64) -> String {
+pub(crate) fn bytes_text(bytes: u64) -> String {
     format!(
         "{bytes} bytes ({:.1} MiB)",
         bytes as f64 / (1u64 << 20) as f64
@@ -153,13 +153,14 @@ impl Depth {
 /// The deepest element nesting of a URDF's XML as its parser reads it (an empty-element tag
 /// `<a/>` is a level too), or where it first exceeds `limit`. Linear in the length of the text;
 /// see [`xml`] for why it is the parser's own count.
-pub fn xml_depth(text: &str, limit: usize) -> Result<usize, TooDeep> {
+#[cfg(test)]
+pub(crate) fn xml_depth(text: &str, limit: usize) -> Result<usize, TooDeep> {
     xml::measure(text, limit).depth
 }
 
 /// What [`xml_check`] measured in a URDF's XML.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct XmlShape {
+pub(crate) struct XmlShape {
     /// The deepest element nesting.
     pub depth: usize,
     /// Elements, attributes, text runs, comments, CDATA sections and processing instructions.
@@ -188,7 +189,7 @@ pub enum XmlRefusal {
 
 /// Checks a URDF's XML against [`MAX_XML_DEPTH`] and [`MAX_XML_NODES`] as its parser would
 /// read it ([`xml`]), in time linear in its length; the shape where it passes.
-pub fn xml_check(text: &str) -> Result<XmlShape, XmlRefusal> {
+pub(crate) fn xml_check(text: &str) -> Result<XmlShape, XmlRefusal> {
     let m = xml::measure(text, MAX_XML_DEPTH);
     let depth = m.depth.map_err(XmlRefusal::TooDeep)?;
     if let Some((line, column)) = m.overflow {
@@ -205,7 +206,7 @@ pub fn xml_check(text: &str) -> Result<XmlShape, XmlRefusal> {
 
 /// The deepest nesting of a YAML text, or where it first exceeds `limit`. Linear in the length
 /// of the text; see the [module documentation](self) for what is counted.
-pub fn yaml_depth(text: &str, limit: usize) -> Result<usize, TooDeep> {
+pub(crate) fn yaml_depth(text: &str, limit: usize) -> Result<usize, TooDeep> {
     let mut scan = YamlScan {
         depth: Depth::new(limit),
         blocks: Vec::new(),

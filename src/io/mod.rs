@@ -1,9 +1,9 @@
 //! The process's files: inputs bounded before they are parsed ([`bounded`]) and outputs written
 //! by one writer ([`sink`], [`output`]).
 
-pub mod bounded;
-pub mod output;
-pub mod sink;
+pub(crate) mod bounded;
+pub(crate) mod output;
+pub(crate) mod sink;
 
 /// Decimals of every fixed-point number the output files carry ([`crate::report`]): 1e-10 of a
 /// degree is 2e-12 rad, below every tolerance the method works to; a value smaller than half a

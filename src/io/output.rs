@@ -1,11 +1,11 @@
 //! Outputs written atomically (a temporary file in the target directory, renamed into place),
 //! so a reader never sees half a file. What is written is rendered by [`crate::report`].
 
-pub use crate::io::sink::OutputError;
+pub(crate) use crate::io::sink::OutputError;
 use std::path::Path;
 
 /// Writes `bytes` to `path` by the rules of [`crate::io::sink`] (atomic replace of a regular file,
 /// in place for a device or FIFO, through symbolic links, directories refused).
-pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), OutputError> {
+pub(crate) fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), OutputError> {
     crate::io::sink::write_file(path, bytes)
 }

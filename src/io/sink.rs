@@ -38,9 +38,9 @@ use std::io::{self, Write};
 use std::path::{Path, PathBuf};
 
 /// Suffix of the temporary files; their names are `.NAME.XXXXXX.tmp`.
-pub const TEMP_SUFFIX: &str = ".tmp";
+pub(crate) const TEMP_SUFFIX: &str = ".tmp";
 /// Random letters and digits in a temporary file's name.
-pub const TEMP_RANDOM_CHARS: usize = 6;
+pub(crate) const TEMP_RANDOM_CHARS: usize = 6;
 /// Most symbolic links followed to a missing file (the same bound as Linux's).
 const MAX_LINKS: usize = 40;
 
@@ -115,7 +115,7 @@ impl OutputError {
 /// Writes `bytes` to `path` following the rules of the [module documentation](self): atomic
 /// replace of a regular (or new) file, in place for a character device or FIFO, standard output
 /// for `-`, through symbolic links; directories and other kinds of file are refused.
-pub fn write_file(path: &Path, bytes: &[u8]) -> Result<(), OutputError> {
+pub(crate) fn write_file(path: &Path, bytes: &[u8]) -> Result<(), OutputError> {
     let write_err = |source| OutputError::Write {
         path: path.to_path_buf(),
         source,
@@ -146,7 +146,7 @@ pub fn write_file(path: &Path, bytes: &[u8]) -> Result<(), OutputError> {
 /// Writes `bytes` to standard output and flushes it. Fails (and never panics) on a closed
 /// pipe (`BrokenPipe`), a full device, or a standard output closed at start (see
 /// [`stdout_closed`]).
-pub fn write_stdout(bytes: &[u8]) -> io::Result<()> {
+pub(crate) fn write_stdout(bytes: &[u8]) -> io::Result<()> {
     stdout_open()?;
     let mut out = io::stdout().lock();
     out.write_all(bytes)?;
@@ -155,14 +155,14 @@ pub fn write_stdout(bytes: &[u8]) -> io::Result<()> {
 
 /// Writes `text` to standard error, ignoring failures (a full or closed standard error leaves
 /// nowhere to report them); never panics.
-pub fn write_stderr(text: &str) {
+pub(crate) fn write_stderr(text: &str) {
     let mut err = io::stderr().lock();
     let _ = err.write_all(text.as_bytes()).and_then(|_| err.flush());
 }
 
 /// An error if standard output was closed when the process started ([`stdout_closed`]), for
 /// writers of standard output other than [`write_stdout`].
-pub fn stdout_open() -> io::Result<()> {
+pub(crate) fn stdout_open() -> io::Result<()> {
     if stdout_closed() {
         Err(io::Error::other(
             "standard output is closed (it was closed when wristcross started)",
@@ -177,7 +177,7 @@ pub fn stdout_open() -> io::Result<()> {
 /// (`>/dev/null`) opens it write-only; so on Linux a standard output that is `/dev/null` open
 /// read-write is taken as closed (`1<>/dev/null` looks the same and is taken as closed too).
 /// Elsewhere, or without `/proc`, `false`.
-pub fn stdout_closed() -> bool {
+pub(crate) fn stdout_closed() -> bool {
     #[cfg(target_os = "linux")]
     {
         if fs::read_link("/proc/self/fd/1").ok().as_deref() != Some(Path::new("/dev/null")) {

@@ -151,7 +151,7 @@ impl Seam {
 /// The part of `point − on_axis` normal to the axis direction `axis` (unit): from the axis line
 /// to `point` in the plane through `point` normal to it (m). An arc seam's circle starts where
 /// this points from its pivot axis to the reference TCP (DESIGN 15.1).
-pub fn radial_from_axis(
+pub(crate) fn radial_from_axis(
     on_axis: &Point3<f64>,
     axis: &Vector3<f64>,
     point: &Point3<f64>,
@@ -220,15 +220,15 @@ impl ClosureTolerance {
 
 /// The loop is closed to rounding: Newton's corrector stops, and a construction posture is
 /// used as it is (1e-14 m and rad).
-pub const CLOSED_TO_ROUNDING: ClosureTolerance = ClosureTolerance::both(1e-14);
+pub(crate) const CLOSED_TO_ROUNDING: ClosureTolerance = ClosureTolerance::both(1e-14);
 /// The loop is closed well enough to accept Newton's last iterate when it has stalled short of
 /// [`CLOSED_TO_ROUNDING`] (1e-12 m and rad).
-pub const CLOSED_AFTER_NEWTON: ClosureTolerance = ClosureTolerance::both(1e-12);
+pub(crate) const CLOSED_AFTER_NEWTON: ClosureTolerance = ClosureTolerance::both(1e-12);
 /// The loop is closed well enough for the least-maximum point to be final (1e-13 m and rad).
-pub const CLOSED_AT_LEAST_MAX: ClosureTolerance = ClosureTolerance::both(1e-13);
+pub(crate) const CLOSED_AT_LEAST_MAX: ClosureTolerance = ClosureTolerance::both(1e-13);
 /// The largest closure error accepted after a path-following step before the step is halved
 /// (1e-9 m and rad; DESIGN 6.2).
-pub const CLOSED_AFTER_STEP: ClosureTolerance = ClosureTolerance::both(1e-9);
+pub(crate) const CLOSED_AFTER_STEP: ClosureTolerance = ClosureTolerance::both(1e-9);
 
 impl ClosureError {
     /// Whether both errors are strictly below `tol`.
@@ -246,7 +246,7 @@ impl ClosureError {
 /// condition θ6T = −σ·θ8 (Section 2), σ the loop's [`ClosedLoop::roll_sign`]: joint 8 turns
 /// about the tool direction, joint 6 about its URDF axis, which points along the tool (σ = +1,
 /// the shipped models) or against it (σ = −1, e.g. the ROS-Industrial FANUC files).
-pub fn physical_theta6(q: &LoopPosture, roll_sign: f64) -> f64 {
+pub(crate) fn physical_theta6(q: &LoopPosture, roll_sign: f64) -> f64 {
     q[J6] + roll_sign * q[J8]
 }
 
@@ -520,7 +520,7 @@ pub struct LoopGeometry {
 }
 
 /// Joints 1-6 of a loop posture (θ6 combined).
-pub fn robot_part(q: &LoopPosture) -> [f64; DOF] {
+pub(crate) fn robot_part(q: &LoopPosture) -> [f64; DOF] {
     [q[J1], q[J2], q[J3], q[J4], q[J5], q[J6]]
 }
 

@@ -185,13 +185,6 @@ impl SubAssign for Screw {
     }
 }
 
-/// The residual displacement `x` as a twist that would undo it to first order: rotation vector
-/// (rad) and the translation of the origin (m). Used to feed the closure error back (Eq. (A4)).
-pub fn displacement_twist(x: &Isometry3<f64>) -> Screw {
-    let w = x.rotation.scaled_axis();
-    Screw::new(w, x.translation.vector)
-}
-
 /// Distance between two lines (m); for parallel lines, the distance between them.
 pub fn line_distance(a: &Screw, b: &Screw) -> f64 {
     let pa = a.point_on_line();
@@ -207,7 +200,7 @@ pub fn line_distance(a: &Screw, b: &Screw) -> f64 {
 
 /// The feet of the common perpendicular of two non-parallel lines: the point of `a` closest to
 /// `b` and the point of `b` closest to `a` (m). `None` when the lines are parallel.
-pub fn closest_points(a: &Screw, b: &Screw) -> Option<(Point3<f64>, Point3<f64>)> {
+pub(crate) fn closest_points(a: &Screw, b: &Screw) -> Option<(Point3<f64>, Point3<f64>)> {
     let pa = a.point_on_line();
     let pb = b.point_on_line();
     let (u, w) = (a.w, b.w);

@@ -23,7 +23,7 @@ use crate::method::trace::{
 
 /// A least-maximum deviation below this (rad) is a numerical zero: the path meets a true
 /// singularity (DESIGN 7.8).
-pub const ZERO_DEVIATION: f64 = 1e-9;
+pub(crate) const ZERO_DEVIATION: f64 = 1e-9;
 
 /// Truncation tolerance (rad) of a trace whose only product is the class (DESIGN 7.2): 1e-9,
 /// the closure error every path-following step must meet anyway
@@ -36,7 +36,7 @@ pub const ZERO_DEVIATION: f64 = 1e-9;
 /// 1.9× longer (the order-10 step grows as the 11th root of the tolerance). `plan` classifies
 /// at this tolerance; `analyze`, whose model fit and peak C4/C9 read the trace's values, traces
 /// at the default.
-pub const CLASS_TRUNCATION_TOL_RAD: f64 = 1e-9;
+pub(crate) const CLASS_TRUNCATION_TOL_RAD: f64 = 1e-9;
 
 /// `f` with the truncation tolerance of a trace that only classifies
 /// ([`CLASS_TRUNCATION_TOL_RAD`]), its other settings (order, located singular point) kept.
@@ -280,7 +280,7 @@ fn bisect(
 }
 
 /// The class from the traced segments (see the module documentation).
-pub fn classify(segments: &[Trace], min_sigma: f64, deviation: f64) -> PathClass {
+pub(crate) fn classify(segments: &[Trace], min_sigma: f64, deviation: f64) -> PathClass {
     if min_sigma < BIFURCATION_SIGMA || deviation.abs() < ZERO_DEVIATION {
         return PathClass::Bifurcated;
     }

@@ -32,14 +32,14 @@ use crate::error::SeriesError;
 use crate::kinematics::closed_loop::LoopPosture;
 use crate::kinematics::joints::{J7, J9, ROBOT};
 use crate::method::region::Side;
-use crate::method::trace::{actual_path_by_j4, adjusted_roles, trace_actual, EventKind, Exit};
+use crate::method::trace::{actual_path_by_j4, adjusted_roles};
 
 /// First intercept ratio |C4/C9| (Section 4.1: ±6 worked for every reported case).
-pub const INTERCEPT_RATIO: f64 = 6.0;
+pub(crate) const INTERCEPT_RATIO: f64 = 6.0;
 
 /// The smallest |C4/C9| tried before the side is given up (the ratio is halved from
 /// [`INTERCEPT_RATIO`] on each rejection, Section 4.1).
-pub const MIN_INTERCEPT_RATIO: f64 = 0.1;
+pub(crate) const MIN_INTERCEPT_RATIO: f64 = 0.1;
 
 /// An intercept within this of its adjusted path's start in θ9 (rad, or m on a line seam) is
 /// the start itself: θ7 was zero there already, and there is no intercept away from it. The
@@ -103,7 +103,7 @@ pub enum Verdict {
 
 /// The derivatives `(dθ9/dθ4, d²θ9/dθ4², d³θ9/dθ4³)` of the actual path at `q` (θ9 in the loop
 /// sign), from the series with joint 4 driving at unit rate, joint 9 passive (Section 3.4).
-pub fn theta9_of_theta4(f: &Follower, q: &LoopPosture) -> Result<[f64; 3], SeriesError> {
+pub(crate) fn theta9_of_theta4(f: &Follower, q: &LoopPosture) -> Result<[f64; 3], SeriesError> {
     let e = expand(
         &f.step_start(q, 0.0),
         &actual_path_by_j4(1.0),
@@ -131,13 +131,6 @@ pub fn verdict(
     } else {
         Verdict::Usable
     })
-}
-
-/// The former, global acceptance test, kept as an independent check of [`verdict`]: the actual
-/// path from the intercept `q` leads outward to `end` (θ9, rad, loop sign) without turning back.
-pub fn leads_outward(f: &Follower, q: &LoopPosture, end: f64) -> Result<bool, SeriesError> {
-    let out = trace_actual(f, q, end, 1)?;
-    Ok(out.exit == Exit::End && out.count(EventKind::Turning) == 0)
 }
 
 /// The adjusted path at constant `ratio` (loop sign) from `start` towards `end` (θ9, rad,

@@ -23,7 +23,7 @@ const DISTINCT_BRANCH_RAD: f64 = 0.5;
 /// A closed posture of the loop to start from: the construction posture, which is exact for the
 /// `tcp` tilt; for `pivot` it is corrected with joints 1, 2, 3, 5, 7, 8 (joints 4, 6, 9 held),
 /// the virtual wrist standing in for the singular physical one.
-pub fn closed_start(f: &Follower) -> Result<LoopPosture, SeriesError> {
+pub(crate) fn closed_start(f: &Follower) -> Result<LoopPosture, SeriesError> {
     let q = f.lp.construction_posture();
     if f.lp.closure_error(&q).below(CLOSED_TO_ROUNDING) {
         return Ok(q);
@@ -67,7 +67,7 @@ pub fn actual_path_points(f: &Follower, theta9: f64) -> Result<Vec<LoopPosture>,
 }
 
 /// The other inverse-kinematic branch's guess: the wrist flipped, (θ4 + π, −θ5, θ6 + π).
-pub fn flipped_wrist(q: &LoopPosture) -> LoopPosture {
+pub(crate) fn flipped_wrist(q: &LoopPosture) -> LoopPosture {
     let mut flipped = *q;
     flipped[J4] += std::f64::consts::PI;
     flipped[J5] = -flipped[J5];

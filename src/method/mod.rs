@@ -16,14 +16,36 @@
 //! | 3.4.1-3.5 | [`maneuver`] | the avoidance maneuver: start points, profile, limits and matching, execution, samples |
 //! | 15 (DESIGN) | [`seam`] | a seam in the cell's coordinates (an arc or a line) as joint 9 |
 
-pub mod classes;
-pub mod intercept;
-pub mod least_max;
-pub mod limits;
-pub mod locate;
-pub mod maneuver;
-pub mod model;
-pub mod region;
-pub mod seam;
-pub mod singular;
-pub mod trace;
+pub(crate) mod classes;
+pub(crate) mod intercept;
+pub(crate) mod least_max;
+pub(crate) mod limits;
+pub(crate) mod locate;
+pub(crate) mod maneuver;
+pub(crate) mod model;
+pub(crate) mod region;
+pub(crate) mod seam;
+pub(crate) mod singular;
+pub(crate) mod trace;
+
+pub use classes::{actual_path_class, class_boundaries, classifying, path_class, PathClass};
+pub use intercept::{find_intercept, intercept, verdict, Verdict};
+pub use least_max::{
+    least_max, least_max_of, least_max_roles, zero_deviation_deflection, LeastMax, Saddle,
+    STATIONARITY_TOL,
+};
+pub use limits::halving_limit;
+pub use locate::{actual_path_points, locate};
+pub use maneuver::execute::{
+    actual_segments, align_virtual_wrist, execute_crossing, execute_maneuver, Crossing, ExecStep,
+    Segment, Span,
+};
+pub use maneuver::plan::{plan_maneuver, ManeuverLimits, ManeuverPlan};
+pub use maneuver::profile::HalfProfile;
+pub use maneuver::sample::{sample_crossing, TrajectorySample};
+pub use region::Side;
+pub use singular::{actual_path_sigma, located, smallest_actual_path_sigma, BIFURCATION_SIGMA};
+pub use trace::{
+    actual_path_by_j4, actual_path_by_j9, actual_path_segments, adjusted_roles, same_robot_posture,
+    trace_actual, trace_actual_to_event, trace_adjusted, EventKind, Exit, Trace,
+};

@@ -84,7 +84,7 @@ pub struct ModelFit {
 
 /// An offset of θ folded into [−π/2, π/2) (rad): θ and θ + π give the same model with dc and
 /// ds negated (Eq. (5)), so one half-turn holds every fit once.
-pub fn canonical_offset(offset: f64) -> f64 {
+pub(crate) fn canonical_offset(offset: f64) -> f64 {
     let h = std::f64::consts::FRAC_PI_2;
     (offset + h).rem_euclid(std::f64::consts::PI) - h
 }
@@ -92,10 +92,10 @@ pub fn canonical_offset(offset: f64) -> f64 {
 /// Samples per series step of the traced actual path that the fit is made to (the step end and
 /// its midpoint): the fit weighs the path by its samples, so this is part of the model's
 /// definition.
-pub const MODEL_SAMPLES_PER_STEP: usize = 2;
+pub(crate) const MODEL_SAMPLES_PER_STEP: usize = 2;
 
 /// Least-squares fit of Eqs. (4)-(5) and root counts of Eq. (6) (Section 4.1.1).
-pub fn fit_model(segments: &[Trace], lm: &LoopPosture, window: f64) -> Option<ModelFit> {
+pub(crate) fn fit_model(segments: &[Trace], lm: &LoopPosture, window: f64) -> Option<ModelFit> {
     let s_ref = theta9_paper(lm[J9]);
     // the θ4 offset enters nonlinearly: scan it on a 5° grid over ±90°, then refine twice
     // around the best (0.5°, then 0.05°)
@@ -167,13 +167,13 @@ pub fn fit_model(segments: &[Trace], lm: &LoopPosture, window: f64) -> Option<Mo
 /// Relative difference of RMS residuals below which two fits count as equally good
 /// ([`better_fit`]): far above the rounding of the sums (1e-14), far below any difference a
 /// reader of the table would see.
-pub const FIT_TIE: f64 = 1e-9;
+pub(crate) const FIT_TIE: f64 = 1e-9;
 
 /// Whether the fit at `offset` with residual `rms` beats the one at `best_offset` with
 /// `best_rms`. A path symmetric about θ4ref fits equally well at `±offset` (with `ds` negated),
 /// and rounding alone then decided which one a run reported (DESIGN 7.11): residuals within
 /// [`FIT_TIE`] are a tie, broken by the smaller |offset|, then the non-negative one.
-pub fn better_fit(offset: f64, rms: f64, best_offset: f64, best_rms: f64) -> bool {
+pub(crate) fn better_fit(offset: f64, rms: f64, best_offset: f64, best_rms: f64) -> bool {
     if rms < best_rms * (1.0 - FIT_TIE) {
         return true;
     }
@@ -235,7 +235,7 @@ fn fit_model_at(points: &[(f64, f64, f64)], theta4_ref: f64) -> Option<(Vector4<
 }
 
 /// Number of real roots `t` of Eq. (6): `s t⁴ + 2(d0 − dc) t³ + 4 ds t² + 2(d0 + dc) t − s = 0`.
-pub fn quartic_real_roots(s: f64, d0: f64, dc: f64, ds: f64) -> usize {
+pub(crate) fn quartic_real_roots(s: f64, d0: f64, dc: f64, ds: f64) -> usize {
     let c = [-s, 2.0 * (d0 + dc), 4.0 * ds, 2.0 * (d0 - dc), s];
     // leading coefficient s; for s = 0 the polynomial has a root at t = 0 and lower degree
     let lead = c[4];

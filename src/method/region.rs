@@ -13,16 +13,16 @@ use serde::Serialize;
 
 /// The fraction of the distance to the singular point that bounds an actual-path step
 /// (Section 3.4: "limited to 0.3 (θ9 − θ9ref)", and "0.3 (θ4 − θ4ref)" with joint 4 driving).
-pub const SINGULAR_STEP_FRACTION: f64 = 0.3;
+pub(crate) const SINGULAR_STEP_FRACTION: f64 = 0.3;
 
 /// Floor of the fractional step limit (rad): the series' own estimate governs closer in, so a
 /// trace can pass the point (DESIGN 7.4).
-pub const MIN_FRACTION_STEP: f64 = 1e-3;
+pub(crate) const MIN_FRACTION_STEP: f64 = 1e-3;
 
 /// The step cap (rad) at `q` from the singular point: [`SINGULAR_STEP_FRACTION`] of the
 /// distance in θ4 (`by_j4`, joint 4 driving) or in θ9 (joint 9 driving), at least
 /// [`MIN_FRACTION_STEP`].
-pub fn step_fraction_cap(point: &SingularPoint, q: &LoopPosture, by_j4: bool) -> f64 {
+pub(crate) fn step_fraction_cap(point: &SingularPoint, q: &LoopPosture, by_j4: bool) -> f64 {
     let dist = if by_j4 {
         angle_diff(q[J4], point.theta4_rad).abs()
     } else {

@@ -58,7 +58,7 @@ fn deviation_at(
 /// the `tcp` construction's deflection with that deviation, by secant iteration on
 /// deviation(δ) from δ = θ7* (the spherical wrist's answer), to 1e-12 rad of deviation. `None`
 /// when the iteration does not settle within 40 steps (the deviation is not monotone there).
-pub fn equivalent_deflection(
+pub(crate) fn equivalent_deflection(
     model: &RobotModel,
     reference: Option<&[f64; DOF]>,
     settings: FollowSettings,

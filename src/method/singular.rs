@@ -20,9 +20,7 @@ use nalgebra::Matrix6;
 
 // The sides and the 0.3 step fractions of this section live below the stages that use them
 // (`region`); they are named here too, where callers first looked for them.
-pub use crate::method::region::{
-    step_fraction_cap, Side, MIN_FRACTION_STEP, SINGULAR_STEP_FRACTION,
-};
+pub(crate) use crate::method::region::Side;
 
 /// Smallest singular value of the actual path's screw matrix below which it meets a true
 /// singularity (a numerical zero for unit screws with moments of order 1 m).
@@ -70,7 +68,7 @@ impl SideSingularity {
 /// The stage of Section 3.4 for one side: the accepted intercept (Section 3.3,
 /// [`find_intercept`]) and the first singular feature from there towards the singularity.
 /// `None` when no intercept is accepted within `window` (rad of θ9).
-pub fn side_singularity(
+pub(crate) fn side_singularity(
     f: &Follower,
     lm: &LoopPosture,
     side: Side,
@@ -82,7 +80,7 @@ pub fn side_singularity(
 /// [`side_singularity`] with the step ends of the actual path traced from the intercept
 /// towards the feature, in path order (the intercept first): θ9 is monotone along them up to
 /// the first turning point, which ends the trace.
-pub fn side_singularity_traced(
+pub(crate) fn side_singularity_traced(
     f: &Follower,
     lm: &LoopPosture,
     side: Side,

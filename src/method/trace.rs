@@ -62,11 +62,11 @@ pub fn adjusted_roles(q: &LoopPosture, rate: f64, ratio: f64, h_plan: f64) -> Ro
 }
 
 /// Switch the actual path to joint 4 as parameter above this |C4/C9|.
-pub const SWITCH_TO_J4: f64 = 3.0;
+pub(crate) const SWITCH_TO_J4: f64 = 3.0;
 /// Switch back to joint 9 below this |C4/C9|.
-pub const SWITCH_TO_J9: f64 = 1.5;
+pub(crate) const SWITCH_TO_J9: f64 = 1.5;
 /// Below this |θ7| (rad) the adjusted path's virtual displacement is driven by joint 6p.
-pub const USE_6P_BELOW: f64 = 1e-3;
+pub(crate) const USE_6P_BELOW: f64 = 1e-3;
 
 /// An inflection is a singular feature of Section 3.4 (and counts towards an inflected class)
 /// where |C4/C9| peaks above this (dimensionless): joint 4 turning faster than joint 9; the
@@ -77,40 +77,40 @@ pub(crate) const SINGULAR_INFLECTION_RATIO: f64 = 1.0;
 /// trace driven by joint 4 stops its last step this far outside the interval, and one driven
 /// by joint 9 that comes this close has left it; well above the rounding of θ9 (1e-16 at
 /// angles of order 1) and below any step the series takes.
-pub const INTERVAL_EDGE: f64 = 1e-12;
+pub(crate) const INTERVAL_EDGE: f64 = 1e-12;
 
 /// A joint-9 step within this of its cap, the distance to the interval's end, reaches the end
 /// (rad, or m): a few ulps of θ9.
-pub const CAP_REACHED: f64 = 1e-15;
+pub(crate) const CAP_REACHED: f64 = 1e-15;
 
 /// The largest turn of joint 4 along an actual-path trace (rad; four turns): beyond it joint 4
 /// spins round a singular point without θ9 leaving the interval, and the trace fails
 /// ([`crate::error::Move::ActualPathSpinning`]) instead of stepping on.
-pub const MAX_SPIN_RAD: f64 = 4.0 * std::f64::consts::TAU;
+pub(crate) const MAX_SPIN_RAD: f64 = 4.0 * std::f64::consts::TAU;
 
 /// Samples written per step of an adjusted path (three inside it, then its end), for the
 /// `trace` command's curves between step ends.
-pub const ADJUSTED_SAMPLES_PER_STEP: usize = 4;
+pub(crate) const ADJUSTED_SAMPLES_PER_STEP: usize = 4;
 
 /// Where an inflection's |C4/C9| is compared with its neighbours, either side of it: this
 /// fraction of the step (dimensionless), near enough for the step's series to hold (also a
 /// little past its end) and far enough for |C4/C9| to differ from its value at the inflection
 /// by more than rounding.
-pub const EVENT_PROBE_FRACTION: f64 = 1e-4;
+pub(crate) const EVENT_PROBE_FRACTION: f64 = 1e-4;
 
 /// The least step length the inflection probe ([`EVENT_PROBE_FRACTION`]) is taken of (path
 /// parameter, rad): keeps the probe away from the root on a step shortened to rounding.
-pub const EVENT_PROBE_MIN_STEP: f64 = 1e-9;
+pub(crate) const EVENT_PROBE_MIN_STEP: f64 = 1e-9;
 
 /// Two actual-path postures whose physical joints agree to this (rad), at θ9 within
 /// [`SAME_THETA9`], are the same robot posture: far above the closure of the Newton corrector
 /// that places them ([`crate::kinematics::closed_loop::CLOSED_AFTER_NEWTON`], 1e-12) and far
 /// below the distance between two inverse-kinematic branches (about π in θ4).
-pub const SAME_POSTURE_RAD: f64 = 1e-6;
+pub(crate) const SAME_POSTURE_RAD: f64 = 1e-6;
 
 /// θ9 of two postures within this of each other is the same (rad, or m on a line seam; see
 /// [`SAME_POSTURE_RAD`]): both are placed at the same end of an interval, to [`INTERVAL_EDGE`].
-pub const SAME_THETA9: f64 = 1e-9;
+pub(crate) const SAME_THETA9: f64 = 1e-9;
 
 /// One sample of a traced path.
 #[derive(Clone, Copy, Debug)]
@@ -318,7 +318,7 @@ pub fn trace_actual(
 }
 
 /// As [`trace_actual`], stopping after the step where the first singular feature
-/// ([`Event::is_singular_feature`]) is located (Section 3.4: θ9sing).
+/// (`Event::is_singular_feature`) is located (Section 3.4: θ9sing).
 pub fn trace_actual_to_event(
     f: &Follower,
     start: &LoopPosture,

@@ -6,7 +6,7 @@ use super::format::{Cells, ReportError};
 use serde::Serialize;
 
 /// The rows as CSV text, headed by `header` (one name per column, each with its unit).
-pub fn to_csv<R: Serialize>(header: &[String], rows: &[R]) -> Result<String, ReportError> {
+pub(crate) fn to_csv<R: Serialize>(header: &[String], rows: &[R]) -> Result<String, ReportError> {
     let mut w = ::csv::WriterBuilder::new()
         .has_headers(false)
         .from_writer(Vec::new());

@@ -25,15 +25,15 @@ use nalgebra::Vector3;
 use std::f64::consts::TAU;
 
 /// A point of a figure: (abscissa, ordinate), in the figure's units (degrees).
-pub type Point = (f64, f64);
+pub(crate) type Point = (f64, f64);
 
 /// Most points kept of one actual-path branch (every n-th sample beyond; the curves are smooth
 /// at that density).
-pub const MAX_BRANCH_POINTS: usize = 2000;
+pub(crate) const MAX_BRANCH_POINTS: usize = 2000;
 
 /// One case's figures: θ4 against θ9 (Figs. 4-7) and its wrist map (Figs. 8-9).
 #[derive(Clone, Debug)]
-pub struct CaseFigure {
+pub(crate) struct CaseFigure {
     /// Case name.
     pub name: String,
     /// Robot name (the URDF's).
@@ -72,7 +72,7 @@ pub struct CaseFigure {
 /// radius `2 tan(α/2)` (in degrees: ≈ α near the centre), so joint 5 sets the radius and joint 4
 /// the polar angle (Section 4.1.1).
 #[derive(Clone, Debug, Default)]
-pub struct WristMap {
+pub(crate) struct WristMap {
     /// The pole of joint 6 along every actual-path branch (map coordinates, deg).
     pub branches: Vec<Vec<Point>>,
     /// The pole of joint 6 along the crossing: before, the maneuver, after.
@@ -158,7 +158,7 @@ impl Projection<'_> {
 }
 
 /// Unwraps a sequence of angles (rad) so that no step exceeds half a turn.
-pub fn unwrap(angles: impl IntoIterator<Item = f64>) -> Vec<f64> {
+pub(crate) fn unwrap(angles: impl IntoIterator<Item = f64>) -> Vec<f64> {
     let mut out: Vec<f64> = Vec::new();
     for a in angles {
         let v = match out.last() {
@@ -172,7 +172,7 @@ pub fn unwrap(angles: impl IntoIterator<Item = f64>) -> Vec<f64> {
 
 /// The whole turns (deg, a multiple of 360) that bring `branch` nearest to any point of
 /// `near` (both (θ9, θ4) in degrees), judged on at most 200 points of each; 0 if `near` is empty.
-pub fn nearest_turns(branch: &[Point], near: &[Point]) -> f64 {
+pub(crate) fn nearest_turns(branch: &[Point], near: &[Point]) -> f64 {
     if near.is_empty() || branch.is_empty() {
         return 0.0;
     }
@@ -219,7 +219,7 @@ fn segment_index(s: Segment) -> usize {
 impl CaseFigure {
     /// The figures of one planned case; `lp` is the case's loop
     /// ([`crate::case::setup::case_loop`]), `robot` the robot's name.
-    pub fn new(robot: &str, c: &PlanResult, p: &CasePlan, lp: &ClosedLoop) -> Self {
+    pub(crate) fn new(robot: &str, c: &PlanResult, p: &CasePlan, lp: &ClosedLoop) -> Self {
         let deg = f64::to_degrees;
         // the trajectory's whole-turn shift of joint 4 (DESIGN 11.7), the same for every sample
         let turn = p
@@ -339,7 +339,7 @@ impl CaseFigure {
 
 /// One planned case of a sweep.
 #[derive(Clone, Debug, PartialEq)]
-pub struct SweepPoint {
+pub(crate) struct SweepPoint {
     /// Case name.
     pub case: String,
     /// Tool deflection (deg).
@@ -354,7 +354,7 @@ pub struct SweepPoint {
 
 /// Deviation, class and Limit against deflection over a task's cases (Tables 2-3).
 #[derive(Clone, Debug)]
-pub struct SweepFigure {
+pub(crate) struct SweepFigure {
     /// Robot name.
     pub robot: String,
     /// The planned cases, by increasing deflection.
@@ -365,7 +365,7 @@ pub struct SweepFigure {
 
 impl SweepFigure {
     /// The sweep of a task's rows (the values of `summary.csv`).
-    pub fn new(robot: &str, rows: &[SummaryRow]) -> Self {
+    pub(crate) fn new(robot: &str, rows: &[SummaryRow]) -> Self {
         let planned = |r: &&SummaryRow| r.status != Some(Status::Failed);
         let mut points: Vec<SweepPoint> = rows
             .iter()
@@ -397,7 +397,7 @@ impl SweepFigure {
 
     /// The class bands along the deflection axis: (from, to, class), each run of equal class
     /// reaching halfway to its neighbours (half the neighbouring spacing beyond the ends).
-    pub fn bands(&self) -> Vec<(f64, f64, PathClass)> {
+    pub(crate) fn bands(&self) -> Vec<(f64, f64, PathClass)> {
         let p = &self.points;
         let mut out: Vec<(f64, f64, PathClass)> = Vec::new();
         for (i, pt) in p.iter().enumerate() {
@@ -427,7 +427,7 @@ impl SweepFigure {
 
 /// The figures of every planned case (`plan --plot`): (case name, figure). Line seams are not
 /// drawn: the figures' θ9 axes are angles ([`undrawn_lines`]).
-pub fn case_figures(report: &PlanReport) -> Vec<(&str, CaseFigure)> {
+pub(crate) fn case_figures(report: &PlanReport) -> Vec<(&str, CaseFigure)> {
     report
         .cases
         .iter()
@@ -443,7 +443,7 @@ pub fn case_figures(report: &PlanReport) -> Vec<(&str, CaseFigure)> {
 }
 
 /// Planned line seams, which `--plot` does not draw as cases (DESIGN 15.3).
-pub fn undrawn_lines(report: &PlanReport) -> usize {
+pub(crate) fn undrawn_lines(report: &PlanReport) -> usize {
     report
         .cases
         .iter()

@@ -41,7 +41,7 @@ impl ReportError {
 /// [`DECIMALS`] decimals, trailing zeros trimmed, never `-0` (a value that rounds to zero is
 /// `0`); an empty cell for a value that is not finite (the row's status or note columns say
 /// why). Spreadsheets and strict CSV readers parse every such cell.
-pub fn num(x: f64) -> String {
+pub(crate) fn num(x: f64) -> String {
     if !x.is_finite() {
         return String::new();
     }
@@ -57,7 +57,7 @@ pub fn num(x: f64) -> String {
 /// A number for CSV columns of errors and other magnitudes that span many decades (closure
 /// errors, singular values), in one format: scientific with six decimals (`1.234567e-15`,
 /// zero as `0.000000e0`), an empty cell for a value that is not finite.
-pub fn sci(x: f64) -> String {
+pub(crate) fn sci(x: f64) -> String {
     if x.is_finite() {
         format!("{:.6e}", x + 0.0)
     } else {
@@ -66,7 +66,7 @@ pub fn sci(x: f64) -> String {
 }
 
 /// A value that is finite, else `None`: an empty cell, JSON `null`.
-pub fn finite(x: f64) -> Option<f64> {
+pub(crate) fn finite(x: f64) -> Option<f64> {
     x.is_finite().then_some(x)
 }
 
@@ -86,14 +86,14 @@ impl Serialize for Sci {
 
 /// A row (or any value) serialized with the CSV number format: see the module's
 /// documentation.
-pub struct Cells<'a, T: ?Sized> {
+pub(crate) struct Cells<'a, T: ?Sized> {
     value: &'a T,
     scientific: bool,
 }
 
 impl<'a, T: ?Sized> Cells<'a, T> {
     /// `value` in the CSV number format.
-    pub fn new(value: &'a T) -> Self {
+    pub(crate) fn new(value: &'a T) -> Self {
         Cells {
             value,
             scientific: false,
@@ -324,7 +324,7 @@ impl<C: SerializeStruct> SerializeStruct for Compound<C> {
 
 /// `x` with `decimals` decimals, never `-0.000` (a value that rounds to zero is `0.000`); `-`
 /// for a value that is not finite.
-pub fn fixed(x: f64, decimals: usize) -> String {
+pub(crate) fn fixed(x: f64, decimals: usize) -> String {
     if !x.is_finite() {
         return "-".into();
     }
@@ -337,7 +337,7 @@ pub fn fixed(x: f64, decimals: usize) -> String {
 }
 
 /// A number of the URDF as short as it reads: up to 7 decimals, trailing zeros trimmed.
-pub fn short(x: f64) -> String {
+pub(crate) fn short(x: f64) -> String {
     let s = format!("{:.7}", x + 0.0);
     let s = s.trim_end_matches('0').trim_end_matches('.');
     if s == "-0" {

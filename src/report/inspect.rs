@@ -14,7 +14,7 @@ use std::fmt::Write as _;
 /// The reference posture (ω4 ∥ ω6) at which the loop is built, and how near the arm's own
 /// singularities it is (DESIGN 13.5).
 #[derive(Clone, Debug, Serialize)]
-pub struct ReferenceReport {
+pub(crate) struct ReferenceReport {
     /// Whether it was given (`--posture`) rather than the default URDF zero.
     pub given: bool,
     /// The six joint angles (deg) by URDF joint name, joint 5 at ω4 ∥ ω6.
@@ -31,7 +31,7 @@ pub struct ReferenceReport {
 
 /// One joint of the chain at the zero posture, in the root frame.
 #[derive(Clone, Debug, Serialize)]
-pub struct JointLine {
+pub(crate) struct JointLine {
     /// URDF joint name.
     pub name: String,
     /// `revolute`, `continuous` or `fixed`.
@@ -59,7 +59,7 @@ pub struct JointLine {
 
 /// A virtual joint of the 9-joint loop (Section 2) at the reference posture, in the root frame.
 #[derive(Clone, Debug, Serialize)]
-pub struct VirtualJoint {
+pub(crate) struct VirtualJoint {
     /// 7, 8 or 9.
     pub number: usize,
     /// What it is.
@@ -72,7 +72,7 @@ pub struct VirtualJoint {
 
 /// The virtual joints 7-9 for one deflection.
 #[derive(Clone, Debug, Serialize)]
-pub struct VirtualLoop {
+pub(crate) struct VirtualLoop {
     /// The tool deflection (deg).
     pub deflection_deg: f64,
     /// The construction.
@@ -85,7 +85,7 @@ pub struct VirtualLoop {
 
 /// The result of `inspect`.
 #[derive(Clone, Debug, Serialize)]
-pub struct InspectReport {
+pub(crate) struct InspectReport {
     /// The file read.
     pub file: String,
     /// The URDF robot name.
@@ -118,12 +118,12 @@ pub struct InspectReport {
 }
 
 /// A vector as `[x, y, z]`, float noise rounded away ([`clean`]).
-pub fn xyz(v: &nalgebra::Vector3<f64>) -> [f64; 3] {
+pub(crate) fn xyz(v: &nalgebra::Vector3<f64>) -> [f64; 3] {
     [clean(v.x), clean(v.y), clean(v.z)]
 }
 
 /// Rounds away float noise below 1e-12 so listings read as the file does.
-pub fn clean(x: f64) -> f64 {
+pub(crate) fn clean(x: f64) -> f64 {
     if x.abs() < 1e-12 {
         0.0
     } else {
@@ -134,7 +134,7 @@ pub fn clean(x: f64) -> f64 {
 impl InspectReport {
     /// The listing of `robot` read from `file`, with its wrist classification; the virtual
     /// loop and the reference posture are filled in by the command.
-    pub fn new(robot: &Robot, wrist: WristGeometry, file: String) -> Self {
+    pub(crate) fn new(robot: &Robot, wrist: WristGeometry, file: String) -> Self {
         let mut chain = Vec::new();
         let mut frame = Isometry3::identity();
         let mut moving = 0;
@@ -194,7 +194,7 @@ impl InspectReport {
     }
 
     /// The report as JSON.
-    pub fn json(&self) -> Result<String, super::format::ReportError> {
+    pub(crate) fn json(&self) -> Result<String, super::format::ReportError> {
         super::json::to_json(self)
     }
 }
@@ -202,7 +202,7 @@ impl InspectReport {
 /// The listing of `inspect` (its text output), one function per block of lines.
 impl InspectReport {
     /// The report as an aligned text listing.
-    pub fn text(&self) -> String {
+    pub(crate) fn text(&self) -> String {
         let mut s = String::new();
         self.chain_lines(&mut s);
         self.wrist_lines(&mut s);

@@ -6,6 +6,6 @@ use super::format::ReportError;
 use serde::Serialize;
 
 /// `value` as pretty-printed JSON and a newline.
-pub fn to_json<T: Serialize>(value: &T) -> Result<String, ReportError> {
+pub(crate) fn to_json<T: Serialize>(value: &T) -> Result<String, ReportError> {
     Ok(format!("{}\n", serde_json::to_string_pretty(value)?))
 }

@@ -10,7 +10,7 @@ use std::fmt::Write as _;
 
 /// One task analysed under both constructions, against its reference table.
 #[derive(Clone, Debug)]
-pub struct Comparison {
+pub(crate) struct Comparison {
     /// The robot's file name.
     pub robot: String,
     /// The task file, as given.
@@ -137,7 +137,7 @@ fn slope_through_origin(cases: &[AnalysisRow]) -> Option<f64> {
 }
 
 /// The comparison of each task with its reference table, as Markdown.
-pub fn comparison(tasks: &[Comparison]) -> String {
+pub(crate) fn comparison(tasks: &[Comparison]) -> String {
     let mut s = String::new();
     for t in tasks {
         let _ = writeln!(s, "## {}\n", t.robot);
@@ -338,7 +338,7 @@ const PRINTED_HALF_UNIT: f64 = 0.0005;
 
 /// One task planned under both constructions, against its reference table.
 #[derive(Clone, Debug)]
-pub struct PlanComparison {
+pub(crate) struct PlanComparison {
     /// The robot's file name.
     pub robot: String,
     /// The paper's row of each case, where it has one.
@@ -351,7 +351,7 @@ pub struct PlanComparison {
 
 /// The avoidance columns of Tables 2 and 3 (Limit, Start, End, closure errors) beside `plan`'s,
 /// row by row under both constructions, with the agreement counted.
-pub fn plan_comparison(tasks: &[PlanComparison]) -> String {
+pub(crate) fn plan_comparison(tasks: &[PlanComparison]) -> String {
     let mut s = String::new();
     let cell = |c: &SummaryRow, f: &dyn Fn(&SummaryRow) -> String| {
         if c.status == Some(Status::Failed) {

@@ -8,16 +8,18 @@
 //! Units: angles in degrees, θ9 and C4/C9 in the paper's sign, lengths in metres, times in ms;
 //! every CSV column name carries its unit (DESIGN 9).
 
-pub mod csv;
-pub mod figures;
-pub mod format;
-pub mod inspect;
-pub mod json;
-pub mod markdown;
-pub mod rows;
-pub mod svg;
-pub mod text;
-pub mod trajectory;
+pub(crate) mod csv;
+pub(crate) mod figures;
+pub(crate) mod format;
+pub(crate) mod inspect;
+pub(crate) mod json;
+pub(crate) mod markdown;
+pub(crate) mod rows;
+pub(crate) mod svg;
+pub(crate) mod text;
+pub(crate) mod trajectory;
+
+pub use svg::{figures_svg, METADATA_NS};
 
 pub use format::ReportError;
 

@@ -41,7 +41,7 @@ named_enum! {
 }
 
 /// The field names of a row type, in order, as the CSV writer derives them from a row.
-pub fn field_names<R: Serialize>(row: &R) -> Vec<String> {
+pub(crate) fn field_names<R: Serialize>(row: &R) -> Vec<String> {
     let mut w = ::csv::Writer::from_writer(Vec::new());
     let bytes = w
         .serialize(super::format::Cells::new(row))
@@ -382,7 +382,7 @@ impl SummaryRow {
 /// joint angles under their URDF names, θ7, C4/C9 (paper sign), joint 4's acceleration, the six
 /// joint rates and the TCP in the robot's base frame ([`TrajectoryRow::header`]).
 #[derive(Clone, Debug, Serialize)]
-pub struct TrajectoryRow {
+pub(crate) struct TrajectoryRow {
     /// Time from the window's start (s).
     pub time_s: f64,
     /// `before`, `avoid` or `after`.
@@ -408,7 +408,7 @@ impl TrajectoryRow {
     ///
     /// For a line seam (`line`), θ9 is the TCP's travel along the line and C4/C9 joint 4's
     /// turn per metre of it: the columns `theta9_mm` and `c4_per_c9_rad_per_m` (DESIGN 15.3).
-    pub fn header(joint_names: &[&str; DOF], line: bool) -> Vec<String> {
+    pub(crate) fn header(joint_names: &[&str; DOF], line: bool) -> Vec<String> {
         let theta9 = if line { "theta9_mm" } else { "theta9_deg" };
         let mut h = vec!["time_s".into(), "segment".into(), theta9.into()];
         h.extend(joint_names.iter().map(|n| format!("{n}_deg")));
@@ -425,7 +425,7 @@ impl TrajectoryRow {
 
     /// The row of one sample of a trajectory (`line`: of a line seam) whose TCP is `tcp_m`
     /// ([`crate::case::plan::CasePlan::tcp_m`]).
-    pub fn new(s: &TrajectorySample, tcp_m: [f64; 3], line: bool) -> Self {
+    pub(crate) fn new(s: &TrajectorySample, tcp_m: [f64; 3], line: bool) -> Self {
         TrajectoryRow {
             time_s: s.time_s,
             segment: s.segment,
@@ -448,7 +448,7 @@ impl TrajectoryRow {
 /// the physical angle). The six joint columns are named by the URDF's joints
 /// ([`TraceRow::header`]).
 #[derive(Clone, Debug, Serialize)]
-pub struct TraceRow {
+pub(crate) struct TraceRow {
     /// Segment number, from 1.
     pub segment: usize,
     /// 1 at a step end, 0 inside a step.
@@ -469,7 +469,7 @@ pub struct TraceRow {
 
 impl TraceRow {
     /// The header: the fields' names, the joint columns named `<URDF joint>_deg`.
-    pub fn header(joint_names: &[&str; DOF]) -> Vec<String> {
+    pub(crate) fn header(joint_names: &[&str; DOF]) -> Vec<String> {
         let mut h = vec!["segment".into(), "step_end".into(), "theta9_deg".into()];
         h.extend(joint_names.iter().map(|n| format!("{n}_deg")));
         h.extend(
@@ -486,7 +486,7 @@ impl TraceRow {
 
     /// The rows of traced segments, segment by segment; `roll_sign` is the loop's
     /// ([`crate::kinematics::closed_loop::ClosedLoop::roll_sign`]).
-    pub fn rows(segments: &[Trace], roll_sign: f64) -> Vec<TraceRow> {
+    pub(crate) fn rows(segments: &[Trace], roll_sign: f64) -> Vec<TraceRow> {
         let mut rows = Vec::new();
         for (i, t) in segments.iter().enumerate() {
             for s in &t.samples {

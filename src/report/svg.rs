@@ -259,7 +259,7 @@ fn line(c: RGBColor, w: u32) -> ShapeStyle {
 /// as sampled in the trajectory CSV, its actual-path parts and the maneuver (`avoid`) apart, the
 /// maneuver's step ends marked (Fig. 4(a)); dashed lines at θ9ref and θ4ref, at θ9sing of each
 /// side; the Limit's slope C4/C9 through (θ9ref, θ4ref). Degrees, θ9 in the paper's sign.
-pub fn theta4_svg(f: &CaseFigure) -> Result<String, FigureError> {
+pub(crate) fn theta4_svg(f: &CaseFigure) -> Result<String, FigureError> {
     const FIG: &str = "theta4";
     let e = draw_error(FIG);
     let xs = f
@@ -464,7 +464,7 @@ fn map_radius(alpha_deg: f64) -> f64 {
 /// along every actual-path branch and along the crossing (before, the maneuver, after), the
 /// pole of joint 8 (the desired tool direction) along the maneuver, the arcs of joint 7 between
 /// them at the maneuver's step ends (the tool deviation) and the least-maximum deviation's arc.
-pub fn wrist_svg(f: &CaseFigure) -> Result<String, FigureError> {
+pub(crate) fn wrist_svg(f: &CaseFigure) -> Result<String, FigureError> {
     const FIG: &str = "wrist";
     let e = draw_error(FIG);
     let w = &f.wrist;
@@ -683,7 +683,7 @@ pub fn wrist_svg(f: &CaseFigure) -> Result<String, FigureError> {
 /// Deviation, class and Limit against deflection over a task (Tables 2-3 at a glance), as an
 /// SVG document: two stacked panels sharing the deflection axis, the class of each case shaded
 /// as bands along it (each reaching halfway to the neighbouring cases).
-pub fn sweep_svg(s: &SweepFigure) -> Result<String, FigureError> {
+pub(crate) fn sweep_svg(s: &SweepFigure) -> Result<String, FigureError> {
     const FIG: &str = "sweep";
     let e = draw_error(FIG);
     if s.points.is_empty() {

@@ -24,7 +24,7 @@ fn plain(x: Option<f64>) -> String {
 /// `analyze`'s table: one line per case, the paper's deviation, class and Limit beside ours
 /// when the task has a reference. θ9sing is `-` where none was found (the CSV's
 /// `sing_*_kind` says why) and the peak `unbounded` at a turning point.
-pub fn analyze_table(rows: &[AnalysisRow]) -> String {
+pub(crate) fn analyze_table(rows: &[AnalysisRow]) -> String {
     let mut s = String::new();
     let with_paper = rows.iter().any(|r| r.paper_actual_path.is_some());
     let paper_head = if with_paper {
@@ -90,7 +90,7 @@ pub fn analyze_table(rows: &[AnalysisRow]) -> String {
 /// `plan`'s table in the shape of Table 2: deviation, class, Limit, Start, End and the closure
 /// errors (10⁻⁶ m, 10⁻⁶ °), the paper's row beside ours where the task has a reference, and
 /// under a case the URDF limits its trajectory exceeds.
-pub fn plan_table(rows: &[SummaryRow]) -> String {
+pub(crate) fn plan_table(rows: &[SummaryRow]) -> String {
     let mut s = String::new();
     let with_paper = rows.iter().any(|r| r.paper_actual_path.is_some());
     let paper_head = if with_paper {
@@ -181,7 +181,7 @@ pub fn plan_table(rows: &[SummaryRow]) -> String {
 }
 
 /// `trace`'s summary: one line per segment.
-pub fn trace_summary(segments: &[Trace]) -> String {
+pub(crate) fn trace_summary(segments: &[Trace]) -> String {
     let mut s = String::new();
     for (i, seg) in segments.iter().enumerate() {
         let theta9 = |x: &Sample| theta9_paper(x.q[J9]).to_degrees();

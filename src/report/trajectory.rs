@@ -17,7 +17,7 @@ use serde::{Deserialize, Serialize};
 
 /// `builtin_interfaces/msg/Time` (ROS 2).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-pub struct Time {
+pub(crate) struct Time {
     /// Seconds.
     pub sec: i32,
     /// Nanoseconds, 0..1e9.
@@ -25,11 +25,11 @@ pub struct Time {
 }
 
 /// `builtin_interfaces/msg/Duration` (ROS 2).
-pub type Duration = Time;
+pub(crate) type Duration = Time;
 
 /// `std_msgs/msg/Header`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct Header {
+pub(crate) struct Header {
     /// Zero: "start when received", as a controller takes a stamp of 0.
     pub stamp: Time,
     /// Empty: a joint trajectory has no Cartesian frame.
@@ -38,7 +38,7 @@ pub struct Header {
 
 /// `trajectory_msgs/msg/JointTrajectoryPoint`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct JointTrajectoryPoint {
+pub(crate) struct JointTrajectoryPoint {
     /// Joint angles (rad), in `joint_names` order.
     pub positions: Vec<f64>,
     /// Joint rates (rad/s).
@@ -53,7 +53,7 @@ pub struct JointTrajectoryPoint {
 
 /// `trajectory_msgs/msg/JointTrajectory`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct JointTrajectory {
+pub(crate) struct JointTrajectory {
     /// The header.
     pub header: Header,
     /// The URDF's joint names, in chain order.
@@ -63,7 +63,7 @@ pub struct JointTrajectory {
 }
 
 /// A time (s, ≥ 0) as a ROS 2 Duration, rounded to the nanosecond.
-pub fn duration(t_s: f64) -> Duration {
+pub(crate) fn duration(t_s: f64) -> Duration {
     let ns = (t_s.max(0.0) * 1e9).round();
     let sec = (ns / 1e9).floor();
     let nanosec = (ns - sec * 1e9).clamp(0.0, 999_999_999.0);
@@ -76,7 +76,11 @@ pub fn duration(t_s: f64) -> Duration {
 impl JointTrajectory {
     /// The message of a sampled trajectory (joints 4 and 6 already shifted into their URDF
     /// ranges, as in the CSV), in the convention of `map`.
-    pub fn new(joint_names: &[&str; DOF], samples: &[TrajectorySample], map: &JointMap) -> Self {
+    pub(crate) fn new(
+        joint_names: &[&str; DOF],
+        samples: &[TrajectorySample],
+        map: &JointMap,
+    ) -> Self {
         JointTrajectory {
             header: Header {
                 stamp: Time { sec: 0, nanosec: 0 },
@@ -99,7 +103,7 @@ impl JointTrajectory {
     }
 
     /// The message as text in `format`.
-    pub fn render(&self, format: ExportFormat) -> Result<String, super::ReportError> {
+    pub(crate) fn render(&self, format: ExportFormat) -> Result<String, super::ReportError> {
         Ok(match format {
             // compact: a trajectory has some 12 numbers per millisecond of motion
             ExportFormat::Json => serde_json::to_string(self)? + "\n",
@@ -109,7 +113,7 @@ impl JointTrajectory {
 }
 
 /// The export's file name for a case: `<case>.trajectory_<convention>.<ext>`.
-pub fn file_name(case: &str, map: &JointMap, format: ExportFormat) -> String {
+pub(crate) fn file_name(case: &str, map: &JointMap, format: ExportFormat) -> String {
     format!(
         "{case}.trajectory_{}.{}",
         map.convention(),

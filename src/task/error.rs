@@ -232,7 +232,7 @@ pub enum TaskError {
         name: String,
         /// Whether the name is the default one, derived from the deflection.
         derived: bool,
-        /// The index of the case that has it first (in [`Task::cases`], which is the file's
+        /// The index of the case that has it first (in `Task::cases`, which is the file's
         /// `cases` list).
         first: usize,
     },

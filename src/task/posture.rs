@@ -29,7 +29,7 @@ impl std::fmt::Display for PostureWarning {
 
 /// The reference posture of `spec` for the robot of `model` (rad): the named or solved posture
 /// with joint 5 at the nearest ω4 ∥ ω6, within the URDF limits.
-pub fn resolve(
+pub(super) fn resolve(
     task: &Task,
     model: &RobotModel,
     spec: &PostureSpec,
@@ -128,7 +128,7 @@ pub fn resolve_postures(
 /// of the circle nearest the TCP, where θ9 = 0 and the tool aims at the pivot, is undefined
 /// (DESIGN 15.1), the radius defaulted from it would be zero, and the tool's direction on the
 /// seam would be an arbitrary normal of the axis.
-pub const MIN_PIVOT_DISTANCE_M: f64 = 1e-6;
+pub(super) const MIN_PIVOT_DISTANCE_M: f64 = 1e-6;
 
 /// Refuses an arc seam whose pivot axis passes through the case's reference TCP
 /// ([`MIN_PIVOT_DISTANCE_M`]), at the seam's `pivot_point`.

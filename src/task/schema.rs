@@ -7,7 +7,7 @@ use serde::{de, Deserialize};
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
-pub struct Task {
+pub(super) struct Task {
     pub robot: String,
     pub tip: Option<String>,
     pub tool_length: Option<f64>,
@@ -38,7 +38,7 @@ pub struct Task {
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
-pub struct Case {
+pub(super) struct Case {
     pub deflection: Option<f64>,
     #[serde(default, deserialize_with = "present")]
     pub seam: Option<Seam>,
@@ -54,7 +54,7 @@ pub struct Case {
 /// (m) and tool direction with an optional seed posture `near` (deg by name).
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
-pub struct Posture {
+pub(super) struct Posture {
     pub joints: Option<AngleMap>,
     pub tcp: Option<[f64; 3]>,
     pub direction: Option<[f64; 3]>,
@@ -64,7 +64,7 @@ pub struct Posture {
 /// `seam:` holds exactly one of `arc` and `line` (checked in validation).
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
-pub struct Seam {
+pub(super) struct Seam {
     #[serde(default, deserialize_with = "present")]
     pub arc: Option<Arc>,
     #[serde(default, deserialize_with = "present")]
@@ -73,7 +73,7 @@ pub struct Seam {
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
-pub struct Arc {
+pub(super) struct Arc {
     pub pivot_point: [f64; 3],
     pub pivot_direction: [f64; 3],
     pub radius: Option<f64>,
@@ -83,7 +83,7 @@ pub struct Arc {
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
-pub struct Line {
+pub(super) struct Line {
     pub start: [f64; 3],
     pub end: [f64; 3],
     pub tool_direction: Option<[f64; 3]>,
@@ -92,14 +92,14 @@ pub struct Line {
 /// `controller.<URDF joint>`: controller angle = sign · URDF angle + offset (deg).
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
-pub struct ControllerJoint {
+pub(super) struct ControllerJoint {
     pub sign: Option<f64>,
     pub offset: Option<f64>,
 }
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
-pub struct Sweep {
+pub(super) struct Sweep {
     pub from: f64,
     pub to: f64,
     pub step: f64,
@@ -122,16 +122,16 @@ fn present<'de, D: de::Deserializer<'de>, T: Deserialize<'de>>(
 /// A mapping from URDF joint names (`controller:`, a posture's `joints:` and `near:`), kept in
 /// file order (for the positions of its entries in messages) and with repeated names kept
 /// (refused in validation, at the repeat).
-pub struct ByJoint<T>(pub Vec<(String, T)>);
+pub(super) struct ByJoint<T>(pub Vec<(String, T)>);
 
 /// `controller:`: each joint's sign and offset.
-pub type ControllerMap = ByJoint<ControllerJoint>;
+pub(super) type ControllerMap = ByJoint<ControllerJoint>;
 
 /// A posture's `joints:` or `near:`: angles (deg) by joint name.
-pub type AngleMap = ByJoint<f64>;
+pub(super) type AngleMap = ByJoint<f64>;
 
 /// What serde's messages call a [`ByJoint`] of these values ("expected ...").
-pub trait Expecting {
+pub(super) trait Expecting {
     /// The phrase.
     const EXPECTING: &'static str;
 }

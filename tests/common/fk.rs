@@ -1,13 +1,13 @@
 //! Independent forward-kinematics checks of a planned crossing, shared by
 //! `tests/plan_crossing.rs` and `tests/properties.rs`: every sample's TCP and tool axis by
-//! [`Robot::tcp_frame`](wristcross::kinematics::robot::Robot::tcp_frame) of the robot, against the desired
+//! [`Robot::tcp_frame`](wristcross::kinematics::Robot::tcp_frame) of the robot, against the desired
 //! path of the loop ([`ClosedLoop::desired_frame`]) at the sample's θ9. Nothing of the planner's
 //! bookkeeping (series, follower, steps) is used.
 
 use nalgebra::{Isometry3, Vector3};
-use wristcross::kinematics::closed_loop::ClosedLoop;
 use wristcross::kinematics::joints::{J7, J9};
-use wristcross::method::maneuver::sample::TrajectorySample;
+use wristcross::kinematics::ClosedLoop;
+use wristcross::method::TrajectorySample;
 
 /// Angle between two unit vectors (rad), robust near 0 (atan2 of the cross and dot products).
 pub fn angle(a: &Vector3<f64>, b: &Vector3<f64>) -> f64 {

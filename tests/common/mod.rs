@@ -20,7 +20,7 @@ use assert_cmd::Command;
 use nalgebra::{Unit, UnitQuaternion, Vector3};
 use std::path::{Path, PathBuf};
 use tempfile::TempDir;
-use wristcross::kinematics::closed_loop::{ClosedLoop, LoopSetup, TiltCentre, DEFAULT_PIVOT_M};
+use wristcross::kinematics::{ClosedLoop, LoopSetup, TiltCentre, DEFAULT_PIVOT_M};
 
 /// The `wristcross` binary of this build.
 pub fn wristcross() -> Command {
@@ -47,9 +47,9 @@ pub fn loop_with_tool(
         seam: None,
     };
     let path = repo_file(urdf);
-    let urdf = wristcross::kinematics::robot::urdf::LoadOptions {
+    let urdf = wristcross::kinematics::LoadOptions {
         tool_length_m,
-        ..wristcross::kinematics::robot::urdf::LoadOptions::file(&path)
+        ..wristcross::kinematics::LoadOptions::file(&path)
     };
     ClosedLoop::from_urdf(&urdf, setup).expect("loop")
 }
@@ -194,23 +194,21 @@ pub fn repo_file(relative: &str) -> PathBuf {
 
 /// Plans every case of the task `robot: <urdf>` + `body` (written into a temporary directory)
 /// with the library, panicking on a case that fails: (case name, plan).
-pub fn plan_task_cases(urdf: &str, body: &str) -> Vec<(String, wristcross::case::plan::CasePlan)> {
+pub fn plan_task_cases(urdf: &str, body: &str) -> Vec<(String, wristcross::case::CasePlan)> {
     let dir = tempfile::tempdir().expect("a temporary directory");
     let path = write_task(&dir, urdf, body);
     let text = std::fs::read_to_string(&path).expect("the task just written");
     let task = wristcross::task::parse_task(&text, &path).expect("a valid task");
-    let model = wristcross::kinematics::closed_loop::RobotModel::load(
-        &wristcross::kinematics::robot::urdf::LoadOptions {
-            tip: task.tip.as_deref(),
-            tool_length_m: task.tool_length_m,
-            ..wristcross::kinematics::robot::urdf::LoadOptions::file(&task.robot)
-        },
-    )
+    let model = wristcross::kinematics::RobotModel::load(&wristcross::kinematics::LoadOptions {
+        tip: task.tip.as_deref(),
+        tool_length_m: task.tool_length_m,
+        ..wristcross::kinematics::LoadOptions::file(&task.robot)
+    })
     .expect("the robot loads");
     task.cases
         .iter()
         .map(|c| {
-            let p = wristcross::case::plan::plan_case(&model, &task, c)
+            let p = wristcross::case::plan_case(&model, &task, c)
                 .unwrap_or_else(|e| panic!("{urdf} {}: {e}", c.name));
             (c.name.clone(), p)
         })

@@ -6,8 +6,8 @@
 //! joint screws, no Jacobian, no series, no follower.
 
 use nalgebra::{Matrix6, Vector6};
-use wristcross::kinematics::closed_loop::{ClosedLoop, LoopPosture};
 use wristcross::kinematics::joints::J9;
+use wristcross::kinematics::{ClosedLoop, LoopPosture};
 
 /// Step of the central-difference Jacobian (rad). The columns are then accurate to about
 /// `h²·|f'''| + 1e-16/h ≈ 1e-9` relative, which only slows Newton's quadratic convergence to a

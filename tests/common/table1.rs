@@ -1,6 +1,6 @@
 //! Table 1 of the paper, read from its transcription `tests/data/table1_dh.csv`.
 
-use wristcross::kinematics::robot::dh::DhRow;
+use wristcross::kinematics::DhRow;
 
 /// Table 1 rows of one robot, from the transcription of the paper.
 pub fn table1(robot: &str) -> Vec<DhRow> {

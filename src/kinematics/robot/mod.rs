@@ -7,9 +7,9 @@
 //! `X(θ) = e^{ξ₁θ₁} ⋯ e^{ξ₆θ₆} M`. This needs no Denavit-Hartenberg frames: it is built from the
 //! URDF's `origin xyz/rpy` and any unit axis (see [`urdf`]). Angles in radians, lengths in metres.
 
-pub mod dh;
-pub mod posture;
-pub mod urdf;
+pub(crate) mod dh;
+pub(crate) mod posture;
+pub(crate) mod urdf;
 
 use crate::kinematics::screw::Screw;
 use nalgebra::{Isometry3, Matrix6, Point3, Vector3};

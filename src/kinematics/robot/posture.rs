@@ -74,7 +74,7 @@ pub enum PostureError {
 
 /// Slack on the URDF limits for a reference posture (rad): rounding of a value written at a
 /// limit in degrees.
-pub const LIMIT_SLACK_RAD: f64 = 1e-9;
+pub(crate) const LIMIT_SLACK_RAD: f64 = 1e-9;
 
 /// Two candidate joint-5 angles of [`nearest_parallel_theta5`] as near as each other to the
 /// given θ5 within this (rad) are a tie, which goes to the one found first (ω6 = +ω4, then the
@@ -83,7 +83,7 @@ const THETA5_TIE_RAD: f64 = 1e-12;
 
 /// The index (0-5) of a chain joint named `name`: its URDF name, or `j1` … `j6` by number
 /// where no moving joint of the chain has that name.
-pub fn joint_index(robot: &Robot, name: &str) -> Result<usize, PostureError> {
+pub(crate) fn joint_index(robot: &Robot, name: &str) -> Result<usize, PostureError> {
     if let Some(i) = robot.joints.iter().position(|j| j.name == name) {
         return Ok(i);
     }
@@ -119,9 +119,9 @@ pub fn named_posture(robot: &Robot, angles: &[(&str, f64)]) -> Result<[f64; DOF]
 
 /// Where inverse kinematics stops: the TCP within this of its target (m) and the tool direction
 /// within this of its own (rad).
-pub const IK_TOLERANCE: f64 = 1e-12;
+pub(crate) const IK_TOLERANCE: f64 = 1e-12;
 /// Most damped Newton iterations of [`solve_tcp`].
-pub const IK_MAX_ITERATIONS: usize = 500;
+pub(crate) const IK_MAX_ITERATIONS: usize = 500;
 /// The damping λ the Levenberg-Marquardt iteration of [`solve_tcp`] starts from (DESIGN 13.2;
 /// in the unit of JᵀJ).
 const IK_INITIAL_DAMPING: f64 = 1e-3;
@@ -222,7 +222,7 @@ pub fn solve_tcp(
 /// The joint-5 angles (rad, in (−π, π]) at which ω6 is parallel to ω4 (`+`, ω6 = ω4) or
 /// anti-parallel (`−`, ω6 = −ω4), where they exist. They do not depend on joints 1-4 and 6:
 /// joints 1-3 carry ω4, ω5 and ω6 together, and ω4 is its own joint's axis.
-pub fn parallel_roots(robot: &Robot, tol_rad: f64) -> Vec<f64> {
+pub(crate) fn parallel_roots(robot: &Robot, tol_rad: f64) -> Vec<f64> {
     let s = robot.joint_screws(&[0.0; DOF]);
     let (w4, w5, w6) = (s[3].w, s[4].w, s[5].w);
     let mut out = Vec::new();
@@ -286,7 +286,7 @@ pub fn reference_near(
 /// ([`reference_near`], within the wrist-detection tolerance), and the result checked against
 /// the URDF limits ([`check_limits`]). The one path from a given posture to a reference, for
 /// the task's `posture:` and the `--posture` of `inspect` and `trace`.
-pub fn reference_posture(robot: &Robot, q: &[f64; DOF]) -> Result<[f64; DOF], PostureError> {
+pub(crate) fn reference_posture(robot: &Robot, q: &[f64; DOF]) -> Result<[f64; DOF], PostureError> {
     let r = reference_near(
         robot,
         q,
@@ -298,7 +298,7 @@ pub fn reference_posture(robot: &Robot, q: &[f64; DOF]) -> Result<[f64; DOF], Po
 
 /// [`reference_posture`] from angles (rad) by URDF joint name or `j1` … `j6`
 /// ([`named_posture`]; the others at 0): the `--posture` option.
-pub fn reference_from_angles(
+pub(crate) fn reference_from_angles(
     robot: &Robot,
     angles: &[(String, f64)],
 ) -> Result<[f64; DOF], PostureError> {
@@ -345,15 +345,15 @@ pub struct ArmMeasures {
 }
 
 /// Warn when the elbow angle is within this of 0° or 180° (deg).
-pub const ELBOW_WARN_DEG: f64 = 10.0;
+pub(crate) const ELBOW_WARN_DEG: f64 = 10.0;
 /// Warn when the shoulder lever is below this (m).
-pub const SHOULDER_WARN_M: f64 = 0.05;
+pub(crate) const SHOULDER_WARN_M: f64 = 0.05;
 /// Joints 2 and 3 are parallel, and the elbow angle is measured, when the sine of the angle
 /// between their axes is below this (dimensionless); the value is empirical.
 const ARM_PARALLEL_SINE: f64 = 1e-6;
 
 /// The wrist centre at `q`: the point of the joint-4 axis nearest the joint-5 axis (m).
-pub fn wrist_centre(robot: &Robot, q: &[f64; DOF]) -> Point3<f64> {
+pub(crate) fn wrist_centre(robot: &Robot, q: &[f64; DOF]) -> Point3<f64> {
     let s = robot.joint_screws(q);
     closest_points(&s[3], &s[4]).map_or_else(|| s[3].point_on_line(), |(on4, _)| on4)
 }

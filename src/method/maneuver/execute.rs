@@ -29,15 +29,15 @@ use crate::method::trace::adjusted_roles;
 use std::ops::ControlFlow;
 
 /// Largest change of θ4 in one constant-ratio step (rad; 14°, Section 3.5).
-pub const MAX_CONSTANT_RATE_STEP_RAD: f64 = 14.0 * std::f64::consts::PI / 180.0;
+pub(crate) const MAX_CONSTANT_RATE_STEP_RAD: f64 = 14.0 * std::f64::consts::PI / 180.0;
 /// Fraction of the Eq. (3) step taken while accelerating (Section 3.5: "The step length limit
 /// is subsequently set to 0.3 s").
-pub const ACCELERATING_STEP_FRACTION: f64 = 0.3;
+pub(crate) const ACCELERATING_STEP_FRACTION: f64 = 0.3;
 /// A phase boundary within this of θ9 is at it (rad, or m on a line seam): a step ending this
 /// close to its phase's end is placed on it, and a knee this close to θ9ref (a half that
 /// accelerates all the way) is θ9ref; the rounding of the profile's knee and of a step's end,
 /// far below any step.
-pub const PHASE_BOUNDARY: f64 = 1e-12;
+pub(crate) const PHASE_BOUNDARY: f64 = 1e-12;
 
 /// The part of the crossing a step or sample belongs to.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]

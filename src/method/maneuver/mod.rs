@@ -21,7 +21,7 @@
 //! The stages it builds on: [`super::least_max`] (θ9ref, θ4ref), [`super::intercept`] and
 //! [`super::singular`] (intercepts, θ9sing), [`super::limits`] (the rate-limit rules).
 
-pub mod execute;
-pub mod plan;
-pub mod profile;
-pub mod sample;
+pub(crate) mod execute;
+pub(crate) mod plan;
+pub(crate) mod profile;
+pub(crate) mod sample;

@@ -48,17 +48,17 @@ use std::ops::ControlFlow;
 
 /// Below this least-maximum deviation (rad; 0.001°) the start points are found without
 /// intercepts (Section 3.4.1).
-pub const SMALL_DEVIATION_RAD: f64 = 0.001 * std::f64::consts::PI / 180.0;
+pub(crate) const SMALL_DEVIATION_RAD: f64 = 0.001 * std::f64::consts::PI / 180.0;
 /// The separation of the initial start point from min(θ9ref, θ9sing) (rad; 0.5°, Section 3.4.1).
-pub const START_SEPARATION_RAD: f64 = 0.5 * std::f64::consts::PI / 180.0;
+pub(crate) const START_SEPARATION_RAD: f64 = 0.5 * std::f64::consts::PI / 180.0;
 /// Relative slack on the acceleration limit for a point placed exactly on it (its Newton
 /// correction onto the actual path moves it by rounding).
-pub const LIMIT_SLACK: f64 = 1e-9;
+pub(crate) const LIMIT_SLACK: f64 = 1e-9;
 /// Most rounds of the before/after matching (Section 3.4.3); each lowers the peak.
-pub const MAX_MATCHING_PASSES: usize = 16;
+pub(crate) const MAX_MATCHING_PASSES: usize = 16;
 /// The matched peak is the rate limit (the plan's `limit_active`) when within this of it,
 /// relative (dimensionless): the rounding of a peak clipped to the limit.
-pub const LIMIT_ACTIVE_REL: f64 = 1e-12;
+pub(crate) const LIMIT_ACTIVE_REL: f64 = 1e-12;
 /// The nudges tried past the root of `F(τ)` that `first_feasible` finds by Appendix B's
 /// lower-bound iteration, in turn until the point is usable (relative to max(1, h), h the
 /// step): the root meets the acceleration limit exactly, and the least nudge past it makes it
@@ -213,7 +213,7 @@ impl ManeuverPlan {
 }
 
 /// The actual path's C4/C9 at `q` (loop sign), from the first series coefficients.
-pub fn actual_ratio(f: &Follower, q: &LoopPosture) -> Result<f64, SeriesError> {
+pub(crate) fn actual_ratio(f: &Follower, q: &LoopPosture) -> Result<f64, SeriesError> {
     let e = expand(
         &f.step_start(q, 0.0),
         &actual_path_by_j9(1.0),
@@ -223,7 +223,7 @@ pub fn actual_ratio(f: &Follower, q: &LoopPosture) -> Result<f64, SeriesError> {
 }
 
 /// Section 3.4.1 for one side.
-pub fn locate_side(
+pub(crate) fn locate_side(
     f: &Follower,
     lm: &LeastMax,
     side: Side,
@@ -329,7 +329,7 @@ fn last(q: &LoopPosture, steps: Vec<crate::engine::follow::Step>) -> LoopPosture
 /// acceleration limit `A`, form one interval `[lo, hi]` ordered from `m` towards `n`: `hi` is `n`
 /// clipped to `±L`, `lo` the root of `|k(V)| = A` between `m` and `hi`; none where `|k(hi)| > A`.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct PeakRange {
+pub(crate) struct PeakRange {
     /// The mean slope `D4/Δ`.
     pub mean: f64,
     /// The natural peak `2 D4/Δ − ρa`.
@@ -347,7 +347,13 @@ impl PeakRange {
 
 /// [`PeakRange`] at the actual-path point `q` (θ9 loop sign, rad) where the actual path's
 /// ratio is `rho`.
-pub fn peak_range_at(q: &LoopPosture, rho: f64, lm: &LeastMax, limit: f64, amax: f64) -> PeakRange {
+pub(crate) fn peak_range_at(
+    q: &LoopPosture,
+    rho: f64,
+    lm: &LeastMax,
+    limit: f64,
+    amax: f64,
+) -> PeakRange {
     let delta = lm.q[J9] - q[J9];
     let d4 = angle_diff(lm.q[J4], q[J4]);
     let mean = d4 / delta;
@@ -402,7 +408,7 @@ fn profile_at(
 }
 
 /// [`peak_range_at`] with the actual path's ratio at `q` from its series.
-pub fn peak_range(
+pub(crate) fn peak_range(
     f: &Follower,
     q: &LoopPosture,
     lm: &LeastMax,
@@ -426,7 +432,7 @@ fn common_peak(a: (f64, f64), b: (f64, f64)) -> Option<f64> {
 /// A gap between the halves' usable peaks this small (in C4/C9) is a rounding of a
 /// zero-deviation case (the path through a true singularity, where both halves are nearly
 /// flat): each half then keeps its own peak, and the mismatch at θ9ref is reported.
-pub const NEGLIGIBLE_PEAK_GAP: f64 = 1e-4;
+pub(crate) const NEGLIGIBLE_PEAK_GAP: f64 = 1e-4;
 
 /// Moves along the actual path from `q0` in direction `out` (loop sign of θ9) to the first
 /// point where `usable(q, ρ)` holds (ρ the actual path's C4/C9 there), within `max_travel`

@@ -136,14 +136,14 @@ impl HalfProfile {
 }
 
 /// The largest peak a half reaches when it accelerates all the way (`R = Δ`): `2 D4/Δ − ρa`.
-pub fn natural_peak(delta: f64, d4: f64, rho_a: f64) -> f64 {
+pub(crate) fn natural_peak(delta: f64, d4: f64, rho_a: f64) -> f64 {
     2.0 * d4 / delta - rho_a
 }
 
 /// Eq. (3): the step `s` of the path parameter over which joint 4, at rate `c4` and
 /// acceleration `c4_dot` (per unit of the parameter), turns by 1 rad, the effective radius of
 /// convergence of joint rotation (Section 3.5). Infinite when both vanish.
-pub fn one_radian_step(c4: f64, c4_dot: f64) -> f64 {
+pub(crate) fn one_radian_step(c4: f64, c4_dot: f64) -> f64 {
     if c4_dot == 0.0 {
         return if c4 == 0.0 {
             f64::INFINITY

@@ -39,7 +39,7 @@ impl TrajectorySample {
 }
 
 /// The most samples one trajectory may have: at 1 ms, some 28 hours of motion.
-pub const MAX_SAMPLES: usize = 100_000_000;
+pub(crate) const MAX_SAMPLES: usize = 100_000_000;
 
 /// Added to the number of sample periods in the crossing's duration before it is rounded down
 /// (periods): a duration that is a whole number of periods but for rounding keeps its last
@@ -90,7 +90,7 @@ pub fn sample_crossing(
 /// The trajectory exactly at the ends of every maneuver step (the Start, each phase change,
 /// θ9ref, the End), where joint 4's rate and acceleration change course and a sample period
 /// can fall on either side: what the limit checks look at besides the samples.
-pub fn maneuver_step_ends(crossing: &Crossing, c9: f64) -> Vec<TrajectorySample> {
+pub(crate) fn maneuver_step_ends(crossing: &Crossing, c9: f64) -> Vec<TrajectorySample> {
     let sigma = crossing.traversal;
     let Some(first) = crossing.steps.first() else {
         return Vec::new();
@@ -154,7 +154,7 @@ fn evaluate(
 
 /// Points per step at which [`peak_rates_per_theta9`] evaluates the rate series before refining
 /// the largest.
-pub const PEAK_SCAN_POINTS: usize = 64;
+pub(crate) const PEAK_SCAN_POINTS: usize = 64;
 
 /// Relative margin (dimensionless) added to `rate_bound`'s `Σ |cₖ| hᵏ`, for the rounding of
 /// the bound and of the evaluated rates; the value is empirical.
@@ -183,7 +183,7 @@ pub struct PeakRate {
 /// [`PEAK_SCAN_POINTS`] + 1 evenly spaced parameters and the largest is refined by golden-section
 /// search between its neighbours, so that the peak does not depend on where a sample period
 /// happens to fall.
-pub fn peak_rates_per_theta9(crossing: &Crossing) -> [PeakRate; DOF] {
+pub(crate) fn peak_rates_per_theta9(crossing: &Crossing) -> [PeakRate; DOF] {
     let mut out = [PeakRate {
         per_theta9: 0.0,
         theta9_paper_rad: f64::NAN,

@@ -24,8 +24,6 @@ mod precheck;
 mod tool;
 mod tree;
 
-pub use tool::{tool_direction, MAX_REACH_M, TOOL_AXIS_TOLERANCE_M};
-
 use super::Robot;
 use crate::error::RobotError;
 use std::path::Path;

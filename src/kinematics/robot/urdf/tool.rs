@@ -12,11 +12,11 @@ use std::collections::HashSet;
 use std::path::Path;
 
 /// How far (m) the tip link origin may sit off the joint-6 axis line.
-pub const TOOL_AXIS_TOLERANCE_M: f64 = 1e-6;
+pub(crate) const TOOL_AXIS_TOLERANCE_M: f64 = 1e-6;
 
 /// The farthest a joint axis or the TCP may lie from the base at the zero posture (m): ten
 /// times the reach of the largest industrial arms.
-pub const MAX_REACH_M: f64 = 100.0;
+pub(crate) const MAX_REACH_M: f64 = 100.0;
 
 /// [`tool_direction`] takes the tip link origin's side of the wrist along the joint-6 axis when
 /// it is farther than this from the wrist point (m); nearer, the tip link's +z decides. The
@@ -178,7 +178,7 @@ pub(super) fn check_reach(
 /// point nearest the joint-5 axis (the wrist) to the tip link origin. Where the tip link origin
 /// is that point itself, the tip link's +z decides (ROS-Industrial's `tool0` has +z out of the
 /// flange); failing that, the URDF's joint-6 axis as written.
-pub fn tool_direction(j5: &Screw, j6: &Screw, tip: &Isometry3<f64>) -> Vector3<f64> {
+pub(crate) fn tool_direction(j5: &Screw, j6: &Screw, tip: &Isometry3<f64>) -> Vector3<f64> {
     let tip_point = Point3::from(tip.translation.vector);
     let wrist = match closest_points(j6, j5) {
         Some((on6, _)) => on6,

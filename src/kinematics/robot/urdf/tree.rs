@@ -20,7 +20,7 @@ pub(super) struct Tree<'u> {
 impl<'u> Tree<'u> {
     /// The tree of `urdf` (named `path` in errors), refused on a repeated link or joint name, a
     /// joint naming an unknown link, a link with two parent joints, or a cycle.
-    pub fn new(urdf: &'u urdf_rs::Robot, path: &Path) -> Result<Self, RobotError> {
+    pub(super) fn new(urdf: &'u urdf_rs::Robot, path: &Path) -> Result<Self, RobotError> {
         let p = || path.to_path_buf();
         for (what, names) in [
             (
@@ -76,7 +76,7 @@ impl<'u> Tree<'u> {
     }
 
     /// Whether joint `j` moves (revolute or continuous).
-    pub fn is_moving(&self, j: usize) -> bool {
+    pub(super) fn is_moving(&self, j: usize) -> bool {
         matches!(
             self.urdf.joints[j].joint_type,
             JointType::Revolute | JointType::Continuous
@@ -84,7 +84,7 @@ impl<'u> Tree<'u> {
     }
 
     /// The link names, sorted and listed for a message.
-    pub fn link_list(&self) -> String {
+    pub(super) fn link_list(&self) -> String {
         let mut names: Vec<&str> = self.links.iter().copied().collect();
         names.sort_unstable();
         names.join(", ")
@@ -94,7 +94,7 @@ impl<'u> Tree<'u> {
     /// root link's name (DESIGN 13.4): the span starts after the joint whose parent `root` is,
     /// so that joints above it (a linear track, a world frame) are outside the chain. Refused
     /// where `root` is no link, or not `tip`'s ancestor.
-    pub fn span(
+    pub(super) fn span(
         &self,
         root: Option<&str>,
         tip: &str,
