@@ -93,7 +93,23 @@ struct Projection<'a> {
     offset: f64,
 }
 
-impl Projection<'_> {
+impl<'a> Projection<'a> {
+    /// The projection of `lp` turned so that the polar angle of the pole of joint 6 reads θ4 at
+    /// the crossing's sample of `p` farthest from the pole of joint 4 (at the least-maximum
+    /// point the poles of joints 4 and 6 nearly meet: no angle there).
+    fn turned(lp: &'a ClosedLoop, p: &CasePlan) -> Self {
+        let mut proj = Projection { lp, offset: 0.0 };
+        let far = p.samples.iter().max_by(|a, b| {
+            let r = |q: &LoopPosture| {
+                let (x, y) = proj.pole(q, J6);
+                x.hypot(y)
+            };
+            r(&a.q).total_cmp(&r(&b.q))
+        });
+        proj.offset = far.map_or(0.0, |s| proj.raw_angle(&s.q) - s.q[J4]);
+        proj
+    }
+
     /// The frame (x, y, z) fixed in the link before joint 4 at `q`: z = ω4, x the part of ω3
     /// normal to it.
     fn frame(&self, q: &LoopPosture) -> [Vector3<f64>; 3] {
@@ -208,6 +224,7 @@ fn thinned<T: Copy>(items: &[T], max: usize) -> Vec<T> {
     out
 }
 
+/// The index of a crossing's segment in `[before, avoid, after]`.
 fn segment_index(s: Segment) -> usize {
     match s {
         Segment::Before => 0,
@@ -226,70 +243,104 @@ impl CaseFigure {
             .samples
             .first()
             .map_or(0.0, |s| s.joints_rad[J4] - s.q[J4]);
-        let mut crossing: [Vec<Point>; 3] = Default::default();
-        for s in &p.samples {
-            crossing[segment_index(s.segment)]
-                .push((deg(s.theta9_paper_rad()), deg(s.joints_rad[J4])));
-        }
+        let crossing = crossing_points(p);
         let theta9_ref = theta9_paper(p.least_max.q[J9]);
-        // θ4ref by the turns of the crossing's sample nearest θ9ref
-        let theta4_ref = {
-            let lm4 = p.least_max.q[J4];
-            let near = p.samples.iter().min_by(|a, b| {
-                (a.theta9_paper_rad() - theta9_ref)
-                    .abs()
-                    .total_cmp(&(b.theta9_paper_rad() - theta9_ref).abs())
-            });
-            near.map_or(lm4, |s| {
-                lm4 + ((s.joints_rad[J4] - lm4) / TAU).round() * TAU
-            })
-        };
-        let avoid_steps: Vec<&LoopPosture> = {
-            let mut v = Vec::new();
-            let mut steps = p
-                .crossing
-                .steps
-                .iter()
-                .filter(|s| s.segment == Segment::Avoid);
-            if let Some(first) = steps.next() {
-                v.push(&first.step.start);
-                v.push(&first.step.end);
-            }
-            v.extend(steps.map(|s| &s.step.end));
-            v
-        };
+        let avoid_steps = avoid_step_ends(p);
         let step_ends = avoid_steps
             .iter()
             .map(|q| (deg(theta9_paper(q[J9])), deg(q[J4] + turn)))
             .collect();
         let all_crossing: Vec<Point> = crossing.iter().flatten().copied().collect();
-        let branches = p
-            .actual_path
-            .iter()
-            .map(|t| {
-                let samples = thinned(&t.samples, MAX_BRANCH_POINTS);
-                let th4 = unwrap(samples.iter().map(|s| s.q[J4]));
-                let pts: Vec<Point> = samples
-                    .iter()
-                    .zip(th4)
-                    .map(|(s, a)| (deg(theta9_paper(s.q[J9])), deg(a)))
-                    .collect();
-                let shift = nearest_turns(&pts, &all_crossing);
-                pts.into_iter().map(|(x, y)| (x, y + shift)).collect()
-            })
-            .collect();
+        let m = &p.plan;
+        CaseFigure {
+            name: c.case.name.clone(),
+            robot: robot.to_string(),
+            // a seam is drawn at its equivalent deflection (DESIGN 15.4), as in the sweep
+            deflection_deg: match c.case.seam {
+                None => deg(c.case.deflection_rad),
+                Some(_) => p.equivalent_deflection_rad.map_or(f64::NAN, deg),
+            },
+            class: p.class,
+            deviation_deg: deg(p.deviation()),
+            limit_c4_per_c9: ratio_paper(m.peak_ratio()),
+            theta9_ref_deg: deg(theta9_ref),
+            theta4_ref_deg: deg(theta4_ref(p, theta9_ref)),
+            theta9_sing_deg: m.halves.map(|h| deg(theta9_paper(h.start.theta9_sing_rad))),
+            branches: branch_points(p, &all_crossing),
+            crossing,
+            step_ends,
+            wrist: WristMap::new(p, lp, &avoid_steps),
+        }
+    }
+}
 
-        // the polar angle reads θ4 at the crossing's sample farthest from the pole of joint 4
-        // (at the least-maximum point the poles of joints 4 and 6 nearly meet: no angle there)
-        let mut proj = Projection { lp, offset: 0.0 };
-        let far = p.samples.iter().max_by(|a, b| {
-            let r = |q: &LoopPosture| {
-                let (x, y) = proj.pole(q, J6);
-                x.hypot(y)
-            };
-            r(&a.q).total_cmp(&r(&b.q))
-        });
-        proj.offset = far.map_or(0.0, |s| proj.raw_angle(&s.q) - s.q[J4]);
+/// The crossing's samples as (θ9, θ4) in degrees (θ9 in the paper's sign, θ4 as in the
+/// trajectory CSV), by segment: before the maneuver, the maneuver (`avoid`), after it.
+fn crossing_points(p: &CasePlan) -> [Vec<Point>; 3] {
+    let deg = f64::to_degrees;
+    let mut crossing: [Vec<Point>; 3] = Default::default();
+    for s in &p.samples {
+        crossing[segment_index(s.segment)].push((deg(s.theta9_paper_rad()), deg(s.joints_rad[J4])));
+    }
+    crossing
+}
+
+/// θ4ref (rad), shifted by the whole turns of the crossing's sample nearest θ9ref
+/// (`theta9_ref`, rad, paper sign).
+fn theta4_ref(p: &CasePlan, theta9_ref: f64) -> f64 {
+    let lm4 = p.least_max.q[J4];
+    let near = p.samples.iter().min_by(|a, b| {
+        (a.theta9_paper_rad() - theta9_ref)
+            .abs()
+            .total_cmp(&(b.theta9_paper_rad() - theta9_ref).abs())
+    });
+    near.map_or(lm4, |s| {
+        lm4 + ((s.joints_rad[J4] - lm4) / TAU).round() * TAU
+    })
+}
+
+/// The postures at the maneuver's step ends, with the start of its first step.
+fn avoid_step_ends(p: &CasePlan) -> Vec<&LoopPosture> {
+    let mut v = Vec::new();
+    let mut steps = p
+        .crossing
+        .steps
+        .iter()
+        .filter(|s| s.segment == Segment::Avoid);
+    if let Some(first) = steps.next() {
+        v.push(&first.step.start);
+        v.push(&first.step.end);
+    }
+    v.extend(steps.map(|s| &s.step.end));
+    v
+}
+
+/// Every branch of the actual path as (θ9, θ4) in degrees, at most [`MAX_BRANCH_POINTS`] each:
+/// θ4 unwrapped along the branch, then shifted by the whole turns that bring it nearest to
+/// `crossing` (the crossing's points, as in [`crossing_points`]).
+fn branch_points(p: &CasePlan, crossing: &[Point]) -> Vec<Vec<Point>> {
+    let deg = f64::to_degrees;
+    p.actual_path
+        .iter()
+        .map(|t| {
+            let samples = thinned(&t.samples, MAX_BRANCH_POINTS);
+            let th4 = unwrap(samples.iter().map(|s| s.q[J4]));
+            let pts: Vec<Point> = samples
+                .iter()
+                .zip(th4)
+                .map(|(s, a)| (deg(theta9_paper(s.q[J9])), deg(a)))
+                .collect();
+            let shift = nearest_turns(&pts, crossing);
+            pts.into_iter().map(|(x, y)| (x, y + shift)).collect()
+        })
+        .collect()
+}
+
+impl WristMap {
+    /// The wrist map of a planned case on its loop `lp`; `avoid_steps` are the maneuver's step
+    /// ends ([`avoid_step_ends`]), where the joint-7 arcs are drawn.
+    fn new(p: &CasePlan, lp: &ClosedLoop, avoid_steps: &[&LoopPosture]) -> Self {
+        let proj = Projection::turned(lp, p);
         let mut crossing_j6: [Vec<Point>; 3] = Default::default();
         let mut maneuver_j8 = Vec::new();
         for s in &p.samples {
@@ -298,7 +349,7 @@ impl CaseFigure {
                 maneuver_j8.push(proj.pole(&s.q, J8));
             }
         }
-        let wrist = WristMap {
+        WristMap {
             branches: p
                 .actual_path
                 .iter()
@@ -313,26 +364,6 @@ impl CaseFigure {
             maneuver_j8,
             arcs: avoid_steps.iter().map(|q| proj.arc(q, 8)).collect(),
             least_max_arc: proj.arc(&p.least_max.q, 16),
-        };
-        let m = &p.plan;
-        CaseFigure {
-            name: c.case.name.clone(),
-            robot: robot.to_string(),
-            // a seam is drawn at its equivalent deflection (DESIGN 15.4), as in the sweep
-            deflection_deg: match c.case.seam {
-                None => deg(c.case.deflection_rad),
-                Some(_) => p.equivalent_deflection_rad.map_or(f64::NAN, deg),
-            },
-            class: p.class,
-            deviation_deg: deg(p.deviation()),
-            limit_c4_per_c9: ratio_paper(m.peak_ratio()),
-            theta9_ref_deg: deg(theta9_ref),
-            theta4_ref_deg: deg(theta4_ref),
-            theta9_sing_deg: m.halves.map(|h| deg(theta9_paper(h.start.theta9_sing_rad))),
-            branches,
-            crossing,
-            step_ends,
-            wrist,
         }
     }
 }
