@@ -10,11 +10,12 @@ use super::error::CaseError;
 use super::safe_speed::{highest_safe_speed, SafeSpeed};
 use super::setup::{case_loop, case_span, follow_settings};
 use crate::engine::follow::Follower;
+use crate::error::SeriesError;
 use crate::error::Stage;
 use crate::kinematics::closed_loop::RobotModel;
 use crate::kinematics::joints::{J4, J7, J9};
 use crate::kinematics::robot::{Robot, DOF};
-use crate::method::classes::{actual_path_class, classifying, PathClass};
+use crate::method::classes::{actual_path_class, classifying, ActualPath, PathClass};
 use crate::method::least_max::{least_max, LeastMax, STATIONARITY_TOL};
 use crate::method::locate::locate;
 use crate::method::maneuver::execute::{execute_crossing, Crossing, Segment, Span};
@@ -146,16 +147,101 @@ pub fn plan_case(model: &RobotModel, task: &Task, case: &Case) -> Result<CasePla
     };
     let mut times = PlanTimes::default();
     let t = Instant::now();
-    let q0 = locate(&f).map_err(|e| e.in_stage(Stage::Locate))?;
-    let lm = least_max(&f, &q0, STATIONARITY_TOL).map_err(|e| e.in_stage(Stage::LeastMax))?;
+    let lm = least_max_point(&f)?;
     times.locate_s = t.elapsed().as_secs_f64();
     let near = located(&f, &lm);
+    let t = Instant::now();
+    let planned = plan_in_span(&f, &near, &lm, task, case)?;
+    times.plan_s = t.elapsed().as_secs_f64();
+    let (crossing, actual) = execute_and_classify(&near, &lm, &planned, &mut times)?;
+    let c9 = traversal_rate(task, planned.travel)?;
+    let (samples, ends) = sample(&model.robot, &crossing, c9, task.sample_period_s)?;
+    let checks = check(&model.robot, &samples, &ends);
+    let equivalent_deflection_rad = deflection_equivalent(model, task, case, &f, lm.q[J7])?;
+    let peak_rates = peak_rates_per_theta9(&crossing);
+    let highest_safe = highest_safe_speed(&model.robot, &peak_rates, planned.travel);
+    Ok(CasePlan {
+        sample_count: samples.len(),
+        duration_s: samples.last().map_or(0.0, |s| s.time_s),
+        line: lp.joint9_prismatic(),
+        span: planned.span,
+        equivalent_deflection_rad,
+        least_max: lm,
+        class: actual.class,
+        actual_path: actual.segments,
+        plan: planned.plan,
+        crossing,
+        samples,
+        violations: checks.violations,
+        peak_ratio_reached: checks.peak_ratio,
+        peak_acceleration_reached: checks.peak_acceleration,
+        peak_deviation_reached: checks.peak_deviation,
+        times,
+        traversal_rate_rad_s: c9,
+        tcp_travel_m_per_rad: planned.travel,
+        peak_rates,
+        highest_safe,
+    })
+}
+
+/// The analysis of Sections 3.1-3.2: the singularity located on `f`, then the least-maximum
+/// point from it (loop sign, rad).
+fn least_max_point(f: &Follower) -> Result<LeastMax, SeriesError> {
+    let q0 = locate(f).map_err(|e| e.in_stage(Stage::Locate))?;
+    least_max(f, &q0, STATIONARITY_TOL).map_err(|e| e.in_stage(Stage::LeastMax))
+}
+
+/// The case's equivalent deflection (rad; DESIGN 15.4): its deflection, or for a seam the
+/// `tcp` construction's deflection with the least-maximum deviation `deviation_rad` (rad),
+/// `None` where it could not be found.
+fn deflection_equivalent(
+    model: &RobotModel,
+    task: &Task,
+    case: &Case,
+    f: &Follower,
+    deviation_rad: f64,
+) -> Result<Option<f64>, SeriesError> {
+    match case.seam {
+        None => Ok(Some(case.deflection_rad)),
+        Some(_) => equivalent_deflection(
+            model,
+            case.reference_rad.as_ref(),
+            f.settings,
+            task.pivot_m,
+            deviation_rad,
+        )
+        .map_err(|e| e.in_stage(Stage::LeastMax)),
+    }
+}
+
+/// A maneuver planned within the part of the seam a case covers.
+struct Planned {
+    plan: ManeuverPlan,
+    span: Span,
+    /// The span's larger half width about θ9ref (rad; m on a line seam): the actual path is
+    /// traced over θ9ref ± it.
+    half: f64,
+    /// The TCP's travel per unit of θ9 at θ9ref (m/rad; 1 on a line seam).
+    travel: f64,
+}
+
+/// Plans the maneuver of `case` about the least maximum `lm` (Sections 3.3-3.4.3) on `near`
+/// (the follower `f` told of the singular point): the case's span must hold θ9ref on both sides,
+/// the searches look as far as the larger of the span's half width and the paper's window
+/// (DESIGN 15.2), and the maneuver must end within the span. θ9 in the loop's sign; the errors
+/// report it as the user gives it ([`Follower::theta9_at`]).
+fn plan_in_span(
+    f: &Follower,
+    near: &Follower,
+    lm: &LeastMax,
+    task: &Task,
+    case: &Case,
+) -> Result<Planned, CaseError> {
     let limits = ManeuverLimits {
         rate_ratio: case.rate_limit,
         acceleration_rad_s2: case.acceleration_limit_rad_s2,
     };
-    let t = Instant::now();
-    let span = case_span(&lp, task, case, lm.q[J9]);
+    let span = case_span(f.lp, task, case, lm.q[J9]);
     let out = |x: f64| f.theta9_at(x);
     let Some(half) = span.half_width_about(lm.q[J9]) else {
         return Err(CaseError::SeamMissesSingularity {
@@ -166,14 +252,14 @@ pub fn plan_case(model: &RobotModel, task: &Task, case: &Case) -> Result<CasePla
     };
     // the searches look at least as far as the paper's window would (DESIGN 15.2): its TCP
     // travel, window·pivot, in this loop's θ9 (where the TCP travels at all)
-    let travel = lp.tcp_travel_per_theta9(lm.q[J9]);
+    let travel = f.lp.tcp_travel_per_theta9(lm.q[J9]);
     let paper_window = task.window_rad * task.pivot_m / travel;
     let window = if paper_window.is_finite() {
         half.max(paper_window)
     } else {
         half
     };
-    let plan = plan_maneuver(&near, &lm, &limits, window)?;
+    let plan = plan_maneuver(near, lm, &limits, window)?;
     let (start, end) = (plan.start_theta9_rad(), plan.end_theta9_rad());
     if !span.holds(start) || !span.holds(end) {
         return Err(CaseError::ManeuverBeyondSeam {
@@ -183,76 +269,91 @@ pub fn plan_case(model: &RobotModel, task: &Task, case: &Case) -> Result<CasePla
             last: out(span.last),
         });
     }
-    times.plan_s = t.elapsed().as_secs_f64();
+    Ok(Planned {
+        plan,
+        span,
+        half,
+        travel,
+    })
+}
+
+/// The crossing executed over the span (Section 3.5), then the actual path traced over
+/// θ9ref ± the span's half width for its class (Section 4); each stage timed in `times` (s).
+fn execute_and_classify(
+    near: &Follower,
+    lm: &LeastMax,
+    planned: &Planned,
+    times: &mut PlanTimes,
+) -> Result<(Crossing, ActualPath), SeriesError> {
     let t = Instant::now();
-    let crossing = execute_crossing(&near, &plan, span).map_err(|e| e.in_stage(Stage::Execute))?;
+    let crossing = execute_crossing(near, &planned.plan, planned.span)
+        .map_err(|e| e.in_stage(Stage::Execute))?;
     times.execute_s = t.elapsed().as_secs_f64();
     let t = Instant::now();
     // the class alone is read from this trace (and the figures draw it): traced at the
     // classification tolerance, 1e-9 rad
-    let actual = actual_path_class(&classifying(&near), &lm, half, 1)
+    let actual = actual_path_class(&classifying(near), lm, planned.half, 1)
         .map_err(|e| e.in_stage(Stage::ActualPath))?;
     times.classify_s = t.elapsed().as_secs_f64();
+    Ok((crossing, actual))
+}
 
-    let c9 = match task.speed_m_s {
-        None => task.traversal_rate_rad_s,
+/// The traversal rate C9 the trajectory is sampled at (rad/s; m/s on a line seam): the task's
+/// `traversal_rate`, or its `speed` (m/s) over the TCP's travel per unit of θ9 `travel` (m/rad;
+/// DESIGN 14.1), refused where the TCP hardly travels.
+fn traversal_rate(task: &Task, travel: f64) -> Result<f64, CaseError> {
+    match task.speed_m_s {
+        None => Ok(task.traversal_rate_rad_s),
         // below a micrometre per radian the TCP is on joint 9's axis (to rounding)
         Some(_) if travel.is_nan() || travel <= 1e-6 => {
-            return Err(CaseError::NoTcpTravel { travel_m: travel })
+            Err(CaseError::NoTcpTravel { travel_m: travel })
         }
-        Some(v) => v / travel,
-    };
-    let mut samples =
-        sample_crossing(&crossing, c9, task.sample_period_s).ok_or(CaseError::TooManySamples {
-            period_s: task.sample_period_s,
-            limit: MAX_SAMPLES,
-        })?;
-    // the limits are checked at the samples and exactly at the maneuver's step ends, where the
-    // rates change course and may peak between two samples
-    let mut ends = maneuver_step_ends(&crossing, c9);
-    shift_wrist_rolls(&model.robot, &mut samples, &mut ends);
-    let violations = check_limits(&model.robot, &samples, &ends);
-    // the peaks over both, in any order
-    let checked = || samples.iter().chain(&ends);
+        Some(v) => Ok(v / travel),
+    }
+}
+
+/// The trajectory of `crossing` sampled every `period_s` (s) at the traversal rate `c9`, and
+/// the samples exactly at the maneuver's step ends, joints 4 and 6 of both shifted by whole
+/// turns into `robot`'s URDF ranges.
+fn sample(
+    robot: &Robot,
+    crossing: &Crossing,
+    c9: f64,
+    period_s: f64,
+) -> Result<(Vec<TrajectorySample>, Vec<TrajectorySample>), CaseError> {
+    let mut samples = sample_crossing(crossing, c9, period_s).ok_or(CaseError::TooManySamples {
+        period_s,
+        limit: MAX_SAMPLES,
+    })?;
+    let mut ends = maneuver_step_ends(crossing, c9);
+    shift_wrist_rolls(robot, &mut samples, &mut ends);
+    Ok((samples, ends))
+}
+
+/// What the checks of a trajectory found.
+struct Checks {
+    violations: Vec<LimitViolation>,
+    /// Largest |C4/C9| on the maneuver.
+    peak_ratio: f64,
+    /// Largest |joint-4 acceleration| on the maneuver (rad/s²).
+    peak_acceleration: f64,
+    /// Largest tool tilt |θ7| (rad).
+    peak_deviation: f64,
+}
+
+/// Checks the trajectory's `samples` and maneuver step `ends` against `robot`'s URDF limits,
+/// at both: the rates change course at the step ends and may peak between two samples; and
+/// the peaks over both, in any order.
+fn check(robot: &Robot, samples: &[TrajectorySample], ends: &[TrajectorySample]) -> Checks {
+    let violations = check_limits(robot, samples, ends);
+    let checked = || samples.iter().chain(ends);
     let avoid = checked().filter(|s| s.segment == Segment::Avoid);
-    let peak_ratio_reached = avoid.clone().map(|s| s.c4_per_c9.abs()).fold(0.0, f64::max);
-    let peak_deviation_reached = checked().map(|s| s.q[J7].abs()).fold(0.0, f64::max);
-    let peak_acceleration_reached = avoid
-        .map(|s| s.joint4_acceleration_rad_s2.abs())
-        .fold(0.0, f64::max);
-    let equivalent_deflection_rad = match case.seam {
-        None => Some(case.deflection_rad),
-        Some(_) => equivalent_deflection(
-            model,
-            case.reference_rad.as_ref(),
-            f.settings,
-            task.pivot_m,
-            lm.q[J7],
-        )
-        .map_err(|e| e.in_stage(Stage::LeastMax))?,
-    };
-    let peak_rates = peak_rates_per_theta9(&crossing);
-    let highest_safe = highest_safe_speed(&model.robot, &peak_rates, travel);
-    Ok(CasePlan {
-        sample_count: samples.len(),
-        duration_s: samples.last().map_or(0.0, |s| s.time_s),
-        line: lp.joint9_prismatic(),
-        span,
-        equivalent_deflection_rad,
-        least_max: lm,
-        class: actual.class,
-        actual_path: actual.segments,
-        plan,
-        crossing,
-        samples,
+    Checks {
         violations,
-        peak_ratio_reached,
-        peak_acceleration_reached,
-        peak_deviation_reached,
-        times,
-        traversal_rate_rad_s: c9,
-        tcp_travel_m_per_rad: travel,
-        peak_rates,
-        highest_safe,
-    })
+        peak_ratio: avoid.clone().map(|s| s.c4_per_c9.abs()).fold(0.0, f64::max),
+        peak_acceleration: avoid
+            .map(|s| s.joint4_acceleration_rad_s2.abs())
+            .fold(0.0, f64::max),
+        peak_deviation: checked().map(|s| s.q[J7].abs()).fold(0.0, f64::max),
+    }
 }
