@@ -301,6 +301,9 @@ impl YamlScan {
             .map_or(-1, |&(c, _)| c as isize)
     }
 
+    /// Line `no` (from 1), `b`: a document marker closes everything; the lines of a block
+    /// scalar are skipped; a byte-order mark at the start counts as a space; the rest goes to
+    /// [`Self::tokens`].
     fn line(&mut self, no: usize, b: &[u8]) {
         let indent = b.iter().take_while(|&&c| c == b' ').count();
         let blank = b[indent..].iter().all(|&c| c == b' ' || c == b'\t');
@@ -379,30 +382,24 @@ impl YamlScan {
         self.scan(no, b, indent, true);
     }
 
-    /// Scans `b` from `i`, where `node` says whether a node may start.
+    /// Scans line `no`, `b`, from column `i`, where `node` says whether a node may start: the
+    /// in-line scan of quoted scalars, flow collections, block indicators, block-scalar headers,
+    /// anchors and tags, plain scalars and comments, each opening node counted at its column.
     fn scan(&mut self, no: usize, b: &[u8], mut i: usize, mut node: bool) {
         let space = |k: usize| b.get(k).is_none_or(|&c| c == b' ' || c == b'\t');
         let mut after_space = true;
         // Whether the last thing on the line is a plain scalar, and the column it began at.
         let mut plain: Option<usize> = None;
-        let mut ended_by_comment = false;
         while i < b.len() {
             let c = b[i];
             if let Some(q) = self.quote {
-                if q == b'"' && c == b'\\' {
-                    i += 2;
-                    continue;
-                }
-                if c == q {
-                    if q == b'\'' && b.get(i + 1) == Some(&b'\'') {
-                        i += 2;
-                        continue;
-                    }
+                let (next, closed) = quoted_step(b, i, q);
+                if closed {
                     self.quote = None;
                     node = false;
                     after_space = false;
                 }
-                i += 1;
+                i = next;
                 continue;
             }
             let flow = self.flow > 0;
@@ -413,7 +410,8 @@ impl YamlScan {
                     continue;
                 }
                 b'#' if after_space => {
-                    ended_by_comment = true;
+                    // a comment: the line's plain scalar (if any) ends there
+                    plain = None;
                     break;
                 }
                 b'"' | b'\'' if node => {
@@ -421,11 +419,7 @@ impl YamlScan {
                     plain = None;
                 }
                 b'[' | b'{' if node || flow => {
-                    if !flow {
-                        self.flow_base = self.block_depth();
-                    }
-                    self.flow += 1;
-                    self.depth.at(self.flow_base + self.flow, no, i + 1);
+                    self.open_flow(no, i);
                     node = true;
                     plain = None;
                 }
@@ -434,39 +428,21 @@ impl YamlScan {
                     node = false;
                     plain = None;
                 }
-                b',' if flow => {
-                    node = true;
-                    plain = None;
-                }
-                b':' if flow => {
+                b',' | b':' if flow => {
                     node = true;
                     plain = None;
                 }
                 b'-' | b'?' | b':' if !flow && space(i + 1) && (node || c == b':') => {
                     // `- `, `? ` and an explicit `: ` open a node on this line; the value
                     // indicator after an implicit key lets a node start.
-                    let content = i + 1 + b[i + 1..].iter().take_while(|&&x| x == b' ').count();
-                    if node && content < b.len() && b[content] != b'#' {
-                        let d = self.block_depth() + 1;
-                        self.blocks.push((content, d));
-                        self.depth.at(d, no, content + 1);
+                    if node {
+                        self.open_block_node(no, b, i);
                     }
                     node = true;
                     plain = None;
                 }
                 b'|' | b'>' if node && !flow => {
-                    let parent = self.parent_column(i);
-                    let explicit = b[i + 1..]
-                        .iter()
-                        .take(2)
-                        .find(|x| (b'1'..=b'9').contains(x))
-                        .map(|&x| usize::from(x - b'0'));
-                    self.block_scalar = Some(BlockScalar {
-                        parent,
-                        indent: explicit.map(|m| (parent.max(0) as usize) + m),
-                        longest_blank: 0,
-                    });
-                    self.plain_parent = None;
+                    self.open_block_scalar(b, i);
                     return;
                 }
                 b'&' | b'!' if node => {
@@ -486,15 +462,74 @@ impl YamlScan {
             after_space = false;
             i += 1;
         }
+        self.end_line(node, plain);
+    }
+
+    /// A flow collection (`[`, `{`) opening at column `i` of line `no`: one flow level deeper,
+    /// counted from the block depth the outermost open flow collection began at.
+    fn open_flow(&mut self, no: usize, i: usize) {
+        if self.flow == 0 {
+            self.flow_base = self.block_depth();
+        }
+        self.flow += 1;
+        self.depth.at(self.flow_base + self.flow, no, i + 1);
+    }
+
+    /// A block indicator (`- `, `? `, `: `) at `b[i]` of line `no`, where a node may start:
+    /// the node at the next non-space of the line opens one block level deeper, unless the
+    /// line ends or a comment begins there.
+    fn open_block_node(&mut self, no: usize, b: &[u8], i: usize) {
+        let content = i + 1 + b[i + 1..].iter().take_while(|&&x| x == b' ').count();
+        if content < b.len() && b[content] != b'#' {
+            let d = self.block_depth() + 1;
+            self.blocks.push((content, d));
+            self.depth.at(d, no, content + 1);
+        }
+    }
+
+    /// A block scalar's header (`|`, `>`) at `b[i]`: the scalar runs over the next lines, which
+    /// are skipped ([`BlockScalar`]); an indentation indicator (a digit 1-9 among the two bytes
+    /// after it) fixes their indentation beyond the parent collection's column.
+    fn open_block_scalar(&mut self, b: &[u8], i: usize) {
+        let parent = self.parent_column(i);
+        let explicit = b[i + 1..]
+            .iter()
+            .take(2)
+            .find(|x| (b'1'..=b'9').contains(x))
+            .map(|&x| usize::from(x - b'0'));
+        self.block_scalar = Some(BlockScalar {
+            parent,
+            indent: explicit.map(|m| (parent.max(0) as usize) + m),
+            longest_blank: 0,
+        });
+        self.plain_parent = None;
+    }
+
+    /// The end of a line's scan: inside flow collections, whether a node may start on the next
+    /// line (`node`); in block context, after a plain scalar ending the line (at column
+    /// `plain`, not cut by a comment), the column of the collection holding it: lines indented
+    /// more continue the scalar.
+    fn end_line(&mut self, node: bool, plain: Option<usize>) {
         if self.flow > 0 {
             self.flow_node = node;
         }
         self.plain_parent = match plain {
-            Some(column) if self.flow == 0 && self.quote.is_none() && !ended_by_comment => {
+            Some(column) if self.flow == 0 && self.quote.is_none() => {
                 Some(self.parent_column(column))
             }
             _ => None,
         };
+    }
+}
+
+/// One step through a quoted scalar (quote `q`) at `b[i]`: the index after the byte, or after
+/// the pair of an escape (`\x` in `"…"`) or a doubled quote (`''` in `'…'`); and whether the
+/// byte closed the scalar.
+fn quoted_step(b: &[u8], i: usize, q: u8) -> (usize, bool) {
+    match b[i] {
+        b'\\' if q == b'"' => (i + 2, false),
+        c if c == q && q == b'\'' && b.get(i + 1) == Some(&b'\'') => (i + 2, false),
+        c => (i + 1, c == q),
     }
 }
 
