@@ -475,7 +475,7 @@ impl<'a, 'b> Panel<'a, 'b> {
 /// as sampled in the trajectory CSV, its actual-path parts and the maneuver (`avoid`) apart, the
 /// maneuver's step ends marked (Fig. 4(a)); dashed lines at θ9ref and θ4ref, at θ9sing of each
 /// side; the Limit's slope C4/C9 through (θ9ref, θ4ref). Degrees, θ9 in the paper's sign.
-pub fn theta4_svg(f: &CaseFigure) -> Result<String, FigureError> {
+pub(crate) fn theta4_svg(f: &CaseFigure) -> Result<String, FigureError> {
     const FIG: &str = "theta4";
     let view = theta4_view(f);
     let (title, subtitle) = theta4_titles(f);
@@ -628,7 +628,7 @@ fn theta4_key(f: &CaseFigure) -> Key {
 /// along every actual-path branch and along the crossing (before, the maneuver, after), the
 /// pole of joint 8 (the desired tool direction) along the maneuver, the arcs of joint 7 between
 /// them at the maneuver's step ends (the tool deviation) and the least-maximum deviation's arc.
-pub fn wrist_svg(f: &CaseFigure) -> Result<String, FigureError> {
+pub(crate) fn wrist_svg(f: &CaseFigure) -> Result<String, FigureError> {
     const FIG: &str = "wrist";
     /// The wrist map's margin inside its area (px).
     const MARGIN: u32 = 16;
@@ -846,7 +846,7 @@ fn wrist_key(f: &CaseFigure) -> Key {
 /// Deviation, class and Limit against deflection over a task (Tables 2-3 at a glance), as an
 /// SVG document: two stacked panels sharing the deflection axis, the class of each case shaded
 /// as bands along it (each reaching halfway to the neighbouring cases).
-pub fn sweep_svg(s: &SweepFigure) -> Result<String, FigureError> {
+pub(crate) fn sweep_svg(s: &SweepFigure) -> Result<String, FigureError> {
     const FIG: &str = "sweep";
     if s.points.is_empty() {
         return Err(FigureError::Empty {
