@@ -6,10 +6,9 @@
 //! exits with [`crate::exit_codes::CASES_FAILED`]. With a `reference` table in the task (the
 //! paper's Table 2 or 3 as CSV), the paper's values are shown beside ours, row by row.
 
-use super::{case_failures, BatchIo, CommandError, Finished};
+use super::{case_failures, confined, BatchIo, CommandError, Finished};
 use crate::case::analysis::analyze_case;
 use crate::case::batch::{AnalyzeReport, Batch, BatchError, Overrides};
-use crate::io::output::write_atomic;
 use crate::report;
 use std::path::Path;
 
@@ -31,12 +30,16 @@ pub(crate) fn run(
     overrides: &Overrides,
     io: &BatchIo,
 ) -> Result<Finished, CommandError> {
-    let report = analyze(task, overrides, io.progress)?;
+    let batch = Batch::load(task, overrides)?;
+    confined(&batch, overrides)?;
+    let cases = batch.results(|c| analyze_case(&batch.model, &batch.task, c), io.progress);
+    let report = batch.finish(cases);
     for w in &report.warnings {
         (io.note)(&w.to_string());
     }
-    let path = io.csv_path(&report.task.output, "analysis.csv")?;
-    write_atomic(&path, report::analysis_csv(&report)?.as_bytes())?;
+    let dir = &report.task.output;
+    let path = io.csv_path(dir, "analysis.csv")?;
+    io.write_table(dir, &path, report::analysis_csv(&report)?.as_bytes())?;
     let stdout = io.shown(
         || report::analysis_text(&report),
         || report::analysis_json(&report),

@@ -13,7 +13,8 @@ pub(crate) mod trace;
 pub use analyze::analyze;
 pub use plan::plan;
 
-use crate::case::batch::BatchError;
+use crate::case::batch::{Batch, BatchError, Overrides};
+use crate::io::output::{write_atomic, write_in_dir};
 use std::path::{Path, PathBuf};
 
 /// Why a subcommand failed, each kind with its exit code ([`crate::exit_codes`]).
@@ -161,6 +162,17 @@ impl BatchIo<'_> {
         }
     }
 
+    /// Writes the table's CSV to `path` ([`BatchIo::csv_path`]): a file the user named with
+    /// `--csv` by [`write_atomic`], else a file of the output directory `dir` by
+    /// [`write_in_dir`].
+    fn write_table(&self, dir: &Path, path: &Path, bytes: &[u8]) -> Result<(), CommandError> {
+        match &self.csv {
+            Some(_) => write_atomic(path, bytes)?,
+            None => write_in_dir(dir, path, bytes)?,
+        }
+        Ok(())
+    }
+
     /// The text for standard output: the table, the JSON, or nothing.
     fn shown(
         &self,
@@ -173,6 +185,16 @@ impl BatchIo<'_> {
             Show::Nothing => String::new(),
         })
     }
+}
+
+/// Refuses a task whose `output` leaves its directory ([`crate::task::Task::confine_output`]),
+/// unless the user named the output directory with `--out`: a task file may come from someone
+/// else, the command line does not (DESIGN 10).
+fn confined(batch: &Batch, overrides: &Overrides) -> Result<(), CommandError> {
+    if overrides.out.is_none() {
+        batch.task.confine_output().map_err(BatchError::from)?;
+    }
+    Ok(())
 }
 
 /// Creates an output directory and its parents.

@@ -7,10 +7,10 @@
 //! its case (status `limits`, the joint, time and value named) and the command exits with
 //! [`crate::exit_codes::LIMITS_EXCEEDED`] when nothing failed outright.
 
-use super::{case_failures, create_dir, BatchIo, CommandError, Finished};
+use super::{case_failures, confined, create_dir, BatchIo, CommandError, Finished};
 use crate::case::batch::{Batch, BatchError, Overrides, PlanReport};
 use crate::case::plan::{plan_case, CasePlan};
-use crate::io::output::{write_atomic, OutputError};
+use crate::io::output::{write_in_dir, OutputError};
 use crate::kinematics::robot::Robot;
 use crate::report::trajectory::{file_name, JointTrajectory};
 use crate::report::{self, ReportError};
@@ -73,6 +73,7 @@ pub(crate) fn run(
     io: &BatchIo,
 ) -> Result<Finished, CommandError> {
     let batch = Batch::load(task, overrides)?;
+    confined(&batch, overrides)?;
     let joint_map = batch
         .task
         .joint_map(&batch.model.robot.joint_names())
@@ -141,14 +142,14 @@ fn finish(
         0
     };
     let path = io.csv_path(dir, "summary.csv")?;
-    write_atomic(&path, report::summary_csv(report)?.as_bytes())?;
+    io.write_table(dir, &path, report::summary_csv(report)?.as_bytes())?;
     let figures = if plot {
         report::svg::figures_svg(report)?
     } else {
         Vec::new()
     };
     for (name, svg) in &figures {
-        write_atomic(&dir.join(name), svg.as_bytes())?;
+        write_in_dir(dir, &dir.join(name), svg.as_bytes())?;
     }
     // the files are complete; only now the terminal
     let stdout = io.shown(|| report::plan_text(report), || report::plan_json(report))?;
@@ -197,11 +198,11 @@ fn write_case_files(
     p: &CasePlan,
 ) -> Result<(), CaseFilesError> {
     let csv = report::trajectory_csv(robot, p)?;
-    write_atomic(&dir.join(format!("{name}.csv")), csv.as_bytes())?;
+    write_in_dir(dir, &dir.join(format!("{name}.csv")), csv.as_bytes())?;
     if let Some(format) = export {
         let t = JointTrajectory::new(&robot.joint_names(), &p.samples, joint_map);
         let file = file_name(name, joint_map, format);
-        write_atomic(&dir.join(file), t.render(format)?.as_bytes())?;
+        write_in_dir(dir, &dir.join(file), t.render(format)?.as_bytes())?;
     }
     Ok(())
 }

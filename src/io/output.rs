@@ -9,3 +9,9 @@ use std::path::Path;
 pub(crate) fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), OutputError> {
     crate::io::sink::write_file(path, bytes)
 }
+
+/// Writes `bytes` to `path`, a file of the output directory `dir`, by the rules of
+/// [`crate::io::sink`], a symbolic link followed only where it leads within `dir`.
+pub(crate) fn write_in_dir(dir: &Path, path: &Path, bytes: &[u8]) -> Result<(), OutputError> {
+    crate::io::sink::write_in_dir(dir, path, bytes)
+}

@@ -13,7 +13,12 @@
 //!   links: the link stays a link and the file it points to receives the data (a link to a
 //!   missing file creates that file). A link that leads to this process's own standard output
 //!   or standard error (`/dev/stdout`, `/dev/fd/2`, `/proc/self/fd/1`) writes to that stream, in
-//!   order with the rest of it.
+//!   order with the rest of it. That is for a path the user named ([`write_file`]: `trace
+//!   --out`, `--csv`). A file of an output directory ([`write_in_dir`]: the trajectories,
+//!   `summary.csv`, `analysis.csv`, the figures, whose names come from the program and the
+//!   task) is written through a link only where the link leads inside that directory; a link
+//!   leading out of it, as one planted in a task's folder would, is refused
+//!   ([`OutputError::LinkLeavesDir`]) and its target left untouched.
 //! - **a character device (`/dev/null`, a terminal) or a FIFO: written in place**, opened for
 //!   writing without creating or truncating, never replaced or renamed over. A FIFO blocks until
 //!   a reader opens it; `/dev/full` fails with "No space left on device".
@@ -79,6 +84,24 @@ pub enum OutputError {
         /// The path as given.
         path: PathBuf,
     },
+    /// A file of an output directory is a symbolic link leading out of that directory
+    /// ([`write_in_dir`]); nothing was written.
+    #[error(
+        "{path}: is a symbolic link to '{target}', outside the output directory '{dir}'; a file \
+         of an output directory is written through a link only within that directory (remove \
+         the link, or name another directory with --out); nothing was written to '{target}'",
+        path = path.display(),
+        target = target.display(),
+        dir = dir.display()
+    )]
+    LinkLeavesDir {
+        /// The link, as written to.
+        path: PathBuf,
+        /// Where it leads (resolved).
+        target: PathBuf,
+        /// The output directory.
+        dir: PathBuf,
+    },
     /// What the path names changed between looking at it and writing it; nothing was written.
     #[error("{path}: changed while being opened (it is no longer a {was}); nothing was written")]
     Changed {
@@ -112,15 +135,30 @@ impl OutputError {
     }
 }
 
-/// Writes `bytes` to `path` following the rules of the [module documentation](self): atomic
-/// replace of a regular (or new) file, in place for a character device or FIFO, standard output
-/// for `-`, through symbolic links; directories and other kinds of file are refused.
+/// Writes `bytes` to `path`, a path the user named, following the rules of the [module
+/// documentation](self): atomic replace of a regular (or new) file, in place for a character
+/// device or FIFO, standard output for `-`, through symbolic links wherever they lead;
+/// directories and other kinds of file are refused.
 pub(crate) fn write_file(path: &Path, bytes: &[u8]) -> Result<(), OutputError> {
+    write_to(path, None, bytes)
+}
+
+/// Writes `bytes` to `path`, a file of the output directory `dir` (`dir` joined with a name the
+/// program or the task chose), as [`write_file`] does, except that a symbolic link at `path` is
+/// followed only where the file it leads to lies within `dir` (both resolved); otherwise
+/// [`OutputError::LinkLeavesDir`] and nothing is written (DESIGN 10, "Task files from someone
+/// else").
+pub(crate) fn write_in_dir(dir: &Path, path: &Path, bytes: &[u8]) -> Result<(), OutputError> {
+    write_to(path, Some(dir), bytes)
+}
+
+/// [`write_file`], or [`write_in_dir`] of the directory `within`.
+fn write_to(path: &Path, within: Option<&Path>, bytes: &[u8]) -> Result<(), OutputError> {
     let write_err = |source| OutputError::Write {
         path: path.to_path_buf(),
         source,
     };
-    match target(path)? {
+    match target(path, within)? {
         Target::Stdout => write_stdout(bytes).map_err(|source| OutputError::Stdout {
             path: Some(path.to_path_buf()),
             source,
@@ -253,8 +291,9 @@ fn kind(meta: &Metadata) -> Kind {
     Kind::Other("special file")
 }
 
-/// Decides how `path` is written (the table of the module documentation).
-fn target(path: &Path) -> Result<Target, OutputError> {
+/// Decides how `path` is written (the table of the module documentation); a link at `path`
+/// must lead within the directory `within`, where one is given.
+fn target(path: &Path, within: Option<&Path>) -> Result<Target, OutputError> {
     if path == Path::new("-") {
         return Ok(Target::Stdout);
     }
@@ -272,6 +311,9 @@ fn target(path: &Path) -> Result<Target, OutputError> {
         }
         Err(e) => return Err(write_err(e)),
     };
+    if let (true, Some(dir)) = (is_link, within) {
+        link_within(path, dir)?;
+    }
     let meta = match fs::metadata(path) {
         Ok(m) => m,
         Err(e) if is_link && e.kind() == io::ErrorKind::NotFound => {
@@ -314,6 +356,37 @@ fn target(path: &Path) -> Result<Target, OutputError> {
                 existing: Some(meta),
             })
         }
+    }
+}
+
+/// Refuses the symbolic link `path`, a file of the output directory `dir`, unless the file it
+/// leads to (resolved, existing or not) lies within `dir` resolved.
+fn link_within(path: &Path, dir: &Path) -> Result<(), OutputError> {
+    let write_err = |source| OutputError::Write {
+        path: path.to_path_buf(),
+        source,
+    };
+    let home = fs::canonicalize(dir).map_err(write_err)?;
+    let target = match fs::canonicalize(path) {
+        Ok(t) => t,
+        Err(e) if e.kind() == io::ErrorKind::NotFound => {
+            // a link to a missing file: where that file would be created
+            let missing = dangling_link_target(path).map_err(write_err)?;
+            match (missing.parent().map(fs::canonicalize), missing.file_name()) {
+                (Some(Ok(parent)), Some(name)) => parent.join(name),
+                _ => missing,
+            }
+        }
+        Err(e) => return Err(write_err(e)),
+    };
+    if target.starts_with(&home) {
+        Ok(())
+    } else {
+        Err(OutputError::LinkLeavesDir {
+            path: path.to_path_buf(),
+            target,
+            dir: dir.to_path_buf(),
+        })
     }
 }
 
@@ -503,6 +576,58 @@ mod tests {
             .unwrap()
             .file_type()
             .is_symlink());
+    }
+
+    #[cfg(unix)]
+    #[test]
+    fn in_an_output_directory_a_link_is_followed_only_within_it() {
+        use std::os::unix::fs::symlink;
+        let tmp = tempfile::tempdir().unwrap();
+        let (out, victim) = (tmp.path().join("out"), tmp.path().join("victim.txt"));
+        fs::create_dir_all(out.join("sub")).unwrap();
+        fs::write(&victim, "victim").unwrap();
+        // leading out: refused, the victim untouched, the link kept
+        symlink(&victim, out.join("a.csv")).unwrap();
+        symlink("../missing.csv", out.join("b.csv")).unwrap();
+        symlink("/proc/self/fd/1", out.join("c.csv")).unwrap();
+        for name in ["a.csv", "b.csv", "c.csv"] {
+            let e = write_in_dir(&out, &out.join(name), b"new").unwrap_err();
+            assert!(
+                matches!(e, OutputError::LinkLeavesDir { .. }),
+                "{name}: {e}"
+            );
+            assert!(
+                e.to_string().contains("outside the output directory"),
+                "{e}"
+            );
+        }
+        assert_eq!(fs::read(&victim).unwrap(), b"victim");
+        assert!(!tmp.path().join("missing.csv").exists());
+        let e = write_in_dir(&out, &out.join("a.csv"), b"new").unwrap_err();
+        let m = e.to_string();
+        let target = fs::canonicalize(&victim).unwrap();
+        assert!(
+            m.starts_with(&format!(
+                "{}: is a symbolic link to '{}'",
+                out.join("a.csv").display(),
+                target.display()
+            )),
+            "{m}"
+        );
+        // the same link named by the user: followed
+        write_file(&out.join("a.csv"), b"named").unwrap();
+        assert_eq!(fs::read(&victim).unwrap(), b"named");
+        // leading within: followed, to an existing and to a missing file
+        fs::write(out.join("sub/t.csv"), "old").unwrap();
+        symlink("sub/t.csv", out.join("d.csv")).unwrap();
+        symlink("sub/new.csv", out.join("e.csv")).unwrap();
+        write_in_dir(&out, &out.join("d.csv"), b"d").unwrap();
+        write_in_dir(&out, &out.join("e.csv"), b"e").unwrap();
+        assert_eq!(fs::read(out.join("sub/t.csv")).unwrap(), b"d");
+        assert_eq!(fs::read(out.join("sub/new.csv")).unwrap(), b"e");
+        // no link: as write_file
+        write_in_dir(&out, &out.join("f.csv"), b"f").unwrap();
+        assert_eq!(fs::read(out.join("f.csv")).unwrap(), b"f");
     }
 
     #[test]

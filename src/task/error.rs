@@ -311,6 +311,62 @@ pub enum TaskError {
         /// Why.
         source: Box<crate::kinematics::robot::posture::PostureError>,
     },
+    /// The task's `output` leads outside the task file's directory, and no `--out` names the
+    /// directory instead (DESIGN 10, "Task files from someone else").
+    #[error(
+        "{}: output: '{}' {escape}; a task file may write only inside its own directory '{}'; \
+         to write there anyway, name the directory with --out",
+        place(path, at),
+        written.display(),
+        shown_dir(path.parent().unwrap_or(Path::new(""))).display()
+    )]
+    OutputOutside {
+        /// The task file.
+        path: PathBuf,
+        /// Where `output` is; `None` for the default `out`.
+        at: Option<Position>,
+        /// The value as written (`out` when the task gives none).
+        written: PathBuf,
+        /// How it leaves the directory.
+        escape: OutputEscape,
+    },
+}
+
+/// How a task's `output` leaves the task file's directory ([`TaskError::OutputOutside`]).
+#[derive(Debug, Clone, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum OutputEscape {
+    /// An absolute path: it names the same place wherever the task is unpacked.
+    Absolute,
+    /// A `..` climbs above the task file's directory.
+    ParentDir,
+    /// A symbolic link on the way resolves it outside; the directory it resolves to.
+    Link {
+        /// Where the output directory resolves to.
+        resolved: PathBuf,
+    },
+    /// The task file's directory or a directory on the way cannot be resolved.
+    Unresolved {
+        /// The operating system's reason.
+        reason: String,
+    },
+}
+
+impl std::fmt::Display for OutputEscape {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            OutputEscape::Absolute => f.write_str("is an absolute path"),
+            OutputEscape::ParentDir => {
+                f.write_str("climbs out of the task file's directory by '..'")
+            }
+            OutputEscape::Link { resolved } => write!(
+                f,
+                "resolves through a symbolic link to '{}', outside the task file's directory",
+                resolved.display()
+            ),
+            OutputEscape::Unresolved { reason } => write!(f, "cannot be resolved ({reason})"),
+        }
+    }
 }
 
 /// `file:line:column`, or `file` without a position.

@@ -17,7 +17,7 @@
 //! acceleration_limit: 5000     # joint-4 acceleration (rad/s²) at C9 = 1 rad/s, > 0, default 5000
 //! order: 10                    # series order, integer 4..=24, default 10 (Appendix A)
 //! window: 30                   # half-width of the θ9 window (deg), 0 < w ≤ 90, default 30
-//! output: out                  # output directory, default "out"
+//! output: out                  # output directory in the task's folder, default "out" (DESIGN 10)
 //! sample_period: 0.001         # s, > 0, default 0.001 (trajectory CSV of `plan`)
 //! reference: ../tests/data/table2_ma1400.csv   # optional: the paper's rows to compare with
 //! speed: 0.25                 # TCP speed, m/s, > 0, instead of traversal_rate (DESIGN 14.1)
@@ -53,6 +53,7 @@ use crate::kinematics::closed_loop::TiltCentre;
 use crate::named::named_enum;
 use std::path::{Path, PathBuf};
 
+mod confine;
 mod error;
 mod export;
 mod locate;
@@ -60,7 +61,7 @@ mod posture;
 mod schema;
 mod validate;
 
-pub use error::{Position, TaskError};
+pub use error::{OutputEscape, Position, TaskError};
 pub use export::{ExportFormat, JointMap};
 pub use posture::{resolve_postures, PostureWarning};
 pub use validate::default_case_name;
@@ -128,6 +129,9 @@ pub struct Task {
     pub window_rad: f64,
     /// Output directory (`output`, default `out`), resolved against the task file's directory.
     pub output: PathBuf,
+    /// `output` as the task writes it, for the policy on where a task may write
+    /// ([`Task::confine_output`], DESIGN 10).
+    pub output_field: OutputField,
     /// Sample period of the trajectory CSV (`sample_period`, s, > 0, default 0.001).
     pub sample_period_s: f64,
     /// The paper's table to compare with (`reference`, optional, default none): a CSV with the
@@ -157,6 +161,15 @@ pub struct Task {
     /// The task's reference posture (`posture`, DESIGN 13); `None`: the URDF zero with joint 5
     /// at ω4 ∥ ω6. Each case carries the one that applies to it ([`Case::posture`]).
     pub posture: Option<PostureSpec>,
+}
+
+/// The task's `output` as written, before it is resolved ([`Task::output`]).
+#[derive(Clone, Debug, PartialEq)]
+pub struct OutputField {
+    /// The value as written; [`DEFAULT_OUTPUT`] when the task gives none.
+    pub written: PathBuf,
+    /// Where the value is in the file; `None` when the task gives none.
+    pub at: Option<Position>,
 }
 
 /// One entry of `controller`: how a controller's angle of one joint relates to the URDF's.

@@ -195,7 +195,7 @@ pub(super) fn task(mut raw: schema::Task, text: &str, path: &Path) -> Result<Tas
     let controller = ck.controller(raw.controller.take())?;
     let limits = ck.limits(&raw)?;
     let (tip, tip_at) = ck.link("tip", raw.tip)?;
-    let output = ck.output_dir(dir, raw.output)?;
+    let (output, output_field) = ck.output_dir(dir, raw.output)?;
     let robot = ck.existing_file(dir, "robot", raw.robot)?;
     // reference posture and root link (DESIGN 13)
     let (root, root_at) = ck.link("root", raw.root)?;
@@ -239,6 +239,7 @@ pub(super) fn task(mut raw: schema::Task, text: &str, path: &Path) -> Result<Tas
         order: limits.order,
         window_rad: limits.window_deg.to_radians(),
         output,
+        output_field,
         sample_period_s: limits.sample_period_s,
         reference,
         cases,

@@ -9,13 +9,24 @@ use super::super::*;
 use super::Checker;
 
 impl Checker<'_> {
-    /// `output`, not empty (default [`DEFAULT_OUTPUT`]), resolved against the task directory.
-    pub(super) fn output_dir(&self, dir: &Path, raw: Option<String>) -> Result<PathBuf, TaskError> {
+    /// `output`, not empty (default [`DEFAULT_OUTPUT`]), resolved against the task directory,
+    /// with the value as written and where ([`Task::confine_output`] decides later whether the
+    /// task may write there).
+    pub(super) fn output_dir(
+        &self,
+        dir: &Path,
+        raw: Option<String>,
+    ) -> Result<(PathBuf, OutputField), TaskError> {
+        let given = raw.is_some();
         let output = self.non_empty(
             &[Seg::Key("output")],
             raw.unwrap_or_else(|| DEFAULT_OUTPUT.into()),
         )?;
-        Ok(dir.join(output))
+        let field = OutputField {
+            at: given.then(|| self.at(&[Seg::Key("output")])).flatten(),
+            written: PathBuf::from(&output),
+        };
+        Ok((dir.join(output), field))
     }
 
     /// `reference`, where given: an existing file, resolved against the task directory.
