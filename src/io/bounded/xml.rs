@@ -37,7 +37,7 @@
 //!    ([`Measured::overflow`]) and the text is refused.
 //!
 //! tests/fuzz_inputs.rs checks the transcription against `xml::Parser` itself on every mutation
-//! (depth, node count and the place of the parser's error).
+//! (its nesting and node count against the pre-scan's refusals; DESIGN 17.2).
 
 use super::{Depth, TooDeep};
 
