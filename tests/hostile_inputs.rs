@@ -116,6 +116,10 @@ fn an_absolute_output_is_refused_at_its_line_unless_out_names_the_directory() {
         );
         assert!(!dir.join("out").exists());
     }
+    // analyze --csv FILE writes nothing into the output directory: not checked
+    let table = tmp.path().join("table.csv");
+    run(args!["analyze", t, "--csv", table], exit_codes::OK);
+    assert!(table.is_file() && !elsewhere.exists());
     // the user names the same directory: written there
     run(args!["analyze", t, "--out", elsewhere], exit_codes::OK);
     assert!(elsewhere.join("analysis.csv").is_file());

@@ -31,7 +31,10 @@ pub(crate) fn run(
     io: &BatchIo,
 ) -> Result<Finished, CommandError> {
     let batch = Batch::load(task, overrides)?;
-    confined(&batch, overrides)?;
+    // with --csv, nothing is written into the output directory
+    if io.csv.is_none() {
+        confined(&batch, overrides)?;
+    }
     let cases = batch.results(|c| analyze_case(&batch.model, &batch.task, c), io.progress);
     let report = batch.finish(cases);
     for w in &report.warnings {
