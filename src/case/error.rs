@@ -42,16 +42,34 @@ pub enum CaseError {
         /// Its last θ9.
         last: Theta9Display,
     },
-    /// The sample period is too short for the trajectory's length.
+    /// The sample period is too short for the trajectory's length: its samples would take more
+    /// memory than a case may ([`crate::method::maneuver::sample::CASE_SAMPLE_BUDGET_BYTES`]);
+    /// refused before they are allocated (DESIGN 14.1).
     #[error(
-        "a sample every {period_s:e} s would give the trajectory more than {limit} samples; \
-         choose a longer `sample_period`"
+        "the task's `sample_period` of {period_s:e} s gives this case's trajectory ({duration_s:.3} \
+         s) {} samples, {} at {bytes_per_sample} bytes a sample, beyond the limit of {} a case \
+         ({limit} samples): choose a `sample_period` of at least {fitting_period_s:e} s",
+        count_text(*samples),
+        size_text(*bytes),
+        crate::io::bounded::bytes_text(*budget_bytes)
     )]
     TooManySamples {
         /// The task's sample period (s).
         period_s: f64,
+        /// The trajectory's duration (s).
+        duration_s: f64,
+        /// How many samples it would have.
+        samples: f64,
+        /// The memory they would take (bytes).
+        bytes: f64,
+        /// The memory counted per sample (bytes).
+        bytes_per_sample: u64,
+        /// The memory a case's samples may take (bytes).
+        budget_bytes: u64,
         /// The most samples a trajectory may have.
-        limit: usize,
+        limit: u64,
+        /// The shortest sample period that fits (s, two significant digits).
+        fitting_period_s: f64,
     },
     /// The task gives a TCP `speed`, but the TCP does not move with joint 9 (it lies on
     /// joint 9's axis), so no traversal rate gives that speed.
@@ -63,4 +81,23 @@ pub enum CaseError {
         /// |dTCP/dθ9| (m/rad).
         travel_m: f64,
     },
+}
+
+/// A count as a whole number, or in scientific notation where it is too large to print whole.
+fn count_text(n: f64) -> String {
+    if n.is_finite() && n.abs() < 1e15 {
+        format!("{n:.0}")
+    } else {
+        format!("{n:e}")
+    }
+}
+
+/// A size in bytes ([`crate::io::bounded::bytes_text`]), in scientific notation where it is
+/// too large for a whole number.
+fn size_text(bytes: f64) -> String {
+    if bytes.is_finite() && (0.0..1e18).contains(&bytes) {
+        crate::io::bounded::bytes_text(bytes as u64)
+    } else {
+        format!("{bytes:e} bytes")
+    }
 }

@@ -22,7 +22,7 @@ use crate::method::maneuver::execute::{execute_crossing, Crossing, Segment, Span
 use crate::method::maneuver::plan::{plan_maneuver, ManeuverLimits, ManeuverPlan};
 use crate::method::maneuver::sample::{
     maneuver_step_ends, peak_rates_per_theta9, sample_crossing, PeakRate, TrajectorySample,
-    MAX_SAMPLES,
+    BYTES_PER_SAMPLE, CASE_SAMPLE_BUDGET_BYTES, MAX_SAMPLES,
 };
 use crate::method::seam::equivalent_deflection;
 use crate::method::singular::located;
@@ -126,14 +126,12 @@ impl CasePlan {
     /// sampled joint angles: what the trajectory's TCP columns carry. Computed when the
     /// trajectory is written, not when it is planned: at a 1 ms period the forward kinematics
     /// of every sample costs more than the crossing itself, and `plan --summary-only` needs none.
-    pub fn tcp_m(&self, robot: &Robot) -> Vec<[f64; 3]> {
-        self.samples
-            .iter()
-            .map(|s| {
-                let p = robot.tcp_point(&s.joints_rad);
-                [p.x, p.y, p.z]
-            })
-            .collect()
+    /// Each is computed as it is asked for (no list of them is kept).
+    pub fn tcp_m<'a>(&'a self, robot: &'a Robot) -> impl Iterator<Item = [f64; 3]> + 'a {
+        self.samples.iter().map(|s| {
+            let p = robot.tcp_point(&s.joints_rad);
+            [p.x, p.y, p.z]
+        })
     }
 }
 
@@ -314,17 +312,25 @@ fn traversal_rate(task: &Task, travel: f64) -> Result<f64, CaseError> {
 
 /// The trajectory of `crossing` sampled every `period_s` (s) at the traversal rate `c9`, and
 /// the samples exactly at the maneuver's step ends, joints 4 and 6 of both shifted by whole
-/// turns into `robot`'s URDF ranges.
+/// turns into `robot`'s URDF ranges; refused before any sample is allocated where they would
+/// take more than a case's memory (DESIGN 14.1).
 fn sample(
     robot: &Robot,
     crossing: &Crossing,
     c9: f64,
     period_s: f64,
 ) -> Result<(Vec<TrajectorySample>, Vec<TrajectorySample>), CaseError> {
-    let mut samples = sample_crossing(crossing, c9, period_s).ok_or(CaseError::TooManySamples {
-        period_s,
-        limit: MAX_SAMPLES,
-    })?;
+    let mut samples =
+        sample_crossing(crossing, c9, period_s).map_err(|e| CaseError::TooManySamples {
+            period_s,
+            duration_s: e.duration_s,
+            samples: e.samples,
+            bytes: e.bytes(),
+            bytes_per_sample: BYTES_PER_SAMPLE,
+            budget_bytes: CASE_SAMPLE_BUDGET_BYTES,
+            limit: MAX_SAMPLES,
+            fitting_period_s: e.fitting_period_s(),
+        })?;
     let mut ends = maneuver_step_ends(crossing, c9);
     shift_wrist_rolls(robot, &mut samples, &mut ends);
     Ok((samples, ends))

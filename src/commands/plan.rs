@@ -197,8 +197,11 @@ fn write_case_files(
     name: &str,
     p: &CasePlan,
 ) -> Result<(), CaseFilesError> {
-    let csv = report::trajectory_csv(robot, p)?;
-    write_in_dir(dir, &dir.join(format!("{name}.csv")), csv.as_bytes())?;
+    // one file's text at a time: each is dropped once written (DESIGN 14.1)
+    {
+        let csv = report::trajectory_csv(robot, p)?;
+        write_in_dir(dir, &dir.join(format!("{name}.csv")), csv.as_bytes())?;
+    }
     if let Some(format) = export {
         let t = JointTrajectory::new(&robot.joint_names(), &p.samples, joint_map);
         let file = file_name(name, joint_map, format);

@@ -42,7 +42,7 @@ pub use maneuver::execute::{
 };
 pub use maneuver::plan::{plan_maneuver, ManeuverLimits, ManeuverPlan};
 pub use maneuver::profile::HalfProfile;
-pub use maneuver::sample::{sample_crossing, TrajectorySample};
+pub use maneuver::sample::{sample_crossing, TooManySamples, TrajectorySample};
 pub use region::Side;
 pub use singular::{actual_path_sigma, located, smallest_actual_path_sigma, BIFURCATION_SIGMA};
 pub use trace::{

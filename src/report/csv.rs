@@ -5,19 +5,26 @@
 use super::format::{Cells, ReportError};
 use serde::Serialize;
 
-/// The rows as CSV text, headed by `header` (one name per column, each with its unit).
-pub(crate) fn to_csv<R: Serialize>(header: &[String], rows: &[R]) -> Result<String, ReportError> {
+/// The rows as CSV text, headed by `header` (one name per column, each with its unit). The rows
+/// are serialized as they come, so that an iterator of rows made on the fly (a trajectory's)
+/// holds no more than its text.
+pub(crate) fn to_csv<R: Serialize>(
+    header: &[String],
+    rows: impl IntoIterator<Item = R>,
+) -> Result<String, ReportError> {
     let mut w = ::csv::WriterBuilder::new()
         .has_headers(false)
         .from_writer(Vec::new());
     w.write_record(header)?;
     for r in rows {
-        w.serialize(Cells::new(r))?;
+        w.serialize(Cells::new(&r))?;
     }
     let bytes = w
         .into_inner()
         .map_err(|e| ReportError::CsvBuffer(e.error().to_string()))?;
-    Ok(String::from_utf8_lossy(&bytes).into_owned())
+    // the cells are text, so the bytes are UTF-8: taken as they are, not copied
+    Ok(String::from_utf8(bytes)
+        .unwrap_or_else(|e| String::from_utf8_lossy(e.as_bytes()).into_owned()))
 }
 
 #[cfg(test)]

@@ -39,7 +39,7 @@ pub fn analysis_rows(report: &AnalyzeReport) -> Vec<AnalysisRow> {
 
 /// `analysis.csv`.
 pub fn analysis_csv(report: &AnalyzeReport) -> Result<String, ReportError> {
-    csv::to_csv(&AnalysisRow::header(), &analysis_rows(report))
+    csv::to_csv(&AnalysisRow::header(), analysis_rows(report))
 }
 
 /// `analyze`'s rows as JSON.
@@ -63,7 +63,7 @@ pub fn summary_rows(report: &PlanReport) -> Vec<SummaryRow> {
 
 /// `summary.csv`.
 pub fn summary_csv(report: &PlanReport) -> Result<String, ReportError> {
-    csv::to_csv(&SummaryRow::header(), &summary_rows(report))
+    csv::to_csv(&SummaryRow::header(), summary_rows(report))
 }
 
 /// `plan`'s summary rows as JSON.
@@ -76,13 +76,13 @@ pub fn plan_text(report: &PlanReport) -> String {
     text::plan_table(&summary_rows(report))
 }
 
-/// The trajectory CSV of a planned case of `robot`.
+/// The trajectory CSV of a planned case of `robot`, each row made as it is written: the text
+/// is all it holds besides the samples (DESIGN 14.1).
 pub fn trajectory_csv(robot: &Robot, p: &CasePlan) -> Result<String, ReportError> {
-    let rows: Vec<TrajectoryRow> = p
+    let rows = p
         .samples
         .iter()
         .zip(p.tcp_m(robot))
-        .map(|(s, tcp)| TrajectoryRow::new(s, tcp, p.line))
-        .collect();
-    csv::to_csv(&TrajectoryRow::header(&robot.joint_names(), p.line), &rows)
+        .map(|(s, tcp)| TrajectoryRow::new(s, tcp, p.line));
+    csv::to_csv(&TrajectoryRow::header(&robot.joint_names(), p.line), rows)
 }

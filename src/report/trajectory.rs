@@ -51,15 +51,47 @@ pub(crate) struct JointTrajectoryPoint {
     pub time_from_start: Duration,
 }
 
-/// `trajectory_msgs/msg/JointTrajectory`.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub(crate) struct JointTrajectory {
+/// `trajectory_msgs/msg/JointTrajectory`, its points made from the samples as they are
+/// serialized: the export holds no more than its text (DESIGN 14.1).
+#[derive(Clone, Debug, Serialize)]
+pub(crate) struct JointTrajectory<'a> {
     /// The header.
     pub header: Header,
     /// The URDF's joint names, in chain order.
     pub joint_names: Vec<String>,
     /// One point per sample.
-    pub points: Vec<JointTrajectoryPoint>,
+    pub points: Points<'a>,
+}
+
+/// The points of a [`JointTrajectory`]: one per sample, in the convention of `map`, serialized
+/// as a sequence of [`JointTrajectoryPoint`].
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Points<'a> {
+    samples: &'a [TrajectorySample],
+    map: &'a JointMap,
+}
+
+impl Points<'_> {
+    /// The point of one sample: positions and velocities in the convention of `map`.
+    fn point(&self, s: &TrajectorySample) -> JointTrajectoryPoint {
+        let map = self.map;
+        JointTrajectoryPoint {
+            positions: (0..DOF)
+                .map(|j| map.sign[j] * s.joints_rad[j] + map.offset_rad[j])
+                .collect(),
+            velocities: (0..DOF).map(|j| map.sign[j] * s.rates_rad_s[j]).collect(),
+            accelerations: Vec::new(),
+            effort: Vec::new(),
+            time_from_start: duration(s.time_s),
+        }
+    }
+}
+
+impl Serialize for Points<'_> {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        // as a `Vec` of the points serializes, one point at a time
+        serializer.collect_seq(self.samples.iter().map(|s| self.point(s)))
+    }
 }
 
 /// A time (s, ≥ 0) as a ROS 2 Duration, rounded to the nanosecond.
@@ -73,13 +105,13 @@ pub(crate) fn duration(t_s: f64) -> Duration {
     }
 }
 
-impl JointTrajectory {
+impl<'a> JointTrajectory<'a> {
     /// The message of a sampled trajectory (joints 4 and 6 already shifted into their URDF
     /// ranges, as in the CSV), in the convention of `map`.
     pub(crate) fn new(
         joint_names: &[&str; DOF],
-        samples: &[TrajectorySample],
-        map: &JointMap,
+        samples: &'a [TrajectorySample],
+        map: &'a JointMap,
     ) -> Self {
         JointTrajectory {
             header: Header {
@@ -87,18 +119,7 @@ impl JointTrajectory {
                 frame_id: String::new(),
             },
             joint_names: joint_names.iter().map(|s| s.to_string()).collect(),
-            points: samples
-                .iter()
-                .map(|s| JointTrajectoryPoint {
-                    positions: (0..DOF)
-                        .map(|j| map.sign[j] * s.joints_rad[j] + map.offset_rad[j])
-                        .collect(),
-                    velocities: (0..DOF).map(|j| map.sign[j] * s.rates_rad_s[j]).collect(),
-                    accelerations: Vec::new(),
-                    effort: Vec::new(),
-                    time_from_start: duration(s.time_s),
-                })
-                .collect(),
+            points: Points { samples, map },
         }
     }
 

@@ -38,31 +38,95 @@ impl TrajectorySample {
     }
 }
 
-/// The most samples one trajectory may have: at 1 ms, some 28 hours of motion.
-pub(crate) const MAX_SAMPLES: usize = 100_000_000;
+/// The memory one case's trajectory may take (bytes; DESIGN 14.1): its samples as planned,
+/// and the text of the largest file written from them while it is rendered. 256 MiB holds
+/// some 377,000 samples, 6 minutes of motion at the default 1 ms; the shipped tasks' longest
+/// trajectory has 13,500.
+pub(crate) const CASE_SAMPLE_BUDGET_BYTES: u64 = 256 << 20;
+
+/// The most text one sample becomes in any file written from it (bytes): a trajectory CSV row
+/// (about 250 bytes, 21 numbers of at most ten decimals) or a point of the JSON or YAML export
+/// (about 350 and 400 bytes; at most some 420 and 480 with 17-digit numbers). The files of a
+/// case are rendered one at a time ([`crate::commands::plan`]), so one text is held at once.
+pub(crate) const SAMPLE_TEXT_BYTES: u64 = 512;
+
+/// The memory one sample costs while its case is planned and written (bytes): the sample
+/// itself and its text ([`SAMPLE_TEXT_BYTES`]).
+pub(crate) const BYTES_PER_SAMPLE: u64 =
+    std::mem::size_of::<TrajectorySample>() as u64 + SAMPLE_TEXT_BYTES;
+
+/// The most samples one trajectory may have: [`CASE_SAMPLE_BUDGET_BYTES`] at
+/// [`BYTES_PER_SAMPLE`] each.
+pub(crate) const MAX_SAMPLES: u64 = CASE_SAMPLE_BUDGET_BYTES / BYTES_PER_SAMPLE;
 
 /// Added to the number of sample periods in the crossing's duration before it is rounded down
 /// (periods): a duration that is a whole number of periods but for rounding keeps its last
 /// sample. The value is empirical.
 const SAMPLE_COUNT_SLACK: f64 = 1e-9;
 
+/// A trajectory with more samples than [`MAX_SAMPLES`], refused before any is allocated.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TooManySamples {
+    /// The trajectory's duration (s).
+    pub duration_s: f64,
+    /// How many samples it would have (a count; NaN where the duration is not a number).
+    pub samples: f64,
+}
+
+impl TooManySamples {
+    /// The memory those samples would take (bytes, [`BYTES_PER_SAMPLE`] each).
+    pub fn bytes(&self) -> f64 {
+        self.samples * BYTES_PER_SAMPLE as f64
+    }
+
+    /// The shortest sample period (s), at two significant digits, that keeps the trajectory
+    /// within [`MAX_SAMPLES`]; NaN where the duration is not a number.
+    pub fn fitting_period_s(&self) -> f64 {
+        // MAX_SAMPLES - 1 periods give MAX_SAMPLES samples; one period more of slack for the
+        // rounding up below
+        let least = self.duration_s / (MAX_SAMPLES - 2) as f64;
+        round_up_2(least)
+    }
+}
+
+/// `x` (> 0) rounded up to two significant digits.
+fn round_up_2(x: f64) -> f64 {
+    if !(x.is_finite() && x > 0.0) {
+        return x;
+    }
+    let scale = 10f64.powi(x.log10().floor() as i32 - 1);
+    let up = (x / scale).ceil() * scale;
+    // `scale` may not be exact: the printed value, read back, is at least `x`
+    let text: f64 = format!("{up:.1e}").parse().unwrap_or(up);
+    if text >= x {
+        text
+    } else {
+        up + scale
+    }
+}
+
 /// Samples the crossing every `period_s` seconds at traversal rate `c9` (rad/s), from its first
-/// step's start to its last step's end; `None` where that would be more than [`MAX_SAMPLES`].
+/// step's start to its last step's end; refused, before anything is allocated, where that would
+/// be more than [`MAX_SAMPLES`].
 pub fn sample_crossing(
     crossing: &Crossing,
     c9: f64,
     period_s: f64,
-) -> Option<Vec<TrajectorySample>> {
+) -> Result<Vec<TrajectorySample>, TooManySamples> {
     let (Some(first), Some(last)) = (crossing.steps.first(), crossing.steps.last()) else {
-        return Some(Vec::new());
+        return Ok(Vec::new());
     };
     let sigma = crossing.traversal;
     let theta9_0 = first.entry_exit(sigma).0;
     let theta9_end = last.entry_exit(sigma).1;
     let duration = (theta9_end - theta9_0) * sigma / c9;
     let n = duration / period_s + SAMPLE_COUNT_SLACK;
-    if n.is_nan() || n >= MAX_SAMPLES as f64 {
-        return None;
+    // n + 1 samples: the first at t = 0
+    if n.is_nan() || n.floor() + 1.0 > MAX_SAMPLES as f64 {
+        return Err(TooManySamples {
+            duration_s: duration,
+            samples: n.floor() + 1.0,
+        });
     }
     let n = n.floor() as usize;
     let mut out = Vec::with_capacity(n + 1);
@@ -84,7 +148,7 @@ pub fn sample_crossing(
         }
         out.push(evaluate(crossing, i, &angles, theta9, t, c9));
     }
-    Some(out)
+    Ok(out)
 }
 
 /// The trajectory exactly at the ends of every maneuver step (the Start, each phase change,
@@ -293,7 +357,32 @@ fn golden_max(f: impl Fn(f64) -> f64, mut a: f64, mut b: f64) -> (f64, f64) {
 
 #[cfg(test)]
 mod tests {
-    use super::golden_max;
+    use super::{golden_max, round_up_2, TooManySamples, MAX_SAMPLES, SAMPLE_COUNT_SLACK};
+
+    #[test]
+    fn the_period_suggested_rounds_up_and_fits() {
+        assert_eq!(round_up_2(3.47e-5), 3.5e-5);
+        assert_eq!(round_up_2(1.0), 1.0);
+        assert_eq!(round_up_2(0.1234), 0.13);
+        assert_eq!(round_up_2(9.91), 10.0);
+        for duration_s in [1e-3, 0.7, 13.09, 1234.5, 9.9e6] {
+            let e = TooManySamples {
+                duration_s,
+                samples: f64::INFINITY,
+            };
+            let p = e.fitting_period_s();
+            let samples = (duration_s / p + SAMPLE_COUNT_SLACK).floor() + 1.0;
+            assert!(
+                samples <= MAX_SAMPLES as f64,
+                "{duration_s} s at {p} s: {samples}"
+            );
+            // and not needlessly long: within 10 % of the least period that fits
+            assert!(
+                p <= 1.1 * duration_s / (MAX_SAMPLES - 1) as f64 + 1e-300,
+                "{p}"
+            );
+        }
+    }
 
     #[test]
     fn golden_section_finds_an_interior_maximum() {

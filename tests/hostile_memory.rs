@@ -1,0 +1,141 @@
+//! Hostile input, third round (issue 25), memory and files: each test reproduces one input that
+//! was mishandled and asserts the documented outcome — exit code, message, files present or
+//! absent (DESIGN 10, 14.1). Every run has a generous deadline, so that a regression shows as a
+//! failure, not a hang; runs that must stay within a memory bound run under `ulimit -v`.
+
+mod common;
+
+use assert_cmd::Command;
+use common::repo_file;
+use std::path::{Path, PathBuf};
+use std::time::Duration;
+use tempfile::TempDir;
+use wristcross::exit_codes;
+
+/// Deadline of one run: the slowest here (a trajectory at the memory limit, written as YAML)
+/// takes some 10 s on a release-like build.
+const DEADLINE: Duration = Duration::from_secs(120);
+
+/// Address space a run at the memory limit is given (KiB, for `ulimit -v`): the limit is 256 MiB
+/// a case, and the old behaviour asked for 13 GB at once.
+const ADDRESS_SPACE_KIB: u64 = 1 << 20;
+
+/// `sh -c 'LIMITS; exec wristcross "$@"' ARGS…` with the deadline: `wristcross` under the
+/// shell's resource limits `limits` (e.g. `ulimit -v 1048576`).
+fn limited(limits: &str) -> Command {
+    let mut c = Command::new("sh");
+    c.arg("-c")
+        .arg(format!("{limits}; exec \"$0\" \"$@\""))
+        .arg(assert_cmd::cargo::cargo_bin("wristcross"))
+        .timeout(DEADLINE);
+    c
+}
+
+/// The case of Table 3's first row (the M-710iC/50E at −8°, C9 = 0.08 rad/s: a crossing of
+/// 13.09 s).
+const T3_R01: &str = "cases:\n  - {name: t3_r01, deflection: -8}\n";
+
+/// A task `task.yaml` in `dir`: the M-710iC/50E at Table 3's traversal rate, output into
+/// `out` beside it, then `body`.
+fn task(dir: &Path, body: &str) -> PathBuf {
+    let robot = repo_file("urdf/m710ic50e.urdf");
+    let path = dir.join("task.yaml");
+    let text = format!(
+        "robot: {}\ntip: tcp\ntraversal_rate: 0.08\noutput: {}\n{body}",
+        robot.display(),
+        dir.join("out").display()
+    );
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+/// Standard error of a finished run, checked for panics and aborts.
+fn stderr_of(a: &assert_cmd::assert::Assert) -> String {
+    let stderr = String::from_utf8_lossy(&a.get_output().stderr).into_owned();
+    for bad in ["panicked", "memory allocation", "stack backtrace"] {
+        assert!(!stderr.contains(bad), "{stderr}");
+    }
+    stderr
+}
+
+/// The names of the files in `dir`, sorted (empty if it does not exist).
+fn names(dir: &Path) -> Vec<String> {
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return Vec::new();
+    };
+    let mut v: Vec<String> = entries
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    v.sort();
+    v
+}
+
+/// The `status` and `reason` cells of `summary.csv`'s row of `case`.
+fn summary_status(out: &Path, case: &str) -> (String, String) {
+    let mut r = csv::Reader::from_path(out.join("summary.csv")).unwrap();
+    let header = r.headers().unwrap().clone();
+    let col = |name: &str| header.iter().position(|h| h == name).unwrap();
+    let (status, reason) = (col("status"), col("reason"));
+    for row in r.records() {
+        let row = row.unwrap();
+        if &row[0] == case {
+            return (row[status].to_string(), row[reason].to_string());
+        }
+    }
+    panic!("no row {case} in summary.csv");
+}
+
+// ---- 3. memory on accepted input ------------------------------------------------------------
+
+#[test]
+fn a_sample_period_of_0_2_us_is_refused_before_the_samples_are_allocated() {
+    // 13.09 s at 2e-7 s: 65 million samples, which took 13 GB in one allocation and aborted
+    let dir = TempDir::new().unwrap();
+    let t = task(dir.path(), &format!("sample_period: 2e-7\n{T3_R01}"));
+    let a = limited(&format!("ulimit -v {ADDRESS_SPACE_KIB}"))
+        .arg("plan")
+        .arg(&t)
+        .assert()
+        .code(exit_codes::CASES_FAILED);
+    let stderr = stderr_of(&a);
+    for part in [
+        "case t3_r01: the task's `sample_period` of 2e-7 s",
+        "(13.090 s) 65449847 samples",
+        "712 bytes a sample",
+        "beyond the limit of 268435456 bytes (256.0 MiB) a case (377016 samples)",
+        "choose a `sample_period` of at least 3.5e-5 s",
+    ] {
+        assert!(stderr.contains(part), "{part}: {stderr}");
+    }
+    let out = dir.path().join("out");
+    let (status, reason) = summary_status(&out, "t3_r01");
+    assert_eq!(status, "failed");
+    assert!(reason.contains("`sample_period`"), "{reason}");
+    assert_eq!(names(&out), ["summary.csv"]);
+}
+
+#[test]
+fn the_period_suggested_is_planned_and_written_within_the_bound() {
+    // the period the refusal suggests: near the largest trajectory accepted (374,000
+    // samples), written as CSV and as the larger export, within the same address space
+    let dir = TempDir::new().unwrap();
+    let t = task(dir.path(), &format!("sample_period: 3.5e-5\n{T3_R01}"));
+    let a = limited(&format!("ulimit -v {ADDRESS_SPACE_KIB}"))
+        .arg("plan")
+        .arg(&t)
+        .args(["--export", "yaml"])
+        .assert()
+        .code(exit_codes::OK);
+    stderr_of(&a);
+    let out = dir.path().join("out");
+    assert_eq!(
+        names(&out),
+        ["summary.csv", "t3_r01.csv", "t3_r01.trajectory_urdf.yaml"]
+    );
+    let rows = std::fs::read_to_string(out.join("t3_r01.csv"))
+        .unwrap()
+        .lines()
+        .count();
+    // a header and a sample every 35 µs of the 13.09 s
+    assert_eq!(rows, 1 + 374_000, "{rows}");
+}
