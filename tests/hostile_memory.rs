@@ -6,7 +6,7 @@
 mod common;
 
 use assert_cmd::Command;
-use common::repo_file;
+use common::{repo_file, wristcross};
 use std::path::{Path, PathBuf};
 use std::time::Duration;
 use tempfile::TempDir;
@@ -19,6 +19,13 @@ const DEADLINE: Duration = Duration::from_secs(120);
 /// Address space a run at the memory limit is given (KiB, for `ulimit -v`): the limit is 256 MiB
 /// a case, and the old behaviour asked for 13 GB at once.
 const ADDRESS_SPACE_KIB: u64 = 1 << 20;
+
+/// `wristcross` with the deadline.
+fn cmd() -> Command {
+    let mut c = wristcross();
+    c.timeout(DEADLINE);
+    c
+}
 
 /// `sh -c 'LIMITS; exec wristcross "$@"' ARGS…` with the deadline: `wristcross` under the
 /// shell's resource limits `limits` (e.g. `ulimit -v 1048576`).
@@ -138,4 +145,37 @@ fn the_period_suggested_is_planned_and_written_within_the_bound() {
         .count();
     // a header and a sample every 35 µs of the 13.09 s
     assert_eq!(rows, 1 + 374_000, "{rows}");
+}
+
+#[test]
+fn figures_drawn_case_by_case_are_those_of_the_whole_report() {
+    // `--plot` draws each case's figures in the worker that planned it, then drops the case's
+    // samples (it kept some 3.4 MB a case for figures drawn at the end); the files are the
+    // ones drawn from the whole report, as the library's `figures_svg` still does
+    let dir = TempDir::new().unwrap();
+    let t = task(
+        dir.path(),
+        "cases:\n  - {name: a, deflection: -8}\n  - {name: b, deflection: 2}\n  \
+         - {name: c, deflection: 89.9}\n",
+    );
+    let a = cmd()
+        .arg("plan")
+        .arg(&t)
+        .arg("--plot")
+        .assert()
+        .code(exit_codes::CASES_FAILED);
+    let stderr = stderr_of(&a);
+    assert!(stderr.contains("and 2 trajectories and 5 figures"), "{stderr}");
+    let out = dir.path().join("out");
+    let report = wristcross::commands::plan(&t, &Default::default(), |_, _| {}).unwrap();
+    let figures = wristcross::report::figures_svg(&report).unwrap();
+    let drawn: Vec<&str> = figures.iter().map(|(n, _)| n.as_str()).collect();
+    assert_eq!(
+        drawn,
+        ["a_theta4.svg", "a_wrist.svg", "b_theta4.svg", "b_wrist.svg", "sweep.svg"]
+    );
+    for (name, svg) in &figures {
+        let written = std::fs::read_to_string(out.join(name)).unwrap();
+        assert!(written == *svg, "{name} differs from the report's");
+    }
 }

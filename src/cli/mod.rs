@@ -47,15 +47,13 @@ fn dispatch(command: Command) -> Result<Finished, CommandError> {
                 ExportArg::Json => ExportFormat::Json,
                 ExportArg::Yaml => ExportFormat::Yaml,
             });
-            // each case's trajectory (and export) is written as soon as it is planned; its
-            // samples are kept only for the figures
+            // each case's trajectory (and export) is written, and its figures drawn, as soon
+            // as it is planned
             let files = plan::CaseFiles {
                 write: !summary_only,
-                keep: plot,
+                plot,
             };
-            with_batch_io(csv, show, |io| {
-                plan::run(&task, &overrides, files, plot, io)
-            })
+            with_batch_io(csv, show, |io| plan::run(&task, &overrides, files, io))
         }
         Command::Compare { tasks } => compare::run(&tasks),
         Command::Trace {

@@ -1,6 +1,6 @@
 //! `wristcross plan`: every case of a task crossed (Sections 3.1-3.5; [`crate::case::plan`]),
-//! each trajectory written as soon as its case is planned, then `summary.csv`, the figures and
-//! the table in the shape of Tables 2/3.
+//! each trajectory written and its figures drawn as soon as its case is planned, then
+//! `summary.csv`, `sweep.svg` and the table in the shape of Tables 2/3.
 //!
 //! One failing case does not stop the others: it is reported with its reason, and the command
 //! exits with [`crate::exit_codes::CASES_FAILED`]; a trajectory beyond a URDF joint limit marks
@@ -11,11 +11,11 @@ use super::{case_failures, confined, create_dir, BatchIo, CommandError, Finished
 use crate::case::batch::{Batch, BatchError, Overrides, PlanReport};
 use crate::case::plan::{plan_case, CasePlan};
 use crate::io::output::{write_in_dir, OutputError};
-use crate::kinematics::robot::Robot;
+use crate::report::svg::FigureError;
 use crate::report::trajectory::{file_name, JointTrajectory};
 use crate::report::{self, ReportError};
-use crate::task::{ExportFormat, JointMap};
-use std::path::Path;
+use crate::task::{Case, ExportFormat, JointMap};
+use std::path::{Path, PathBuf};
 
 /// How `plan` treats each case's files.
 #[derive(Clone, Copy, Debug)]
@@ -23,10 +23,10 @@ pub(crate) struct CaseFiles {
     /// Write each case's trajectory CSV (and export); `false` (`plan --summary-only`): the
     /// trajectories are planned, sampled and checked, then dropped unwritten.
     pub write: bool,
-    /// Keep each case's samples, steps and actual path once its files are written (for the
-    /// figures of `--plot`); otherwise they are dropped ([`CasePlan::slim`]), so that memory
-    /// does not grow with the trajectories of a large batch.
-    pub keep: bool,
+    /// Draw each case's figures (`plan --plot`), from the worker that planned it, once its
+    /// trajectory files are written. Either way the case's samples, steps and actual path are
+    /// dropped then ([`CasePlan::slim`]), so that memory does not grow with the batch.
+    pub plot: bool,
 }
 
 /// A case's files that could not be made or written.
@@ -38,6 +38,9 @@ pub enum CaseFilesError {
     /// A file could not be written.
     #[error(transparent)]
     Output(#[from] OutputError),
+    /// A figure could not be drawn.
+    #[error(transparent)]
+    Figure(#[from] FigureError),
 }
 
 impl From<CaseFilesError> for CommandError {
@@ -45,6 +48,7 @@ impl From<CaseFilesError> for CommandError {
         match e {
             CaseFilesError::Report(e) => e.into(),
             CaseFilesError::Output(e) => e.into(),
+            CaseFilesError::Figure(e) => e.into(),
         }
     }
 }
@@ -62,14 +66,14 @@ pub fn plan(
 }
 
 /// `plan`: every case planned, its trajectory CSV (and export) written into the task's output
-/// directory as soon as it is planned ([`CaseFiles`]), then `summary.csv` and the figures, then
-/// the table for the terminal. The first case file that could not be written fails the
-/// command once every case is planned and written that could be.
+/// directory as soon as it is planned, and its figures drawn there ([`CaseFiles`]), then
+/// `summary.csv` and `sweep.svg`, then the table for the terminal. The first case file that
+/// could not be made or written fails the command once every case is planned and written that
+/// could be.
 pub(crate) fn run(
     task: &Path,
     overrides: &Overrides,
     files: CaseFiles,
-    plot: bool,
     io: &BatchIo,
 ) -> Result<Finished, CommandError> {
     let batch = Batch::load(task, overrides)?;
@@ -79,25 +83,26 @@ pub(crate) fn run(
         .joint_map(&batch.model.robot.joint_names())
         .map_err(BatchError::from)?;
     let export = overrides.export.or(batch.task.export);
-    let dir = batch.task.output.clone();
-    let mut files_error = std::fs::create_dir_all(&dir).err().map(|source| {
+    let out = CaseOutput {
+        dir: &batch.task.output,
+        batch: &batch,
+        joint_map: &joint_map,
+        export,
+        files,
+    };
+    let mut files_error = std::fs::create_dir_all(out.dir).err().map(|source| {
         CaseFilesError::Output(OutputError::Write {
-            path: dir.clone(),
+            path: out.dir.clone(),
             source,
         })
     });
-    let robot = &batch.model.robot;
     let planned = batch.run(
         |case| {
             let mut outcome = plan_case(&batch.model, &batch.task, case);
             let mut written = Ok(());
             if let Ok(p) = outcome.as_mut() {
-                if files.write {
-                    written = write_case_files(&dir, robot, &joint_map, export, &case.name, p);
-                }
-                if !files.keep {
-                    p.slim();
-                }
+                written = out.write(case, p);
+                p.slim();
             }
             let result = crate::case::batch::CaseResult {
                 case: case.clone(),
@@ -123,17 +128,17 @@ pub(crate) fn run(
     if let Some(e) = files_error {
         return Err(e.into());
     }
-    finish(&report, files, plot, export.is_some(), io)
+    finish(&report, files, export.is_some(), io)
 }
 
 /// `summary.csv` and the figures written, then the table and the notes for the terminal.
 fn finish(
     report: &PlanReport,
     files: CaseFiles,
-    plot: bool,
     exported: bool,
     io: &BatchIo,
 ) -> Result<Finished, CommandError> {
+    let plot = files.plot;
     let dir = &report.task.output;
     create_dir(dir)?;
     let planned = if files.write {
@@ -143,14 +148,21 @@ fn finish(
     };
     let path = io.csv_path(dir, "summary.csv")?;
     io.write_table(dir, &path, report::summary_csv(report)?.as_bytes())?;
-    let figures = if plot {
-        report::svg::figures_svg(report)?
+    // the cases' figures are written (by `CaseOutput::write`); the sweep's needs every case
+    let sweep = if plot {
+        report::svg::sweep_file(report)?
     } else {
-        Vec::new()
+        None
     };
-    for (name, svg) in &figures {
+    if let Some((name, svg)) = &sweep {
         write_in_dir(dir, &dir.join(name), svg.as_bytes())?;
     }
+    let drawn = report
+        .cases
+        .iter()
+        .filter(|c| c.outcome.as_ref().is_ok_and(|p| !p.line))
+        .count();
+    let figures = 2 * drawn + usize::from(sweep.is_some());
     // the files are complete; only now the terminal
     let stdout = io.shown(|| report::plan_text(report), || report::plan_json(report))?;
     let mut figures_note = if plot {
@@ -158,7 +170,7 @@ fn finish(
             0 => String::new(),
             n => format!(" ({n} line seams not drawn: the case figures' θ9 axis is an angle)"),
         };
-        format!(" and {} figures{lines}", figures.len())
+        format!(" and {figures} figures{lines}")
     } else {
         String::new()
     };
@@ -187,25 +199,47 @@ fn finish(
     })
 }
 
-/// Writes a planned case's files into `dir`: `<case>.csv`, and its export where one is asked
-/// for.
-fn write_case_files(
-    dir: &Path,
-    robot: &Robot,
-    joint_map: &JointMap,
+/// Where and how `plan` writes each case's files.
+struct CaseOutput<'a> {
+    /// The output directory.
+    dir: &'a PathBuf,
+    /// The batch (its robot model and task, for the figures).
+    batch: &'a Batch,
+    /// The export's controller conventions.
+    joint_map: &'a JointMap,
+    /// The export asked for.
     export: Option<ExportFormat>,
-    name: &str,
-    p: &CasePlan,
-) -> Result<(), CaseFilesError> {
-    // one file's text at a time: each is dropped once written (DESIGN 14.1)
-    {
-        let csv = report::trajectory_csv(robot, p)?;
-        write_in_dir(dir, &dir.join(format!("{name}.csv")), csv.as_bytes())?;
+    /// What is written.
+    files: CaseFiles,
+}
+
+impl CaseOutput<'_> {
+    /// Writes planned case `case`'s files (`p` with its samples): `<case>.csv` and its export
+    /// where one is asked for, one file's text at a time (DESIGN 14.1), then its figures with
+    /// `--plot`.
+    fn write(&self, case: &Case, p: &CasePlan) -> Result<(), CaseFilesError> {
+        let (dir, name) = (self.dir, &case.name);
+        let robot = &self.batch.model.robot;
+        if self.files.write {
+            // each text is dropped once written
+            {
+                let csv = report::trajectory_csv(robot, p)?;
+                write_in_dir(dir, &dir.join(format!("{name}.csv")), csv.as_bytes())?;
+            }
+            if let Some(format) = self.export {
+                let t = JointTrajectory::new(&robot.joint_names(), &p.samples, self.joint_map);
+                let file = file_name(name, self.joint_map, format);
+                write_in_dir(dir, &dir.join(file), t.render(format)?.as_bytes())?;
+            }
+        }
+        if self.files.plot {
+            let (model, task) = (&self.batch.model, &self.batch.task);
+            if let Some(f) = report::figures::case_figure(model, task, case, p) {
+                for (file, svg) in report::svg::case_svgs(name, &f)? {
+                    write_in_dir(dir, &dir.join(file), svg.as_bytes())?;
+                }
+            }
+        }
+        Ok(())
     }
-    if let Some(format) = export {
-        let t = JointTrajectory::new(&robot.joint_names(), &p.samples, joint_map);
-        let file = file_name(name, joint_map, format);
-        write_in_dir(dir, &dir.join(file), t.render(format)?.as_bytes())?;
-    }
-    Ok(())
 }

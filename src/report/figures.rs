@@ -13,14 +13,15 @@
 //! trajectory CSV (shifted by whole turns into the URDF's range, DESIGN 11.7).
 
 use super::rows::SummaryRow;
+use crate::case::batch::PlanReport;
 use crate::case::batch::Status;
-use crate::case::batch::{PlanReport, PlanResult};
 use crate::case::plan::CasePlan;
 use crate::case::setup::case_loop;
-use crate::kinematics::closed_loop::{ClosedLoop, LoopPosture};
+use crate::kinematics::closed_loop::{ClosedLoop, LoopPosture, RobotModel};
 use crate::kinematics::joints::{ratio_paper, theta9_paper, J3, J4, J6, J8, J9};
 use crate::method::classes::PathClass;
 use crate::method::maneuver::execute::Segment;
+use crate::task::{Case, Task};
 use nalgebra::Vector3;
 use std::f64::consts::TAU;
 
@@ -234,9 +235,9 @@ fn segment_index(s: Segment) -> usize {
 }
 
 impl CaseFigure {
-    /// The figures of one planned case; `lp` is the case's loop
+    /// The figures of one planned case `c`; `lp` is the case's loop
     /// ([`crate::case::setup::case_loop`]), `robot` the robot's name.
-    pub(crate) fn new(robot: &str, c: &PlanResult, p: &CasePlan, lp: &ClosedLoop) -> Self {
+    pub(crate) fn new(robot: &str, c: &Case, p: &CasePlan, lp: &ClosedLoop) -> Self {
         let deg = f64::to_degrees;
         // the trajectory's whole-turn shift of joint 4 (DESIGN 11.7), the same for every sample
         let turn = p
@@ -253,11 +254,11 @@ impl CaseFigure {
         let all_crossing: Vec<Point> = crossing.iter().flatten().copied().collect();
         let m = &p.plan;
         CaseFigure {
-            name: c.case.name.clone(),
+            name: c.name.clone(),
             robot: robot.to_string(),
             // a seam is drawn at its equivalent deflection (DESIGN 15.4), as in the sweep
-            deflection_deg: match c.case.seam {
-                None => deg(c.case.deflection_rad),
+            deflection_deg: match c.seam {
+                None => deg(c.deflection_rad),
                 Some(_) => p.equivalent_deflection_rad.map_or(f64::NAN, deg),
             },
             class: p.class,
@@ -463,14 +464,26 @@ pub(crate) fn case_figures(report: &PlanReport) -> Vec<(&str, CaseFigure)> {
         .cases
         .iter()
         .filter_map(|c| {
-            let p = c.outcome.as_ref().ok().filter(|p| !p.line)?;
-            let lp = case_loop(&report.model, &report.task, &c.case);
-            Some((
-                c.case.name.as_str(),
-                CaseFigure::new(&report.model.robot.name, c, p, &lp),
-            ))
+            let p = c.outcome.as_ref().ok()?;
+            let f = case_figure(&report.model, &report.task, &c.case, p)?;
+            Some((c.case.name.as_str(), f))
         })
         .collect()
+}
+
+/// The figures of one planned case `c` of `task` on `model` (with its samples, steps and actual
+/// path: before [`CasePlan::slim`]); `None` for a line seam, which is not drawn.
+pub(crate) fn case_figure(
+    model: &RobotModel,
+    task: &Task,
+    c: &Case,
+    p: &CasePlan,
+) -> Option<CaseFigure> {
+    if p.line {
+        return None;
+    }
+    let lp = case_loop(model, task, c);
+    Some(CaseFigure::new(&model.robot.name, c, p, &lp))
 }
 
 /// Planned line seams, which `--plot` does not draw as cases (DESIGN 15.3).

@@ -988,14 +988,30 @@ fn sweep_key(bands: &[(f64, f64, PathClass)]) -> Key {
 pub fn figures_svg(report: &PlanReport) -> Result<Vec<(String, String)>, FigureError> {
     let mut out = Vec::new();
     for (name, f) in case_figures(report) {
-        out.push((format!("{name}_theta4.svg"), theta4_svg(&f)?));
-        out.push((format!("{name}_wrist.svg"), wrist_svg(&f)?));
+        out.extend(case_svgs(name, &f)?);
     }
-    let sweep = SweepFigure::new(&report.model.robot.name, &super::summary_rows(report));
-    if !sweep.points.is_empty() {
-        out.push(("sweep.svg".into(), sweep_svg(&sweep)?));
-    }
+    out.extend(sweep_file(report)?);
     Ok(out)
+}
+
+/// The file names of case `name`'s figures: `<case>_theta4.svg`, `<case>_wrist.svg`.
+pub(crate) fn case_svg_names(name: &str) -> [String; 2] {
+    [format!("{name}_theta4.svg"), format!("{name}_wrist.svg")]
+}
+
+/// Case `name`'s figures as (file name, SVG document): `<case>_theta4.svg`, `<case>_wrist.svg`.
+pub(crate) fn case_svgs(name: &str, f: &CaseFigure) -> Result<[(String, String); 2], FigureError> {
+    let [theta4, wrist] = case_svg_names(name);
+    Ok([(theta4, theta4_svg(f)?), (wrist, wrist_svg(f)?)])
+}
+
+/// `sweep.svg` of the task's rows, when a case was planned.
+pub(crate) fn sweep_file(report: &PlanReport) -> Result<Option<(String, String)>, FigureError> {
+    let sweep = SweepFigure::new(&report.model.robot.name, &super::summary_rows(report));
+    if sweep.points.is_empty() {
+        return Ok(None);
+    }
+    Ok(Some(("sweep.svg".into(), sweep_svg(&sweep)?)))
 }
 
 #[cfg(test)]
