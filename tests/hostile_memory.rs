@@ -110,7 +110,7 @@ fn a_sample_period_of_0_2_us_is_refused_before_the_samples_are_allocated() {
         "(13.090 s) 65449847 samples",
         "712 bytes a sample",
         "beyond the limit of 268435456 bytes (256.0 MiB) a case (377016 samples)",
-        "choose a `sample_period` of at least 3.5e-5 s",
+        "choose a longer `sample_period`, at least 3.5e-5 s",
     ] {
         assert!(stderr.contains(part), "{part}: {stderr}");
     }
@@ -165,17 +165,27 @@ fn figures_drawn_case_by_case_are_those_of_the_whole_report() {
         .assert()
         .code(exit_codes::CASES_FAILED);
     let stderr = stderr_of(&a);
-    assert!(stderr.contains("and 2 trajectories and 5 figures"), "{stderr}");
+    assert!(
+        stderr.contains("and 2 trajectories and 5 figures"),
+        "{stderr}"
+    );
     let out = dir.path().join("out");
     let report = wristcross::commands::plan(&t, &Default::default(), |_, _| {}).unwrap();
     let figures = wristcross::report::figures_svg(&report).unwrap();
     let drawn: Vec<&str> = figures.iter().map(|(n, _)| n.as_str()).collect();
     assert_eq!(
         drawn,
-        ["a_theta4.svg", "a_wrist.svg", "b_theta4.svg", "b_wrist.svg", "sweep.svg"]
+        [
+            "a_theta4.svg",
+            "a_wrist.svg",
+            "b_theta4.svg",
+            "b_wrist.svg",
+            "sweep.svg"
+        ]
     );
     for (name, svg) in &figures {
         let written = std::fs::read_to_string(out.join(name)).unwrap();
         assert!(written == *svg, "{name} differs from the report's");
     }
 }
+

@@ -48,7 +48,7 @@ pub enum CaseError {
     #[error(
         "the task's `sample_period` of {period_s:e} s gives this case's trajectory ({duration_s:.3} \
          s) {} samples, {} at {bytes_per_sample} bytes a sample, beyond the limit of {} a case \
-         ({limit} samples): choose a `sample_period` of at least {fitting_period_s:e} s",
+         ({limit} samples): choose a longer `sample_period`, at least {fitting_period_s:e} s",
         count_text(*samples),
         size_text(*bytes),
         crate::io::bounded::bytes_text(*budget_bytes)
