@@ -189,3 +189,95 @@ fn figures_drawn_case_by_case_are_those_of_the_whole_report() {
     }
 }
 
+// ---- 10. stale files -----------------------------------------------------------------------
+
+/// Two cases of Table 3 (rows 1 and 7), then `extra` task lines before them.
+fn two_cases(dir: &Path, extra: &str) -> PathBuf {
+    task(
+        dir,
+        &format!(
+            "{extra}cases:\n  - {{name: a, deflection: -8}}\n  - {{name: b, deflection: 2}}\n"
+        ),
+    )
+}
+
+/// `wristcross plan TASK ARGS…`: the exit code asserted, standard error returned.
+fn plan(task: &Path, args: &[&str], code: i32) -> String {
+    let a = cmd().arg("plan").arg(task).args(args).assert().code(code);
+    stderr_of(&a)
+}
+
+#[test]
+fn a_case_that_now_fails_leaves_no_file_of_the_earlier_run() {
+    let dir = TempDir::new().unwrap();
+    let out = dir.path().join("out");
+    let t = two_cases(dir.path(), "");
+    plan(&t, &["--export", "json", "--plot"], exit_codes::OK);
+    let of = |c: &str| {
+        [".csv", ".trajectory_urdf.json", "_theta4.svg", "_wrist.svg"].map(|s| format!("{c}{s}"))
+    };
+    let all: Vec<String> = [of("a"), of("b")].concat();
+    for f in &all {
+        assert!(out.join(f).is_file(), "{f}");
+    }
+    // the user's files beside them, under other names
+    for f in [
+        "a.csv.bak",
+        "notes.txt",
+        "A.CSV",
+        ".a.csv",
+        "a.trajectory_ros1.json",
+    ] {
+        std::fs::write(out.join(f), "the user's").unwrap();
+    }
+    // both cases now fail (the sample period of item 3): nothing of theirs may remain
+    let t = two_cases(dir.path(), "sample_period: 2e-7\n");
+    plan(
+        &t,
+        &["--export", "json", "--plot"],
+        exit_codes::CASES_FAILED,
+    );
+    assert_eq!(summary_status(&out, "a").0, "failed");
+    assert_eq!(
+        names(&out),
+        [
+            ".a.csv",
+            "A.CSV",
+            "a.csv.bak",
+            "a.trajectory_ros1.json",
+            "notes.txt",
+            "summary.csv"
+        ]
+    );
+}
+
+#[test]
+fn files_this_run_does_not_write_are_removed_but_links_are_left() {
+    let dir = TempDir::new().unwrap();
+    let out = dir.path().join("out");
+    let t = two_cases(dir.path(), "");
+    plan(&t, &["--export", "json", "--plot"], exit_codes::OK);
+    // a link at one of b's names, to a file outside the directory
+    let kept = dir.path().join("kept.json");
+    std::fs::write(&kept, "the user's").unwrap();
+    std::fs::remove_file(out.join("b.trajectory_urdf.json")).unwrap();
+    std::os::unix::fs::symlink(&kept, out.join("b.trajectory_urdf.json")).unwrap();
+    // the other format, no figures: the JSON exports and every figure are not this run's
+    plan(&t, &["--export", "yaml"], exit_codes::OK);
+    assert_eq!(
+        names(&out),
+        [
+            "a.csv",
+            "a.trajectory_urdf.yaml",
+            "b.csv",
+            "b.trajectory_urdf.json",
+            "b.trajectory_urdf.yaml",
+            "summary.csv"
+        ]
+    );
+    assert!(out.join("b.trajectory_urdf.json").is_symlink());
+    assert_eq!(std::fs::read_to_string(&kept).unwrap(), "the user's");
+    // `--summary-only` writes no trajectory: none of an earlier run is left beside its summary
+    plan(&t, &["--summary-only"], exit_codes::OK);
+    assert_eq!(names(&out), ["b.trajectory_urdf.json", "summary.csv"]);
+}

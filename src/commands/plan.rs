@@ -11,8 +11,9 @@ use super::{case_failures, confined, create_dir, BatchIo, CommandError, Finished
 use crate::case::batch::{Batch, BatchError, Overrides, PlanReport};
 use crate::case::plan::{plan_case, CasePlan};
 use crate::io::output::{write_in_dir, OutputError};
+use crate::io::sink::remove_stale;
 use crate::report::svg::FigureError;
-use crate::report::trajectory::{file_name, JointTrajectory};
+use crate::report::trajectory::{export_names, file_name, JointTrajectory};
 use crate::report::{self, ReportError};
 use crate::task::{Case, ExportFormat, JointMap};
 use std::path::{Path, PathBuf};
@@ -99,11 +100,15 @@ pub(crate) fn run(
     let planned = batch.run(
         |case| {
             let mut outcome = plan_case(&batch.model, &batch.task, case);
+            let mut names = Vec::new();
             let mut written = Ok(());
             if let Ok(p) = outcome.as_mut() {
-                written = out.write(case, p);
+                written = out.write(case, p, &mut names);
                 p.slim();
             }
+            // what an earlier run left under this case's names and this run did not write
+            let stale = out.remove_stale(&case.name, &names);
+            let written = written.and(stale);
             let result = crate::case::batch::CaseResult {
                 case: case.clone(),
                 outcome,
@@ -154,8 +159,11 @@ fn finish(
     } else {
         None
     };
-    if let Some((name, svg)) = &sweep {
-        write_in_dir(dir, &dir.join(name), svg.as_bytes())?;
+    match &sweep {
+        Some((name, svg)) => write_in_dir(dir, &dir.join(name), svg.as_bytes())?,
+        None => {
+            remove_stale(&dir.join(report::svg::SWEEP_FILE))?;
+        }
     }
     let drawn = report
         .cases
@@ -216,30 +224,66 @@ struct CaseOutput<'a> {
 impl CaseOutput<'_> {
     /// Writes planned case `case`'s files (`p` with its samples): `<case>.csv` and its export
     /// where one is asked for, one file's text at a time (DESIGN 14.1), then its figures with
-    /// `--plot`.
-    fn write(&self, case: &Case, p: &CasePlan) -> Result<(), CaseFilesError> {
-        let (dir, name) = (self.dir, &case.name);
+    /// `--plot`; the name of each file written is added to `names`.
+    fn write(
+        &self,
+        case: &Case,
+        p: &CasePlan,
+        names: &mut Vec<String>,
+    ) -> Result<(), CaseFilesError> {
+        let name = &case.name;
         let robot = &self.batch.model.robot;
+        let mut put = |file: String, text: &str| {
+            write_in_dir(self.dir, &self.dir.join(&file), text.as_bytes())?;
+            names.push(file);
+            Ok::<(), CaseFilesError>(())
+        };
         if self.files.write {
             // each text is dropped once written
-            {
-                let csv = report::trajectory_csv(robot, p)?;
-                write_in_dir(dir, &dir.join(format!("{name}.csv")), csv.as_bytes())?;
-            }
+            put(csv_name(name), &report::trajectory_csv(robot, p)?)?;
             if let Some(format) = self.export {
                 let t = JointTrajectory::new(&robot.joint_names(), &p.samples, self.joint_map);
-                let file = file_name(name, self.joint_map, format);
-                write_in_dir(dir, &dir.join(file), t.render(format)?.as_bytes())?;
+                put(file_name(name, self.joint_map, format), &t.render(format)?)?;
             }
         }
         if self.files.plot {
             let (model, task) = (&self.batch.model, &self.batch.task);
             if let Some(f) = report::figures::case_figure(model, task, case, p) {
                 for (file, svg) in report::svg::case_svgs(name, &f)? {
-                    write_in_dir(dir, &dir.join(file), svg.as_bytes())?;
+                    put(file, &svg)?;
                 }
             }
         }
         Ok(())
     }
+
+    /// Removes every file of case `name` in the output directory that this run did not write
+    /// (`written`, its names; DESIGN 10, stale files): of the names `plan` gives a case's
+    /// files ([`case_file_names`]), exactly, and only regular files
+    /// ([`crate::io::sink::remove_stale`]). Every one is tried; the first failure is returned.
+    fn remove_stale(&self, name: &str, written: &[String]) -> Result<(), CaseFilesError> {
+        let mut first = Ok(());
+        for file in case_file_names(name) {
+            if !written.contains(&file) {
+                if let (Err(e), Ok(())) = (remove_stale(&self.dir.join(&file)), &first) {
+                    first = Err(e.into());
+                }
+            }
+        }
+        first
+    }
+}
+
+/// The trajectory CSV's name for case `name`: `<case>.csv`.
+fn csv_name(name: &str) -> String {
+    format!("{name}.csv")
+}
+
+/// Every name `plan` gives a file of case `name`: its trajectory CSV, its export in either
+/// format and convention, its two figures.
+fn case_file_names(name: &str) -> Vec<String> {
+    let mut v = vec![csv_name(name)];
+    v.extend(export_names(name));
+    v.extend(report::svg::case_svg_names(name));
+    v
 }

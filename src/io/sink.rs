@@ -32,6 +32,9 @@
 //! reused, never read by wristcross, and `NAME` itself is untouched. It is not deleted
 //! automatically, since a cleanup by name pattern could delete a user's file; remove it at will.
 //!
+//! [`remove_stale`] removes an earlier run's output that this run does not write, if it is a
+//! regular file (DESIGN 10, stale files).
+//!
 //! Standard output and error: [`write_stdout`] reports every failure, including a standard
 //! output that was closed when the process started (`>&-`, which the Rust runtime silently turns
 //! into `/dev/null`), and never panics. [`write_stderr`] ignores failures (there is nowhere left
@@ -110,6 +113,15 @@ pub enum OutputError {
         /// What it was.
         was: &'static str,
     },
+    /// A file an earlier run left, which this run does not write, could not be removed
+    /// ([`remove_stale`]).
+    #[error("{path}: cannot remove the file an earlier run left: {source}")]
+    Remove {
+        /// The path.
+        path: PathBuf,
+        /// The operating system's reason.
+        source: io::Error,
+    },
     /// Writing standard output failed (the output was printed there, or its path leads
     /// there).
     #[error("{}cannot write to standard output: {source}", path_prefix(path))]
@@ -178,6 +190,27 @@ fn write_to(path: &Path, within: Option<&Path>, bytes: &[u8]) -> Result<(), Outp
             }
             replace(&file, existing.as_ref(), bytes).map_err(write_err)
         }
+    }
+}
+
+/// Removes `path` if it is a regular file: an output of an earlier run that this run does not
+/// write (DESIGN 10, stale files). Anything else at `path` is left as it is: nothing, a
+/// symbolic link (never followed; its target is not touched either), a device, a FIFO, a
+/// directory. Returns whether a file was removed.
+pub(crate) fn remove_stale(path: &Path) -> Result<bool, OutputError> {
+    let remove_err = |source| OutputError::Remove {
+        path: path.to_path_buf(),
+        source,
+    };
+    match fs::symlink_metadata(path) {
+        Ok(m) if m.file_type().is_file() => match fs::remove_file(path) {
+            Ok(()) => Ok(true),
+            Err(e) if e.kind() == io::ErrorKind::NotFound => Ok(false),
+            Err(e) => Err(remove_err(e)),
+        },
+        Ok(_) => Ok(false),
+        Err(e) if e.kind() == io::ErrorKind::NotFound => Ok(false),
+        Err(e) => Err(remove_err(e)),
     }
 }
 
@@ -647,6 +680,23 @@ mod tests {
         std::os::unix::fs::symlink("a", d.join("b")).unwrap();
         let e = write_file(&d.join("a"), b"x").unwrap_err();
         assert!(matches!(e, OutputError::Write { .. }), "{e}");
+    }
+
+    #[cfg(unix)]
+    #[test]
+    fn only_a_regular_file_is_removed_as_stale() {
+        let dir = tempfile::tempdir().unwrap();
+        let d = dir.path();
+        fs::write(d.join("old.csv"), "old").unwrap();
+        fs::write(d.join("target.csv"), "kept").unwrap();
+        std::os::unix::fs::symlink("target.csv", d.join("link.csv")).unwrap();
+        fs::create_dir(d.join("dir.csv")).unwrap();
+        assert!(remove_stale(&d.join("old.csv")).unwrap());
+        assert!(!remove_stale(&d.join("missing.csv")).unwrap());
+        assert!(!remove_stale(&d.join("link.csv")).unwrap());
+        assert!(!remove_stale(&d.join("dir.csv")).unwrap());
+        assert_eq!(names(d), ["dir.csv", "link.csv", "target.csv"]);
+        assert_eq!(fs::read(d.join("target.csv")).unwrap(), b"kept");
     }
 
     #[cfg(unix)]

@@ -1005,13 +1005,16 @@ pub(crate) fn case_svgs(name: &str, f: &CaseFigure) -> Result<[(String, String);
     Ok([(theta4, theta4_svg(f)?), (wrist, wrist_svg(f)?)])
 }
 
+/// The name of the task's figure, `sweep.svg`.
+pub(crate) const SWEEP_FILE: &str = "sweep.svg";
+
 /// `sweep.svg` of the task's rows, when a case was planned.
 pub(crate) fn sweep_file(report: &PlanReport) -> Result<Option<(String, String)>, FigureError> {
     let sweep = SweepFigure::new(&report.model.robot.name, &super::summary_rows(report));
     if sweep.points.is_empty() {
         return Ok(None);
     }
-    Ok(Some(("sweep.svg".into(), sweep_svg(&sweep)?)))
+    Ok(Some((SWEEP_FILE.into(), sweep_svg(&sweep)?)))
 }
 
 #[cfg(test)]

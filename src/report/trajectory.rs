@@ -135,11 +135,23 @@ impl<'a> JointTrajectory<'a> {
 
 /// The export's file name for a case: `<case>.trajectory_<convention>.<ext>`.
 pub(crate) fn file_name(case: &str, map: &JointMap, format: ExportFormat) -> String {
-    format!(
-        "{case}.trajectory_{}.{}",
-        map.convention(),
-        format.extension()
-    )
+    named(case, map.convention(), format)
+}
+
+/// Every name an export of `case` can have: either convention, either format (DESIGN 14.4).
+pub(crate) fn export_names(case: &str) -> [String; 4] {
+    let (j, y) = (ExportFormat::Json, ExportFormat::Yaml);
+    [
+        named(case, JointMap::URDF, j),
+        named(case, JointMap::URDF, y),
+        named(case, JointMap::CONTROLLER, j),
+        named(case, JointMap::CONTROLLER, y),
+    ]
+}
+
+/// `<case>.trajectory_<convention>.<ext>`.
+fn named(case: &str, convention: &str, format: ExportFormat) -> String {
+    format!("{case}.trajectory_{convention}.{}", format.extension())
 }
 
 #[cfg(test)]

@@ -47,12 +47,17 @@ impl JointMap {
         }
     }
 
+    /// The name of the URDF's convention, [`JointMap::convention`] without a `controller` map.
+    pub const URDF: &'static str = "urdf";
+    /// The name of a controller's convention, [`JointMap::convention`] with a `controller` map.
+    pub const CONTROLLER: &'static str = "controller";
+
     /// `urdf` or `controller`: the convention the exported angles are in.
     pub fn convention(&self) -> &'static str {
         if self.given {
-            "controller"
+            Self::CONTROLLER
         } else {
-            "urdf"
+            Self::URDF
         }
     }
 }
