@@ -281,3 +281,25 @@ fn files_this_run_does_not_write_are_removed_but_links_are_left() {
     plan(&t, &["--summary-only"], exit_codes::OK);
     assert_eq!(names(&out), ["b.trajectory_urdf.json", "summary.csv"]);
 }
+
+#[test]
+fn a_write_beyond_the_file_size_limit_fails_with_exit_3_and_leaves_no_temporary_file() {
+    // SIGXFSZ killed the process (status 153) with `.a.csv.XXXXXX.tmp` left behind
+    let dir = TempDir::new().unwrap();
+    let out = dir.path().join("out");
+    let t = two_cases(dir.path(), "");
+    let a = limited("ulimit -f 1")
+        .arg("plan")
+        .arg(&t)
+        .assert()
+        .code(exit_codes::OUTPUT_FAILED);
+    let stderr = stderr_of(&a);
+    assert!(
+        stderr.contains("a.csv: cannot write: File too large"),
+        "{stderr}"
+    );
+    let left = names(&out);
+    assert!(!left.iter().any(|n| n.ends_with(".tmp")), "{left:?}");
+    // every file is complete or absent: the trajectories are larger than the limit
+    assert!(!left.iter().any(|n| n.ends_with(".csv")), "{left:?}");
+}

@@ -31,6 +31,8 @@
 //! created) leaves a `.NAME.XXXXXX.tmp` behind. It is harmless: hidden, named at random, never
 //! reused, never read by wristcross, and `NAME` itself is untouched. It is not deleted
 //! automatically, since a cleanup by name pattern could delete a user's file; remove it at will.
+//! A write beyond the file size limit (`ulimit -f`) is not such a kill: `main` ignores SIGXFSZ,
+//! so the write fails with EFBIG and the temporary file is removed.
 //!
 //! [`remove_stale`] removes an earlier run's output that this run does not write, if it is a
 //! regular file (DESIGN 10, stale files).
