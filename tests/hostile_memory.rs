@@ -48,9 +48,8 @@ fn task(dir: &Path, body: &str) -> PathBuf {
     let robot = repo_file("urdf/m710ic50e.urdf");
     let path = dir.join("task.yaml");
     let text = format!(
-        "robot: {}\ntip: tcp\ntraversal_rate: 0.08\noutput: {}\n{body}",
-        robot.display(),
-        dir.join("out").display()
+        "robot: {}\ntip: tcp\ntraversal_rate: 0.08\noutput: out\n{body}",
+        robot.display()
     );
     std::fs::write(&path, text).unwrap();
     path
