@@ -164,10 +164,15 @@ impl BatchIo<'_> {
 
     /// Writes the table's CSV to `path` ([`BatchIo::csv_path`]): a file the user named with
     /// `--csv` by [`write_atomic`], else a file of the output directory `dir` by
-    /// [`write_in_dir`].
+    /// [`write_in_dir`]. A reader of standard output that has gone (`--csv - | head -1`:
+    /// EPIPE) asked for no more and is not a failure (DESIGN 10), as for the table, `--json`
+    /// and `trace --out -`; every other failure is.
     fn write_table(&self, dir: &Path, path: &Path, bytes: &[u8]) -> Result<(), CommandError> {
         match &self.csv {
-            Some(_) => write_atomic(path, bytes)?,
+            Some(_) => match write_atomic(path, bytes) {
+                Err(e) if !e.is_broken_pipe() => return Err(e.into()),
+                _ => {}
+            },
             None => write_in_dir(dir, path, bytes)?,
         }
         Ok(())
