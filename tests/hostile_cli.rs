@@ -118,3 +118,51 @@ fn csv_to_standard_output_whose_reader_has_gone_keeps_the_exit_code() {
     let (got, stderr) = csv_to_a_closed_pipe("plan", &t, &[]);
     assert_eq!(got, Some(exit_codes::LIMITS_EXCEEDED), "{stderr}");
 }
+
+// ---- 5. case names that collide with the tool's own files -----------------------------------
+
+#[test]
+fn a_case_named_as_one_of_the_tools_own_files_is_refused_at_its_line() {
+    for (name, file, tool) in [
+        ("summary", "summary.csv", "summary.csv"),
+        ("Summary", "Summary.csv", "summary.csv"),
+        ("ANALYSIS", "ANALYSIS.csv", "analysis.csv"),
+    ] {
+        let dir = TempDir::new().unwrap();
+        let t = task(
+            &dir,
+            &format!(
+                "traversal_rate: 0.08\ncases:\n  - deflection: 4\n  - {{deflection: 2, name: {name}}}\n"
+            ),
+        );
+        for command in ["plan", "analyze"] {
+            let stderr = batch(command, &t, &[], exit_codes::BAD_INPUT);
+            assert!(
+                stderr.contains(&format!("task.yaml:6:27: cases[1].name: '{name}'"))
+                    && stderr.contains(&format!("its file {file} would be the tool's own {tool}")),
+                "{command} {name}: {stderr}"
+            );
+            assert!(
+                names(&dir.path().join("out")).is_empty(),
+                "{command} {name}"
+            );
+        }
+    }
+    // names near them are fine: `sweep` (its files are sweep.csv, sweep_theta4.svg, ...)
+    let dir = TempDir::new().unwrap();
+    let t = task(
+        &dir,
+        "traversal_rate: 0.08\ncases:\n  - {deflection: 4, name: sweep}\n  - {deflection: 2, name: summary_2}\n",
+    );
+    batch("plan", &t, &["--plot"], exit_codes::OK);
+    let out = names(&dir.path().join("out"));
+    for f in [
+        "summary.csv",
+        "summary_2.csv",
+        "sweep.csv",
+        "sweep.svg",
+        "sweep_theta4.svg",
+    ] {
+        assert!(out.contains(&f.to_string()), "{f}: {out:?}");
+    }
+}

@@ -41,7 +41,7 @@ pub(crate) fn run(
         (io.note)(&w.to_string());
     }
     let dir = &report.task.output;
-    let path = io.csv_path(dir, "analysis.csv")?;
+    let path = io.csv_path(dir, crate::task::files::ANALYSIS_CSV)?;
     io.write_table(dir, &path, report::analysis_csv(&report)?.as_bytes())?;
     let stdout = io.shown(
         || report::analysis_text(&report),

@@ -15,7 +15,7 @@ use crate::io::sink::remove_stale;
 use crate::report::svg::FigureError;
 use crate::report::trajectory::{export_names, file_name, JointTrajectory};
 use crate::report::{self, ReportError};
-use crate::task::{Case, ExportFormat, JointMap};
+use crate::task::{files, Case, ExportFormat, JointMap};
 use std::path::{Path, PathBuf};
 
 /// How `plan` treats each case's files.
@@ -151,7 +151,7 @@ fn finish(
     } else {
         0
     };
-    let path = io.csv_path(dir, "summary.csv")?;
+    let path = io.csv_path(dir, files::SUMMARY_CSV)?;
     io.write_table(dir, &path, report::summary_csv(report)?.as_bytes())?;
     // the cases' figures are written (by `CaseOutput::write`); the sweep's needs every case
     let sweep = if plot {
@@ -276,7 +276,7 @@ impl CaseOutput<'_> {
 
 /// The trajectory CSV's name for case `name`: `<case>.csv`.
 fn csv_name(name: &str) -> String {
-    format!("{name}.csv")
+    files::trajectory_csv(name)
 }
 
 /// Every name `plan` gives a file of case `name`: its trajectory CSV, its export in either

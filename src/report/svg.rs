@@ -996,7 +996,10 @@ pub fn figures_svg(report: &PlanReport) -> Result<Vec<(String, String)>, FigureE
 
 /// The file names of case `name`'s figures: `<case>_theta4.svg`, `<case>_wrist.svg`.
 pub(crate) fn case_svg_names(name: &str) -> [String; 2] {
-    [format!("{name}_theta4.svg"), format!("{name}_wrist.svg")]
+    [
+        crate::task::files::theta4_svg(name),
+        crate::task::files::wrist_svg(name),
+    ]
 }
 
 /// Case `name`'s figures as (file name, SVG document): `<case>_theta4.svg`, `<case>_wrist.svg`.
@@ -1006,7 +1009,7 @@ pub(crate) fn case_svgs(name: &str, f: &CaseFigure) -> Result<[(String, String);
 }
 
 /// The name of the task's figure, `sweep.svg`.
-pub(crate) const SWEEP_FILE: &str = "sweep.svg";
+pub(crate) const SWEEP_FILE: &str = crate::task::files::SWEEP_SVG;
 
 /// `sweep.svg` of the task's rows, when a case was planned.
 pub(crate) fn sweep_file(report: &PlanReport) -> Result<Option<(String, String)>, FigureError> {

@@ -151,7 +151,7 @@ pub(crate) fn export_names(case: &str) -> [String; 4] {
 
 /// `<case>.trajectory_<convention>.<ext>`.
 fn named(case: &str, convention: &str, format: ExportFormat) -> String {
-    format!("{case}.trajectory_{convention}.{}", format.extension())
+    crate::task::files::export(case, convention, format)
 }
 
 #[cfg(test)]

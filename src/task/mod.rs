@@ -56,6 +56,7 @@ use std::path::{Path, PathBuf};
 mod confine;
 mod error;
 mod export;
+pub(crate) mod files;
 mod locate;
 mod posture;
 mod schema;

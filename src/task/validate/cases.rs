@@ -145,11 +145,27 @@ impl Checker<'_> {
         Ok(name)
     }
 
-    /// Refuses a case name (written or derived) that an earlier case has, ignoring case; the
-    /// later case's field is blamed.
+    /// Refuses a case name (written or derived) that an earlier case has, ignoring case (the
+    /// later case's field is blamed), or whose files would have the name of one of the tool's
+    /// own files, ignoring case (`summary`: its trajectory `summary.csv` would be replaced by
+    /// the summary table; [`crate::task::files::collision`]).
     pub(super) fn unique_names(&self, cases: &[Case], blame: &[Blame]) -> Result<(), TaskError> {
         let mut seen: HashMap<String, usize> = HashMap::with_capacity(cases.len());
         for (i, case) in cases.iter().enumerate() {
+            if let Some((file, tool)) = crate::task::files::collision(&case.name) {
+                let (_, segs) = &blame[i];
+                return Err(TaskError::BadName {
+                    path: self.path.to_path_buf(),
+                    at: self.at(segs),
+                    field: field_name(segs),
+                    name: case.name.clone(),
+                    reason: format!(
+                        "its file {file} would be the tool's own {tool} in the output \
+                         directory (names are compared ignoring case, as macOS and Windows \
+                         do); choose another name"
+                    ),
+                });
+            }
             if let Some(&first) = seen.get(&case.name.to_ascii_lowercase()) {
                 let (derived, segs) = &blame[i];
                 return Err(TaskError::DuplicateName {
