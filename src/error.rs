@@ -640,6 +640,24 @@ impl RobotError {
     }
 }
 
+/// A number from the user (or computed from one) as a message shows it: the shortest text that
+/// reads back as the same `f64`, in decimals from 1e-4 to 1e9 (`0.25`, `-8`, `5000`) and in
+/// scientific notation beyond (`1e308`, `-1.5e-300`), so that a huge or tiny number never prints
+/// as hundreds of digits; `NaN`, `inf` as Rust writes them.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Num(pub f64);
+
+impl std::fmt::Display for Num {
+    fn fmt(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+        let a = self.0.abs();
+        if self.0 == 0.0 || !a.is_finite() || (1e-4..1e9).contains(&a) {
+            write!(f, "{}", self.0)
+        } else {
+            write!(f, "{:e}", self.0)
+        }
+    }
+}
+
 /// A distance for a message (m): `1.5e3 m`, or where it is not a number (huge numbers in a
 /// file that overflow to ∞ − ∞), words instead of `NaN`.
 fn distance_text(d: f64) -> String {
@@ -653,6 +671,26 @@ fn distance_text(d: f64) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn numbers_in_messages_stay_short() {
+        for (v, text) in [
+            (0.0, "0"),
+            (-8.0, "-8"),
+            (0.25, "0.25"),
+            (5000.0, "5000"),
+            (1e-4, "0.0001"),
+            (1e9, "1e9"),
+            (1e308, "1e308"),
+            (-1e308, "-1e308"),
+            (1e-300, "1e-300"),
+            (f64::MAX, "1.7976931348623157e308"),
+            (f64::INFINITY, "inf"),
+        ] {
+            assert_eq!(Num(v).to_string(), text);
+        }
+        assert_eq!(Num(f64::NAN).to_string(), "NaN");
+    }
 
     #[test]
     fn errors_stay_small() {

@@ -16,8 +16,9 @@
 #                       centred (docs/DESIGN.md 2.3).
 #   pivot               optional, m, > 0, default 0.3: distance of the joint-9 pivot beyond the
 #                       TCP (Table 1, row J8).
-#   traversal_rate      optional, C9 in rad/s, > 0, default 1.
-#   rate_limit          optional, limit of |C4/C9| (dimensionless), > 0, default 48.
+#   traversal_rate      optional, C9 in rad/s, > 0 and ≤ 100, default 1 (on a line seam the
+#                       TCP's speed in m/s, ≤ 10).
+#   rate_limit          optional, limit of |C4/C9| (dimensionless), > 0 and ≤ 10000, default 48.
 #   acceleration_limit  optional, joint-4 acceleration limit in rad/s² at C9 = 1 rad/s, > 0,
 #                       default 5000.
 #   order               optional, power-series order, integer 4..=24, default 10.
@@ -27,7 +28,7 @@
 #   sample_period       optional, s, > 0, default 0.001: sampling of the trajectory CSV (`plan`).
 #   reference           optional: a CSV of the paper's rows (columns deflection_deg, ...) that
 #                       the results are compared with, matched by deflection; default none.
-#   speed               optional, the TCP speed along the path in m/s, > 0, instead of
+#   speed               optional, the TCP speed along the path in m/s, > 0 and ≤ 10, instead of
 #                       `traversal_rate` (not both): C9 = speed / the TCP's travel per radian
 #                       of θ9 (docs/DESIGN.md 14.1).
 #   export              optional: `json` or `yaml`: `plan` also writes each trajectory as a

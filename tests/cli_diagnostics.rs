@@ -406,10 +406,11 @@ fn a_sample_period_too_short_for_the_trajectory_is_a_clear_failure() {
         "traversal_rate: 0.08\nsample_period: 1e-9\ncases:\n  - {deflection: -4}\n",
     );
     let out = dir.path().join("out");
+    // refused with the task, since its C9 is known (issue 25; before, the case failed)
     let a = wristcross()
         .args(["plan", t.to_str().unwrap(), "--out", out.to_str().unwrap()])
         .assert()
-        .code(exit_codes::CASES_FAILED);
+        .code(exit_codes::BAD_INPUT);
     let stderr = String::from_utf8_lossy(&a.get_output().stderr).into_owned();
     assert!(
         stderr.contains("choose a longer `sample_period`"),

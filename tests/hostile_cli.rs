@@ -166,3 +166,122 @@ fn a_case_named_as_one_of_the_tools_own_files_is_refused_at_its_line() {
         assert!(out.contains(&f.to_string()), "{f}: {out:?}");
     }
 }
+
+// ---- 6. a time base beyond any robot: speed, traversal_rate, samples -----------------------
+
+/// Every cell of every CSV in `dir`: short (no hundreds of digits) and no `NaN` or `inf`.
+fn cells_are_short_and_finite(dir: &Path) {
+    for name in names(dir) {
+        if !name.ends_with(".csv") {
+            continue;
+        }
+        let text = std::fs::read_to_string(dir.join(&name)).unwrap();
+        for cell in text.lines().flat_map(|l| l.split(',')) {
+            let number = cell.parse::<f64>().is_ok();
+            assert!(!number || cell.len() < 30, "{name}: cell {cell}");
+            assert!(
+                !number || cell.parse::<f64>().unwrap().is_finite(),
+                "{name}: {cell}"
+            );
+            assert!(!cell.to_lowercase().contains("nan"), "{name}: {cell}");
+        }
+    }
+}
+
+#[test]
+fn a_speed_or_traversal_rate_beyond_any_robot_is_refused_naming_the_field_and_bound() {
+    let dir = TempDir::new().unwrap();
+    for (body, expected) in [
+        ("speed: 1e308\n", "3:8: speed: 1e308 m/s is out of range: expected a number > 0 m/s and ≤ 10 m/s"),
+        ("speed: 10.5\n", "speed: 10.5 m/s is out of range"),
+        ("traversal_rate: 1e308\n", "3:17: traversal_rate: 1e308 rad/s is out of range: expected a number > 0 rad/s and ≤ 100 rad/s"),
+        ("rate_limit: 1e308\n", "rate_limit: 1e308 is out of range: expected a number > 0 and ≤ 10000"),
+    ] {
+        let t = task(&dir, &format!("{body}cases:\n  - deflection: 4\n"));
+        for command in ["plan", "analyze"] {
+            let stderr = batch(command, &t, &[], exit_codes::BAD_INPUT);
+            assert!(stderr.contains(expected), "{command} {body}: {stderr}");
+        }
+        assert!(names(&dir.path().join("out")).is_empty(), "{body}");
+    }
+    // on a line seam `traversal_rate` is the TCP's speed, in m/s
+    let t = task(
+        &dir,
+        "traversal_rate: 20\ncases:\n  - deflection: 4\n  - seam: {line: {start: [0.1, 1.6, 1], end: [-0.2, 1.6, 1]}}\n",
+    );
+    let stderr = batch("plan", &t, &[], exit_codes::BAD_INPUT);
+    assert!(
+        stderr.contains("traversal_rate: 20 m/s is out of range: expected a number ≤ 10 m/s: cases[1] is a line seam"),
+        "{stderr}"
+    );
+}
+
+#[test]
+fn the_highest_bounds_plan_with_finite_short_numbers() {
+    // at the bounds, with an acceleration limit of 1e308 (never multiplied by C9²): every cell
+    // finite and short, every joint beyond its velocity limit (exit 5)
+    for body in [
+        "speed: 10\nacceleration_limit: 1e308\n",
+        "traversal_rate: 100\nacceleration_limit: 1e308\nrate_limit: 10000\n",
+    ] {
+        let dir = TempDir::new().unwrap();
+        let t = task(&dir, &format!("{body}cases:\n  - deflection: 4\n"));
+        let stderr = batch(
+            "plan",
+            &t,
+            &["--export", "json", "--plot"],
+            exit_codes::LIMITS_EXCEEDED,
+        );
+        assert!(
+            !stderr.contains("NaN") && !stderr.contains("inf "),
+            "{stderr}"
+        );
+        let out = dir.path().join("out");
+        cells_are_short_and_finite(&out);
+        for f in [
+            "defl_4.trajectory_urdf.json",
+            "defl_4_theta4.svg",
+            "defl_4_wrist.svg",
+        ] {
+            let text = std::fs::read_to_string(out.join(f)).unwrap();
+            assert!(
+                !text.contains("null") && !text.contains("NaN"),
+                "{body} {f}"
+            );
+        }
+    }
+}
+
+#[test]
+fn a_sample_count_beyond_the_bound_is_refused_with_the_task_where_the_task_fixes_c9() {
+    let dir = TempDir::new().unwrap();
+    for (body, expected) in [
+        (
+            "traversal_rate: 1e-7\ncases:\n  - deflection: 4\n",
+            "3:17: traversal_rate: 1e-7 rad/s is out of range: expected at most 100000000 samples \
+             per trajectory: cases[0] ('defl_4') covers 60° at C9 = 1e-7 rad/s in 10471975.512 s",
+        ),
+        (
+            "speed: 1e-9\ncases:\n  - seam: {line: {start: [0.1, 1.6, 1], end: [-0.2, 1.6, 1]}}\n",
+            "speed: 1e-9 m/s is out of range: expected at most 100000000 samples per trajectory: \
+             cases[0] ('seam_1') covers 0.3 m",
+        ),
+    ] {
+        let t = task(&dir, body);
+        let stderr = batch("plan", &t, &[], exit_codes::BAD_INPUT);
+        assert!(stderr.contains(expected), "{body}: {stderr}");
+    }
+    // C9 from `speed` on an arc follows from the loop: the case fails when planned
+    for (body, expected) in [
+        ("speed: 1e-9\n", "a sample every 1e-3 s would give the trajectory more than"),
+        (
+            "speed: 5\npivot: 0.01\n",
+            "the task's `speed` of 5 m/s is C9 = 5.000e2 rad/s here, where the TCP moves 1.000e-2 m \
+             per radian of θ9",
+        ),
+    ] {
+        let t = task(&dir, &format!("{body}cases:\n  - deflection: 4\n"));
+        let stderr = batch("plan", &t, &[], exit_codes::CASES_FAILED);
+        assert!(stderr.contains(expected), "{body}: {stderr}");
+    }
+}

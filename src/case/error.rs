@@ -1,7 +1,7 @@
 //! Why one case could not be planned: the method's own errors, and what the case's seam, time
 //! base or sampling refuse.
 
-use crate::error::SeriesError;
+use crate::error::{Num, SeriesError};
 use crate::kinematics::joints::Theta9Display;
 use crate::method::maneuver::plan::PlanError;
 
@@ -80,6 +80,23 @@ pub enum CaseError {
     NoTcpTravel {
         /// |dTCP/dθ9| (m/rad).
         travel_m: f64,
+    },
+    /// The task's `speed` gives a traversal rate beyond the bound on `traversal_rate`: the
+    /// TCP travels little per radian of θ9 (close to joint 9's axis).
+    #[error(
+        "the task's `speed` of {} m/s is C9 = {:.3e} rad/s here, where the TCP moves \
+         {travel_m:.3e} m per radian of θ9 (close to joint 9's axis): beyond the {limit} rad/s \
+         a tool swings at (DESIGN 8); give a lower `speed`, or `traversal_rate`",
+        Num(*speed_m_s),
+        speed_m_s / travel_m
+    )]
+    RateTooHigh {
+        /// The task's speed (m/s).
+        speed_m_s: f64,
+        /// |dTCP/dθ9| (m/rad).
+        travel_m: f64,
+        /// The bound (rad/s).
+        limit: f64,
     },
 }
 

@@ -298,7 +298,8 @@ fn execute_and_classify(
 
 /// The traversal rate C9 the trajectory is sampled at (rad/s; m/s on a line seam): the task's
 /// `traversal_rate`, or its `speed` (m/s) over the TCP's travel per unit of θ9 `travel` (m/rad;
-/// DESIGN 14.1), refused where the TCP hardly travels.
+/// DESIGN 14.1), refused where the TCP hardly travels or C9 would exceed the bound the task
+/// puts on `traversal_rate` ([`crate::task::MAX_TRAVERSAL_RATE`], DESIGN 8).
 fn traversal_rate(task: &Task, travel: f64) -> Result<f64, CaseError> {
     match task.speed_m_s {
         None => Ok(task.traversal_rate_rad_s),
@@ -306,6 +307,11 @@ fn traversal_rate(task: &Task, travel: f64) -> Result<f64, CaseError> {
         Some(_) if travel.is_nan() || travel <= 1e-6 => {
             Err(CaseError::NoTcpTravel { travel_m: travel })
         }
+        Some(v) if v / travel > crate::task::MAX_TRAVERSAL_RATE => Err(CaseError::RateTooHigh {
+            speed_m_s: v,
+            travel_m: travel,
+            limit: crate::task::MAX_TRAVERSAL_RATE,
+        }),
         Some(v) => Ok(v / travel),
     }
 }

@@ -78,7 +78,13 @@ impl Checker<'_> {
                 ));
             }
         };
-        let case_rate = self.positive(&f("rate_limit"), c.rate_limit, defaults.rate_limit, "")?;
+        let case_rate = self.up_to(
+            &f("rate_limit"),
+            c.rate_limit,
+            defaults.rate_limit,
+            MAX_RATE_LIMIT,
+            "",
+        )?;
         let case_accel = self.positive(
             &f("acceleration_limit"),
             c.acceleration_limit,

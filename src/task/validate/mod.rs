@@ -20,6 +20,7 @@ use super::error::TaskError;
 use super::locate::{field_name, locate, Seg};
 use super::schema;
 use super::*;
+use crate::error::Num;
 use nalgebra::Vector3;
 
 /// The checks, with what they need to name the file and locate the field.
@@ -77,7 +78,7 @@ impl Checker<'_> {
         if ok(v) {
             Ok(v)
         } else {
-            Err(self.out_of_range(segs, format!("{v}{unit}"), expected))
+            Err(self.out_of_range(segs, format!("{}{unit}", Num(v)), expected))
         }
     }
 
@@ -90,6 +91,26 @@ impl Checker<'_> {
     ) -> Result<f64, TaskError> {
         let expected = format!("a number > 0{unit}");
         self.number(segs, value, default, |v| v > 0.0, unit, &expected)
+    }
+
+    /// A finite number in (0, `max`], or the default when absent.
+    fn up_to(
+        &self,
+        segs: &[Seg],
+        value: Option<f64>,
+        default: f64,
+        max: f64,
+        unit: &str,
+    ) -> Result<f64, TaskError> {
+        let expected = format!("a number > 0{unit} and ≤ {max}{unit}");
+        self.number(
+            segs,
+            value,
+            default,
+            |v| v > 0.0 && v <= max,
+            unit,
+            &expected,
+        )
     }
 
     fn deflection_deg(&self, segs: &[Seg], value: f64) -> Result<f64, TaskError> {
@@ -192,6 +213,7 @@ pub(super) fn task(mut raw: schema::Task, text: &str, path: &Path) -> Result<Tas
     let ck = Checker { text, path };
     let dir = path.parent().unwrap_or(Path::new(""));
     let motion = ck.motion(&raw)?;
+    let written = scalars::Written::of(&raw);
     let controller = ck.controller(raw.controller.take())?;
     let limits = ck.limits(&raw)?;
     let (tip, tip_at) = ck.link("tip", raw.tip)?;
@@ -225,6 +247,7 @@ pub(super) fn task(mut raw: schema::Task, text: &str, path: &Path) -> Result<Tas
         (None, Some(s)) => ck.sweep(s, &defaults)?,
     };
     ck.unique_names(&cases, &blame)?;
+    ck.time_base(&written, &motion, &limits, &cases)?;
     Ok(Task {
         file: path.to_path_buf(),
         robot,
