@@ -285,3 +285,33 @@ fn a_sample_count_beyond_the_bound_is_refused_with_the_task_where_the_task_fixes
         assert!(stderr.contains(expected), "{body}: {stderr}");
     }
 }
+
+// ---- 7. `--jobs` beyond what can be used ---------------------------------------------------
+
+#[test]
+fn jobs_beyond_the_cores_and_the_cases_finish_with_the_same_files() {
+    // `--jobs 16000` stalled past 120 s (a thread per job); held to the cases and the cores it
+    // finishes within the deadline, and the files are those of `--jobs 1`
+    let dir = TempDir::new().unwrap();
+    let t = task(
+        &dir,
+        "traversal_rate: 0.08\nsweep: {from: -6, to: 6, step: 1}\n",
+    );
+    let files = |jobs: &str| {
+        let out = dir.path().join(format!("jobs{jobs}"));
+        let o = out.to_str().unwrap().to_string();
+        batch("plan", &t, &["--out", &o, "--jobs", jobs], exit_codes::OK);
+        names(&out)
+            .into_iter()
+            .map(|n| (std::fs::read(out.join(&n)).unwrap(), n))
+            .collect::<Vec<_>>()
+    };
+    let one = files("1");
+    assert_eq!(one.len(), 14);
+    for jobs in ["16000", "65535"] {
+        assert!(files(jobs) == one, "--jobs {jobs}: the files differ");
+    }
+    let help = cmd().args(["plan", "--help"]).assert().success();
+    let help = String::from_utf8_lossy(&help.get_output().stdout).into_owned();
+    assert!(help.contains("four per core"), "{help}");
+}

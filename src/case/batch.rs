@@ -198,13 +198,10 @@ impl Batch {
             out
         };
         let all = || self.task.cases.par_iter().map(one).collect();
-        match self.jobs {
-            Some(1) => self.task.cases.iter().map(one).collect(),
+        match pool_size(self.jobs, total, cores()) {
+            1 => self.task.cases.iter().map(one).collect(),
             // a pool that cannot be built leaves rayon's global one (one thread per core)
-            n => match rayon::ThreadPoolBuilder::new()
-                .num_threads(n.unwrap_or(0))
-                .build()
-            {
+            n => match rayon::ThreadPoolBuilder::new().num_threads(n).build() {
                 Ok(pool) => pool.install(all),
                 Err(_) => all(),
             },
@@ -236,6 +233,27 @@ impl Batch {
             Some(_) => None,
         }
     }
+}
+
+/// Most cases computed at once per core (`--jobs`, DESIGN 9). A case is computed alone and
+/// keeps its core busy but for the writes of its files (each synced to disk), so a few threads
+/// per core cover those waits; beyond, threads only cost their stacks and their start
+/// (`--jobs 4000` took 14 s instead of 0.7 s, `--jobs 16000` more than two minutes).
+pub(crate) const MAX_JOBS_PER_CORE: usize = 4;
+
+/// The cores this process may use (`std::thread::available_parallelism`; 1 where unknown).
+fn cores() -> usize {
+    std::thread::available_parallelism().map_or(1, std::num::NonZeroUsize::get)
+}
+
+/// The threads a batch of `cases` cases runs on: `jobs` (`--jobs`; default one per core),
+/// at most one per case and [`MAX_JOBS_PER_CORE`] per core, at least one. The outputs do not
+/// depend on it.
+fn pool_size(jobs: Option<usize>, cases: usize, cores: usize) -> usize {
+    jobs.unwrap_or(cores)
+        .min(cases)
+        .min(MAX_JOBS_PER_CORE * cores)
+        .max(1)
 }
 
 /// The robot model of a task: its URDF from its root to its tip with its tool. A root or tip the
@@ -297,6 +315,37 @@ impl AnalysisResult {
         match &self.outcome {
             Ok(_) => Status::Ok,
             Err(_) => Status::Failed,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_pool_is_held_to_the_cases_and_the_cores() {
+        assert_eq!(pool_size(Some(16_000), 29, 2), 8);
+        assert_eq!(pool_size(Some(16_000), 3, 2), 3);
+        assert_eq!(pool_size(Some(3), 29, 2), 3);
+        assert_eq!(pool_size(None, 29, 2), 2);
+        assert_eq!(pool_size(None, 1, 8), 1);
+        assert_eq!(pool_size(Some(1), 29, 8), 1);
+        assert_eq!(pool_size(Some(5), 0, 2), 1);
+    }
+
+    #[test]
+    fn the_jobs_help_states_the_bound() {
+        use clap::CommandFactory;
+        let mut cli = crate::cli::Cli::command();
+        for command in ["plan", "analyze"] {
+            let help = cli
+                .find_subcommand_mut(command)
+                .unwrap()
+                .render_long_help()
+                .to_string();
+            let words = ["one", "two", "three", "four", "five", "six"][MAX_JOBS_PER_CORE - 1];
+            assert!(help.contains(&format!("{words} per core")), "{help}");
         }
     }
 }

@@ -117,7 +117,8 @@ pub struct BatchArgs {
     /// same inputs give byte-identical outputs.
     #[arg(long)]
     pub timings: bool,
-    /// Cases computed at once (default: one per core); the outputs are the same for any number.
+    /// Cases computed at once (default: one per core), held to at most one thread per case and
+    /// four per core (what can be used); the outputs are the same for any number.
     #[arg(long, value_name = "N", value_parser = clap::value_parser!(u16).range(1..))]
     pub jobs: Option<u16>,
 }
