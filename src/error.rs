@@ -274,7 +274,7 @@ pub enum RobotError {
         joint: String,
     },
     /// The tool length given is not usable.
-    #[error("{path}: tool length {value} m is not a finite number ≥ 0")]
+    #[error("{path}: tool length {} m is not a finite number ≥ 0", Num(*value))]
     BadToolLength {
         /// The URDF file.
         path: PathBuf,
@@ -658,6 +658,23 @@ impl std::fmt::Display for Num {
     }
 }
 
+/// A number as a message shows it to `.1` decimals: fixed-point below 1e9 in magnitude, and
+/// scientific with as many decimals beyond, so that a huge value (an angle of 1e308°) is not
+/// printed as hundreds of digits.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Fixed(pub f64, pub usize);
+
+impl std::fmt::Display for Fixed {
+    fn fmt(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+        let Fixed(v, decimals) = *self;
+        if v.abs() < 1e9 || !v.is_finite() {
+            write!(f, "{v:.decimals$}")
+        } else {
+            write!(f, "{v:.decimals$e}")
+        }
+    }
+}
+
 /// A distance for a message (m): `1.5e3 m`, or where it is not a number (huge numbers in a
 /// file that overflow to ∞ − ∞), words instead of `NaN`.
 fn distance_text(d: f64) -> String {
@@ -690,6 +707,9 @@ mod tests {
             assert_eq!(Num(v).to_string(), text);
         }
         assert_eq!(Num(f64::NAN).to_string(), "NaN");
+        assert_eq!(Fixed(12.3456789, 4).to_string(), "12.3457");
+        assert_eq!(Fixed(-1e308, 4).to_string(), "-1.0000e308");
+        assert_eq!(Fixed(f64::NEG_INFINITY, 4).to_string(), "-inf");
     }
 
     #[test]

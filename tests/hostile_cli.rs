@@ -315,3 +315,80 @@ fn jobs_beyond_the_cores_and_the_cases_finish_with_the_same_files() {
     let help = String::from_utf8_lossy(&help.get_output().stdout).into_owned();
     assert!(help.contains("four per core"), "{help}");
 }
+
+// ---- 11a. huge numbers in messages ---------------------------------------------------------
+
+/// Whether `text` holds a run of 25 digits or more.
+fn has_a_long_number(text: &str) -> bool {
+    let mut run = 0;
+    text.chars().any(|c| {
+        run = if c.is_ascii_digit() { run + 1 } else { 0 };
+        run >= 25
+    })
+}
+
+#[test]
+fn huge_numbers_are_echoed_shortest_in_refusals() {
+    let dir = TempDir::new().unwrap();
+    let d = "cases:\n  - deflection: 2\n";
+    for (body, expected) in [
+        (
+            format!("tool_length: -1e308\n{d}"),
+            "tool_length: -1e308 m is out of range",
+        ),
+        (
+            format!("window: 1e308\n{d}"),
+            "window: 1e308° is out of range",
+        ),
+        (
+            "cases:\n  - deflection: 1e308\n".into(),
+            "cases[0].deflection: 1e308° is out of range",
+        ),
+        (
+            "sweep: {from: 1, to: 2, step: -1e308}\n".into(),
+            "step -1e308° runs away from `to`",
+        ),
+        (
+            "sweep: {from: 1, to: 2, step: 1e-300}\n".into(),
+            "|step| = 1e-300° is below",
+        ),
+        (
+            format!("controller: {{joint_4: {{sign: 1e308}}}}\n{d}"),
+            "1e308 is not a sign",
+        ),
+        (
+            format!("posture: {{joints: {{joint_1: 1e308}}}}\n{d}"),
+            "joint 'joint_1' at 1.000000e308° is beyond its URDF limits",
+        ),
+    ] {
+        let t = task(&dir, &body);
+        let stderr = batch("analyze", &t, &[], exit_codes::BAD_INPUT);
+        assert!(stderr.contains(expected), "{body}: {stderr}");
+        assert!(!has_a_long_number(&stderr), "{body}: {stderr}");
+    }
+    let robot = repo_file("urdf/m710ic50e.urdf");
+    for (args, expected) in [
+        (
+            &["--deflection=1e308"][..],
+            "--deflection 1e308° must be finite",
+        ),
+        (
+            &["--deflection=2", "--pivot=-1e308"][..],
+            "--pivot -1e308 m must be",
+        ),
+        (
+            &["--deflection=2", "--theta9=1e308:1"][..],
+            "FROM (1e308) must be below TO (1)",
+        ),
+        (
+            &["--deflection=2", "--tool-length=-1e308"][..],
+            "tool length -1e308 m is not",
+        ),
+    ] {
+        let mut all: Vec<&std::ffi::OsStr> = vec!["trace".as_ref(), robot.as_os_str()];
+        all.extend(args.iter().map(|a| std::ffi::OsStr::new(*a)));
+        let stderr = run(&all, exit_codes::BAD_INPUT);
+        assert!(stderr.contains(expected), "{args:?}: {stderr}");
+        assert!(!has_a_long_number(&stderr), "{args:?}: {stderr}");
+    }
+}

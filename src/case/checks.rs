@@ -1,6 +1,7 @@
 //! The trajectory against the URDF's joint limits: the wrist rolls shifted by whole turns into
 //! their ranges, then every sample and every maneuver step end checked (DESIGN 11.7).
 
+use crate::error::Fixed;
 use crate::kinematics::robot::Robot;
 use crate::method::maneuver::sample::TrajectorySample;
 use crate::named::named_enum;
@@ -42,8 +43,12 @@ impl std::fmt::Display for LimitViolation {
         };
         write!(
             f,
-            "{} {} {:.4}{unit} beyond its limit {:.4}{unit} at t = {:.4} s ",
-            self.joint, self.kind, v, l, self.time_s
+            "{} {} {}{unit} beyond its limit {}{unit} at t = {} s ",
+            self.joint,
+            self.kind,
+            Fixed(v, 4),
+            Fixed(l, 4),
+            Fixed(self.time_s, 4)
         )?;
         match self.samples {
             0 => write!(f, "(between samples, at a maneuver step end)"),

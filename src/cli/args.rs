@@ -228,8 +228,8 @@ pub enum Command {
 }
 
 /// The largest |C4/C9| `trace --ratio` takes: a thousand times the paper's highest limit (48)
-/// and more than any wrist turns.
-pub(crate) const MAX_RATIO: f64 = 1e4;
+/// and more than any wrist turns; the task's `rate_limit` has the same bound.
+pub(crate) const MAX_RATIO: f64 = crate::task::MAX_RATE_LIMIT;
 
 /// Parses `FROM:TO` (degrees).
 pub(crate) fn parse_range(s: &str) -> Result<(f64, f64), String> {
@@ -245,7 +245,11 @@ pub(crate) fn parse_range(s: &str) -> Result<(f64, f64), String> {
     };
     let (a, b) = (parse(a)?, parse(b)?);
     if a >= b {
-        return Err(format!("FROM ({a}) must be below TO ({b})"));
+        return Err(format!(
+            "FROM ({}) must be below TO ({})",
+            crate::error::Num(a),
+            crate::error::Num(b)
+        ));
     }
     Ok((a, b))
 }

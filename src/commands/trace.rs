@@ -8,7 +8,7 @@
 use super::{CommandError, Finished};
 use crate::engine::follow::{order_is_followable, FollowSettings, Follower, MIN_FOLLOW_ORDER};
 use crate::engine::series::MAX_ORDER;
-use crate::error::{LoopError, SeriesError};
+use crate::error::{LoopError, Num, SeriesError};
 use crate::io::output::write_atomic;
 use crate::kinematics::closed_loop::{ClosedLoop, LoopSetup, RobotModel, TiltCentre};
 use crate::kinematics::joints::{ratio_loop, theta9_loop};
@@ -67,7 +67,7 @@ pub enum TraceError {
     #[error(transparent)]
     Loop(#[from] LoopError),
     /// The θ9 interval is empty or not finite.
-    #[error("--theta9: FROM must be below TO (got {from_deg}:{to_deg})")]
+    #[error("--theta9: FROM must be below TO (got {}:{})", Num(*from_deg), Num(*to_deg))]
     Interval {
         /// FROM (deg).
         from_deg: f64,
@@ -88,13 +88,13 @@ pub enum TraceError {
         max: usize,
     },
     /// The deflection is not finite or not within ±90°.
-    #[error("--deflection {deg}° must be finite and within ±90°")]
+    #[error("--deflection {}° must be finite and within ±90°", Num(*deg))]
     Deflection {
         /// The deflection given (deg).
         deg: f64,
     },
     /// The pivot distance is not a positive number.
-    #[error("--pivot {m} m must be a positive number")]
+    #[error("--pivot {} m must be a positive number", Num(*m))]
     Pivot {
         /// The distance given (m).
         m: f64,

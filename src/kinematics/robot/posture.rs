@@ -7,6 +7,7 @@
 //! Angles in radians, lengths in metres; degrees only in messages.
 
 use super::{Robot, DOF};
+use crate::error::Fixed;
 use crate::kinematics::screw::{closest_points, Screw};
 use nalgebra::{Matrix6, Point3, Vector3, Vector6};
 use serde::Serialize;
@@ -55,8 +56,10 @@ pub enum PostureError {
     NoParallel,
     /// A joint of the reference posture is beyond its URDF position limit.
     #[error(
-        "joint '{joint}' at {value_deg:.6}° is beyond its URDF limits [{lower_deg:.6}°, \
-         {upper_deg:.6}°]{note}"
+        "joint '{joint}' at {}° is beyond its URDF limits [{}°, {}°]{note}",
+        Fixed(*value_deg, 6),
+        Fixed(*lower_deg, 6),
+        Fixed(*upper_deg, 6)
     )]
     BeyondLimit {
         /// The joint's URDF name.

@@ -1,6 +1,7 @@
 //! What the task writes and compares with: the output directory, the controller's joint
 //! conventions for exported trajectories (DESIGN 14.4; `export:` itself needs no check beyond
 //! its type) and the paper's reference table.
+use crate::error::Num;
 
 use super::super::error::TaskError;
 use super::super::locate::Seg;
@@ -69,7 +70,7 @@ impl Checker<'_> {
                     return Err(bad(
                         &sub("sign"),
                         format!("controller.{name}.sign"),
-                        format!("{s} is not a sign: expected 1 or -1"),
+                        format!("{} is not a sign: expected 1 or -1", Num(s)),
                     ))
                 }
             };

@@ -7,6 +7,7 @@ use super::super::schema;
 use super::super::*;
 use super::cases::{default_case_name, Defaults};
 use super::{Blame, Checker};
+use crate::error::Num;
 
 /// The deflections (deg) of a sweep: `from + i·step` for i = 0, 1, ..., `count` − 1, computed by
 /// index, not by accumulation. A value within 1e-9 of a step of `to`, or past it (only the last
@@ -58,8 +59,10 @@ impl Checker<'_> {
             return Err(self.bad_sweep(
                 "step",
                 format!(
-                    "step {step}° runs away from `to`: a sweep from {from}° to {to}° needs a \
-                     step {} 0",
+                    "step {}° runs away from `to`: a sweep from {}° to {}° needs a step {} 0",
+                    Num(step),
+                    Num(from),
+                    Num(to),
                     if to > from { ">" } else { "<" }
                 ),
             ));
@@ -70,7 +73,7 @@ impl Checker<'_> {
                 format!(
                     "|step| = {}° is below {MIN_SWEEP_STEP_DEG}° (case names carry the \
                      deflection to 9 decimals)",
-                    step.abs()
+                    Num(step.abs())
                 ),
             ));
         }
@@ -79,8 +82,12 @@ impl Checker<'_> {
             return Err(self.bad_sweep(
                 "step",
                 format!(
-                    "a sweep from {from}° to {to}° by {step}° makes {count} cases; at most \
-                     {MAX_SWEEP_CASES} are allowed"
+                    "a sweep from {}° to {}° by {}° makes {} cases; at most \
+                     {MAX_SWEEP_CASES} are allowed",
+                    Num(from),
+                    Num(to),
+                    Num(step),
+                    Num(count)
                 ),
             ));
         }
