@@ -14,8 +14,8 @@
 #                       (the shipped URDFs already carry the tool in their `tcp` link).
 #   tilt_about          optional: `tcp` (default) or `pivot`: where the deflection tilt is
 #                       centred (docs/DESIGN.md 2.3).
-#   pivot               optional, m, > 0, default 0.3: distance of the joint-9 pivot beyond the
-#                       TCP (Table 1, row J8).
+#   pivot               optional, m, > 0 and ≤ 100, default 0.3: distance of the joint-9
+#                       pivot beyond the TCP (Table 1, row J8).
 #   traversal_rate      optional, C9 in rad/s, > 0 and ≤ 100, default 1 (on a line seam the
 #                       TCP's speed in m/s, ≤ 10).
 #   rate_limit          optional, limit of |C4/C9| (dimensionless), > 0 and ≤ 10000, default 48.

@@ -392,3 +392,61 @@ fn huge_numbers_are_echoed_shortest_in_refusals() {
         assert!(!has_a_long_number(&stderr), "{args:?}: {stderr}");
     }
 }
+
+// ---- 11b. "NaN m" in a refusal ------------------------------------------------------------
+
+#[test]
+fn huge_points_are_refused_by_coordinate_and_huge_directions_are_directions() {
+    let dir = TempDir::new().unwrap();
+    let arc = |point: &str, direction: &str| {
+        format!(
+            "speed: 0.02\ncases:\n  - seam: {{arc: {{pivot_point: {point}, pivot_direction: {direction}, from: -25, to: 25}}}}\n"
+        )
+    };
+    let (p, d) = ("[0.0, 1.75, 1.35]", "[0, 0.0348994967, -0.999390827]");
+    for (body, expected) in [
+        (
+            arc("[1e308, 1e308, 0]", d),
+            "cases[0].seam.arc.pivot_point[0]: 1e308 m is out of range: expected |value| ≤ 100 m",
+        ),
+        (
+            "speed: 0.02\ncases:\n  - seam: {line: {start: [1e308, 1.6, 1], end: [-1e308, 1.6, 1]}}\n".into(),
+            "cases[0].seam.line.start[0]: 1e308 m is out of range",
+        ),
+        (
+            "posture: {tcp: [0, -1e300, 1], direction: [0, 1, 0]}\ncases:\n  - deflection: 2\n".into(),
+            "posture.tcp[1]: -1e300 m is out of range",
+        ),
+        (
+            "speed: 0.02\ncases:\n  - seam: {arc: {pivot_point: [0, 1.75, 1.35], pivot_direction: [0, 0, 1], radius: 1e308}}\n".into(),
+            "cases[0].seam.arc.radius: 1e308 m is out of range: expected a number > 0 m and ≤ 100 m",
+        ),
+        (
+            "pivot: 1e308\ncases:\n  - deflection: 2\n".into(),
+            "pivot: 1e308 m is out of range: expected a number > 0 m and ≤ 100 m",
+        ),
+    ] {
+        let t = task(&dir, &body);
+        let stderr = batch("analyze", &t, &[], exit_codes::BAD_INPUT);
+        assert!(stderr.contains(expected), "{body}: {stderr}");
+    }
+    // a direction's length does not matter: [1e308, 1e308, 0] (whose length overflowed, "a pivot
+    // axis NaN m from the reference TCP") is the direction (1, 1, 0) / √2
+    for direction in ["[1e308, 1e308, 0]", "[0, 3.48994967e306, -9.99390827e307]"] {
+        let t = task(&dir, &arc(p, direction));
+        let a = cmd().args(["analyze"]).arg(&t).assert();
+        let stderr = String::from_utf8_lossy(&a.get_output().stderr).into_owned();
+        assert_ne!(
+            a.get_output().status.code(),
+            Some(exit_codes::BAD_INPUT),
+            "{stderr}"
+        );
+        assert!(!stderr.contains("NaN"), "{direction}: {stderr}");
+    }
+    let t = task(
+        &dir,
+        "posture: {tcp: [-0.1, 1.5, 1.0], direction: [0, 1e308, 1e307]}\ncases:\n  - deflection: 2\n",
+    );
+    let stderr = batch("analyze", &t, &[], exit_codes::OK);
+    assert!(!stderr.contains("NaN"), "{stderr}");
+}

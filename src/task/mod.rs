@@ -11,7 +11,7 @@
 //! tip: tcp                     # optional tip link (default: chosen as `inspect` does)
 //! tool_length: 0.0             # m beyond the tip link along the joint-6 axis, ≥ 0, default 0
 //! tilt_about: tcp              # tcp | pivot, default tcp (DESIGN 3.3)
-//! pivot: 0.3                   # m, > 0, default 0.3 (Table 1, row J8)
+//! pivot: 0.3                   # m, 0 < p ≤ 100, default 0.3 (Table 1, row J8)
 //! traversal_rate: 1.0          # C9 (rad/s), 0 < C9 ≤ 100, default 1
 //! rate_limit: 48               # |C4/C9| limit, 0 < r ≤ 1e4, default 48 (Section 4)
 //! acceleration_limit: 5000     # joint-4 acceleration (rad/s²) at C9 = 1 rad/s, > 0, default 5000
@@ -83,6 +83,10 @@ pub const MAX_SPEED_M_S: f64 = 10.0;
 /// Largest `rate_limit` |C4/C9| (DESIGN 8): the bound `trace --ratio` takes, a thousand times
 /// the paper's highest limit (48) and more than any wrist turns.
 pub const MAX_RATE_LIMIT: f64 = 1e4;
+/// Largest |coordinate| of a point of the task (`pivot_point`, a line's `start` and `end`,
+/// `posture.tcp`), and largest `radius` and `pivot` (m; DESIGN 8): the bound on where a URDF's
+/// axes and TCP may lie, ten times the reach of the largest industrial arms.
+pub const MAX_POINT_M: f64 = crate::kinematics::robot::urdf::MAX_REACH_M;
 /// Default limit of |C4/C9| (Section 4 of the paper).
 pub const DEFAULT_RATE_LIMIT: f64 = 48.0;
 /// Default joint-4 acceleration limit at C9 = 1 rad/s (rad/s², Section 4 of the paper).

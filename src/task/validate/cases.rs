@@ -220,10 +220,10 @@ impl Checker<'_> {
     /// optional `radius` (m, > 0) and span `from`..`to` (deg, right-handed about the direction).
     fn arc(&self, i: usize, a: schema::Arc) -> Result<CaseSeam, TaskError> {
         let at = |key| Self::seam_field(i, "arc", key);
-        let p = self.vector(&at("pivot_point"), a.pivot_point)?;
+        let p = self.point(&at("pivot_point"), a.pivot_point)?;
         let d = self.direction(&at("pivot_direction"), a.pivot_direction)?;
         let radius_m = match a.radius {
-            Some(r) => Some(self.positive(&at("radius"), Some(r), 0.0, " m")?),
+            Some(r) => Some(self.up_to(&at("radius"), Some(r), 0.0, MAX_POINT_M, " m")?),
             None => None,
         };
         let span = self.arc_span(i, a.from, a.to)?;
@@ -283,8 +283,8 @@ impl Checker<'_> {
     /// `tool_direction`.
     fn line(&self, i: usize, l: schema::Line) -> Result<CaseSeam, TaskError> {
         let at = |key| Self::seam_field(i, "line", key);
-        let start = self.vector(&at("start"), l.start)?;
-        let end = self.vector(&at("end"), l.end)?;
+        let start = self.point(&at("start"), l.start)?;
+        let end = self.point(&at("end"), l.end)?;
         let Some(direction) = (end - start).try_normalize(1e-9) else {
             return Err(self.out_of_range(
                 &at("end"),

@@ -145,10 +145,31 @@ impl Checker<'_> {
         Ok(Vector3::new(v[0], v[1], v[2]))
     }
 
+    /// A point (m, the robot's base frame): three finite numbers within [`MAX_POINT_M`] of
+    /// the origin each, so that no length computed from it overflows (DESIGN 8).
+    fn point(&self, segs: &[Seg], v: [f64; 3]) -> Result<Vector3<f64>, TaskError> {
+        let p = self.vector(segs, v)?;
+        for (i, x) in v.iter().enumerate() {
+            if x.abs() > MAX_POINT_M {
+                let mut at = segs.to_vec();
+                at.push(Seg::Index(i));
+                return Err(self.out_of_range(
+                    &at,
+                    format!("{} m", Num(*x)),
+                    &format!(
+                        "|value| ≤ {MAX_POINT_M} m: a point in the robot's base frame (no robot \
+                         reaches farther)"
+                    ),
+                ));
+            }
+        }
+        Ok(p)
+    }
+
     /// A direction: three finite numbers, not all zero (normalised).
     fn direction(&self, segs: &[Seg], v: [f64; 3]) -> Result<Vector3<f64>, TaskError> {
         let d = self.vector(segs, v)?;
-        d.try_normalize(1e-12).ok_or_else(|| {
+        unit(&d, 1e-12).ok_or_else(|| {
             self.out_of_range(
                 segs,
                 format!("{v:?}"),
@@ -206,6 +227,16 @@ impl Checker<'_> {
             problem,
         })
     }
+}
+
+/// `v` normalised, where it is longer than `min`. Its length as computed overflows for
+/// components beyond about 1e154 (a direction of `[1e308, 1e308, 0]`), where it is scaled by
+/// its largest component first: a direction's length does not matter.
+pub(super) fn unit(v: &Vector3<f64>, min: f64) -> Option<Vector3<f64>> {
+    if v.norm().is_finite() {
+        return v.try_normalize(min);
+    }
+    (v / v.amax()).try_normalize(0.0)
 }
 
 /// The validated task of a document as written, its keys checked in the order below.

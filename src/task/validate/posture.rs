@@ -128,20 +128,18 @@ impl Checker<'_> {
             v.push(Seg::Key(key));
             v
         };
-        self.vector(&sub("tcp"), tcp)?;
+        self.point(&sub("tcp"), tcp)?;
         let d = self.vector(&sub("direction"), direction)?;
-        let n = d.norm();
-        if !n.is_finite() || n <= 1e-9 {
+        let Some(u) = super::unit(&d, 1e-9) else {
             return Err(self.bad_posture(
                 &sub("direction"),
-                format!("{direction:?} has length {n:e}: not a direction"),
+                format!("{direction:?} has length {:e}: not a direction", d.norm()),
             ));
-        }
+        };
         let near = match near {
             Some(m) => self.joint_angles(&sub("near"), m)?,
             None => Vec::new(),
         };
-        let u = d / n;
         Ok(PostureKind::Tcp {
             position_m: tcp,
             direction: [u.x, u.y, u.z],

@@ -53,7 +53,7 @@ impl Checker<'_> {
             " m",
             "a number ≥ 0 m",
         )?;
-        let pivot_m = self.positive(&k("pivot"), raw.pivot, DEFAULT_PIVOT_M, " m")?;
+        let pivot_m = self.up_to(&k("pivot"), raw.pivot, DEFAULT_PIVOT_M, MAX_POINT_M, " m")?;
         let traversal_rate_rad_s = self.up_to(
             &k("traversal_rate"),
             raw.traversal_rate,

@@ -24,6 +24,8 @@ mod precheck;
 mod tool;
 mod tree;
 
+pub(crate) use tool::MAX_REACH_M;
+
 use super::Robot;
 use crate::error::RobotError;
 use std::path::Path;
