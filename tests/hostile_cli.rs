@@ -450,3 +450,38 @@ fn huge_points_are_refused_by_coordinate_and_huge_directions_are_directions() {
     let stderr = batch("analyze", &t, &[], exit_codes::OK);
     assert!(!stderr.contains("NaN"), "{stderr}");
 }
+
+// ---- 11c. integers in YAML 1.1's hexadecimal, octal and binary notations -------------------
+
+#[test]
+fn a_hexadecimal_number_is_refused_as_such_for_every_number_field() {
+    let dir = TempDir::new().unwrap();
+    for (body, expected) in [
+        (
+            "cases:\n  - deflection: 0x2\n",
+            "4:17: cases[0].deflection: `0x2` is a hexadecimal integer (YAML 1.1 notation), where \
+             an angle in degrees is expected; the task's numbers are written in decimal",
+        ),
+        (
+            "cases:\n  - deflection: -0o7\n",
+            "cases[0].deflection: `-0o7` is an octal integer",
+        ),
+        (
+            "pivot: 0b1\ncases:\n  - deflection: 2\n",
+            "3:8: pivot: `0b1` is a binary integer (YAML 1.1 notation), where a length in metres",
+        ),
+        (
+            // an integer field, which serde_yaml would take: refused the same way
+            "order: 0xa\ncases:\n  - deflection: 2\n",
+            "3:8: order: `0xa` is a hexadecimal integer (YAML 1.1 notation), where the series \
+             order (an integer) is expected",
+        ),
+    ] {
+        let t = task(&dir, body);
+        let stderr = batch("analyze", &t, &[], exit_codes::BAD_INPUT);
+        assert!(stderr.contains(expected), "{body}: {stderr}");
+        assert!(!stderr.contains("invalid type"), "{body}: {stderr}");
+    }
+    let t = task(&dir, "order: 10\ncases:\n  - deflection: 2\n");
+    batch("analyze", &t, &[], exit_codes::OK);
+}

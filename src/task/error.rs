@@ -236,6 +236,26 @@ pub enum TaskError {
         /// `cases` list).
         first: usize,
     },
+    /// A number written as an integer in YAML 1.1's hexadecimal, octal or binary notation
+    /// (`0x2`, `0o7`, `0b1`): the task's numbers are decimal (DESIGN 8).
+    #[error(
+        "{}: {field}: `{written}` is {notation} integer (YAML 1.1 notation), where \
+         {} is expected; the task's numbers are written in decimal",
+        place(path, at),
+        super::locate::number_kind(field)
+    )]
+    NotDecimal {
+        /// The task file.
+        path: PathBuf,
+        /// Where the number is.
+        at: Option<Position>,
+        /// The field, e.g. `cases[0].deflection`.
+        field: String,
+        /// The number as written.
+        written: String,
+        /// `a hexadecimal`, `an octal` or `a binary`.
+        notation: &'static str,
+    },
     /// Two fields that exclude each other are both given (`traversal_rate` and `speed`).
     #[error(
         "{}: {second}: the task gives both `{first}` and `{second}`; give at most one of the two",

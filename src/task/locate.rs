@@ -27,7 +27,7 @@ pub(super) fn parse_yaml(text: &str, path: &Path) -> Result<schema::Task, TaskEr
                     .into(),
             }
         } else {
-            yaml_error(path, &e)
+            yaml_error(path, text, &e)
         }
     })
 }
@@ -194,8 +194,73 @@ pub(super) fn locate(text: &str, segs: &[Seg]) -> Option<Position> {
     }
 }
 
-/// A serde_yaml error as a [`TaskError::Yaml`], its position moved to the front.
-fn yaml_error(path: &Path, e: &serde_yaml::Error) -> TaskError {
+/// The plain scalar that starts at `at` in `text`, up to a space, comment or flow indicator.
+fn scalar_at(text: &str, at: Position) -> Option<&str> {
+    let line = text.lines().nth((at.line as usize).checked_sub(1)?)?;
+    let start = line
+        .char_indices()
+        .nth((at.column as usize).checked_sub(1)?)
+        .map(|(i, _)| i)?;
+    let rest = &line[start..];
+    let end = rest
+        .find(|c: char| c.is_whitespace() || matches!(c, ',' | ']' | '}' | '#'))
+        .unwrap_or(rest.len());
+    Some(&rest[..end])
+}
+
+/// The notation of an integer written in YAML 1.1's `0x`, `0o` or `0b` form (serde_yaml reads
+/// them as integers), with its article: `a hexadecimal`, `an octal`, `a binary`; `None` for
+/// anything else.
+pub(super) fn non_decimal_integer(written: &str) -> Option<&'static str> {
+    let digits = written.strip_prefix(['-', '+']).unwrap_or(written);
+    let (kind, rest) = match digits.get(..2)? {
+        "0x" => ("a hexadecimal", &digits[2..]),
+        "0o" => ("an octal", &digits[2..]),
+        "0b" => ("a binary", &digits[2..]),
+        _ => return None,
+    };
+    let radix = match &digits[..2] {
+        "0x" => 16,
+        "0o" => 8,
+        _ => 2,
+    };
+    (!rest.is_empty() && rest.chars().all(|c| c.is_digit(radix) || c == '_')).then_some(kind)
+}
+
+/// The integer written at `at` in `text` in a notation other than decimal, with its notation.
+pub(super) fn non_decimal_at(text: &str, at: Position) -> Option<(&str, &'static str)> {
+    let written = scalar_at(text, at)?;
+    non_decimal_integer(written).map(|kind| (written, kind))
+}
+
+/// What a number field holds, for the refusal of a number written in another notation than
+/// decimal: by the field's last key (`cases[2].deflection`: degrees).
+pub(super) fn number_kind(field: &str) -> &'static str {
+    let last = field.rsplit('.').next().unwrap_or(field);
+    let key = last.split('[').next().unwrap_or(last);
+    if field.contains(".joints.") || field.contains(".near.") {
+        return "an angle in degrees";
+    }
+    match key {
+        "deflection" | "window" | "from" | "to" | "step" | "offset" => "an angle in degrees",
+        "tool_length" | "pivot" | "radius" => "a length in metres",
+        "pivot_point" | "start" | "end" | "tcp" => "a coordinate in metres",
+        "pivot_direction" | "tool_direction" | "direction" => "a direction component",
+        "traversal_rate" => "a rate in rad/s",
+        "speed" => "a speed in m/s",
+        "sample_period" => "a period in seconds",
+        "rate_limit" => "a ratio |C4/C9|",
+        "acceleration_limit" => "an acceleration in rad/s²",
+        "sign" => "a sign (1 or -1)",
+        "order" => "the series order (an integer)",
+        _ => "a number",
+    }
+}
+
+/// A serde_yaml error as a [`TaskError::Yaml`], its position moved to the front; a number
+/// field given an integer in hexadecimal, octal or binary (YAML 1.1, which serde_yaml reads as
+/// an integer and then refuses as "invalid type: integer") is [`TaskError::NotDecimal`].
+fn yaml_error(path: &Path, text: &str, e: &serde_yaml::Error) -> TaskError {
     let mut at = e.location().map(position_of);
     let mut message = e.to_string();
     if let Some(l) = e.location() {
@@ -204,6 +269,17 @@ fn yaml_error(path: &Path, e: &serde_yaml::Error) -> TaskError {
             "",
             1,
         );
+    }
+    if let (Some((field, _)), Some(p)) = (message.split_once(": invalid type: integer `"), at) {
+        if let Some((written, notation)) = non_decimal_at(text, p) {
+            return TaskError::NotDecimal {
+                path: path.to_path_buf(),
+                at,
+                field: field.to_string(),
+                written: written.to_string(),
+                notation,
+            };
+        }
     }
     // serde_yaml puts a duplicate key at the start of its mapping: point at the key itself
     if let (Some(key), Some(p)) = (duplicate_key(&message), at) {
@@ -215,5 +291,42 @@ fn yaml_error(path: &Path, e: &serde_yaml::Error) -> TaskError {
         path: path.to_path_buf(),
         at,
         message,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn integers_in_yaml_1_1_notations_are_told_apart_from_decimals() {
+        for (w, kind) in [
+            ("0x2", Some("a hexadecimal")),
+            ("-0xA_f", Some("a hexadecimal")),
+            ("0o17", Some("an octal")),
+            ("+0b101", Some("a binary")),
+            ("0x", None),
+            ("0x2.5", None),
+            ("0o8", None),
+            ("010", None),
+            ("2", None),
+            ("1e3", None),
+        ] {
+            assert_eq!(non_decimal_integer(w), kind, "{w}");
+        }
+        let text = "a: 1\nb: [0x1, 2]\n";
+        assert_eq!(
+            non_decimal_at(text, Position::new(2, 5)),
+            Some(("0x1", "a hexadecimal"))
+        );
+        assert_eq!(number_kind("cases[2].seam.arc.from"), "an angle in degrees");
+        assert_eq!(
+            number_kind("posture.near.elbow_joint"),
+            "an angle in degrees"
+        );
+        assert_eq!(
+            number_kind("cases[0].seam.line.start[1]"),
+            "a coordinate in metres"
+        );
     }
 }

@@ -96,6 +96,19 @@ impl Checker<'_> {
             DEFAULT_ACCELERATION_LIMIT,
             " rad/s²",
         )?;
+        if let Some((written, notation)) = self
+            .at(&k("order"))
+            .and_then(|p| super::super::locate::non_decimal_at(self.text, p))
+        {
+            // read as an integer by serde_yaml, but refused as every number field refuses it
+            return Err(TaskError::NotDecimal {
+                path: self.path.to_path_buf(),
+                at: self.at(&k("order")),
+                field: "order".into(),
+                written: written.to_string(),
+                notation,
+            });
+        }
         let order = raw.order.unwrap_or(DEFAULT_ORDER);
         if !(MIN_ORDER..=MAX_ORDER).contains(&order) {
             return Err(self.out_of_range(
