@@ -485,3 +485,31 @@ fn a_hexadecimal_number_is_refused_as_such_for_every_number_field() {
     let t = task(&dir, "order: 10\ncases:\n  - deflection: 2\n");
     batch("analyze", &t, &[], exit_codes::OK);
 }
+
+// ---- 11d. the task's `export` under `--summary-only` ---------------------------------------
+
+#[test]
+fn the_tasks_export_under_summary_only_is_warned_of_and_the_flag_refused() {
+    let dir = TempDir::new().unwrap();
+    let t = task(
+        &dir,
+        "traversal_rate: 0.08\nexport: json\ncases:\n  - deflection: 4\n",
+    );
+    let stderr = batch("plan", &t, &["--summary-only"], exit_codes::OK);
+    assert!(
+        stderr.starts_with("warning: ")
+            && stderr.contains(
+                "task.yaml:4:9: export: the task's `export: json` writes nothing under \
+                 --summary-only"
+            ),
+        "{stderr}"
+    );
+    assert_eq!(names(&dir.path().join("out")), ["summary.csv"]);
+    // without --summary-only: no warning, the export written
+    let stderr = batch("plan", &t, &[], exit_codes::OK);
+    assert!(!stderr.contains("warning"), "{stderr}");
+    assert!(names(&dir.path().join("out")).contains(&"defl_4.trajectory_urdf.json".into()));
+    // both on the command line: refused
+    let stderr = batch("plan", &t, &["--summary-only", "--export", "yaml"], 2);
+    assert!(stderr.contains("cannot be used with"), "{stderr}");
+}

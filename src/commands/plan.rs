@@ -84,6 +84,15 @@ pub(crate) fn run(
         .joint_map(&batch.model.robot.joint_names())
         .map_err(BatchError::from)?;
     let export = overrides.export.or(batch.task.export);
+    if let (false, Some(format)) = (files.write, export) {
+        // the command line refuses `--export` with `--summary-only`; the task's is not written
+        (io.note)(&format!(
+            "warning: {}: export: the task's `export: {}` writes nothing under \
+             --summary-only, which writes no trajectory",
+            crate::task::place(&batch.task.file, &batch.task.export_at),
+            format.extension()
+        ));
+    }
     let out = CaseOutput {
         dir: &batch.task.output,
         batch: &batch,

@@ -390,7 +390,7 @@ impl std::fmt::Display for OutputEscape {
 }
 
 /// `file:line:column`, or `file` without a position.
-pub(super) fn place(path: &Path, at: &Option<Position>) -> String {
+pub(crate) fn place(path: &Path, at: &Option<Position>) -> String {
     match at {
         Some(p) => format!("{}:{}:{}", path.display(), p.line, p.column),
         None => path.display().to_string(),

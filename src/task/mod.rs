@@ -62,6 +62,7 @@ mod posture;
 mod schema;
 mod validate;
 
+pub(crate) use error::place;
 pub use error::{OutputEscape, Position, TaskError};
 pub use export::{ExportFormat, JointMap};
 pub use posture::{resolve_postures, PostureWarning};
@@ -167,6 +168,9 @@ pub struct Task {
     /// The trajectory export of `plan` (`export: json | yaml`, optional; `plan --export`
     /// overrides it): a ROS 2 `trajectory_msgs/JointTrajectory` per case (DESIGN 14.3).
     pub export: Option<ExportFormat>,
+    /// Where the task gives `export`, for the warning that `plan --summary-only` writes no
+    /// export.
+    pub export_at: Option<Position>,
     /// Controller conventions (`controller`, by URDF joint name): controller angle =
     /// sign · URDF angle + offset, for the export only (DESIGN 14.4). File order; the names are
     /// checked against the URDF by [`Task::joint_map`].

@@ -299,6 +299,7 @@ pub(super) fn task(mut raw: schema::Task, text: &str, path: &Path) -> Result<Tas
         cases,
         speed_m_s: motion.speed_m_s,
         export: raw.export,
+        export_at: raw.export.and_then(|_| ck.at(&[Seg::Key("export")])),
         controller,
         root,
         root_at,
