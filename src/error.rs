@@ -199,6 +199,20 @@ pub enum RobotError {
         /// The root element found.
         found: String,
     },
+    /// A link or joint has an empty name (the CSV would have a column `_deg`, and a task's
+    /// `controller: {"": ...}` would name it).
+    #[error(
+        "{path}: {what} {number} of the file (<{what}>) has an empty name; every link and joint \
+         needs one"
+    )]
+    EmptyName {
+        /// The URDF file.
+        path: PathBuf,
+        /// `link` or `joint`.
+        what: &'static str,
+        /// Which of the file's links or joints, from 1.
+        number: usize,
+    },
     /// Two links or two joints share a name (the CSV would have two columns of one name).
     #[error("{path}: two {what}s are named '{name}'")]
     DuplicateName {

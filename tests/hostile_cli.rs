@@ -513,3 +513,59 @@ fn the_tasks_export_under_summary_only_is_warned_of_and_the_flag_refused() {
     let stderr = batch("plan", &t, &["--summary-only", "--export", "yaml"], 2);
     assert!(stderr.contains("cannot be used with"), "{stderr}");
 }
+
+// ---- 11e. empty joint names ----------------------------------------------------------------
+
+#[test]
+fn an_empty_joint_name_is_refused_with_its_field() {
+    let dir = TempDir::new().unwrap();
+    let d = "cases:\n  - deflection: 2\n";
+    for (body, expected) in [
+        (
+            format!("controller: {{joint_4: {{sign: -1}}, \"\": {{sign: -1}}}}\n{d}"),
+            "3:35: controller: entry 2 has an empty joint name",
+        ),
+        (
+            format!("controller: {{\" \": {{offset: 90}}}}\n{d}"),
+            "3:14: controller: entry 1 has an empty joint name",
+        ),
+        (
+            format!("posture: {{joints: {{\"\": 5}}}}\n{d}"),
+            "3:20: posture.joints: entry 1 has an empty joint name",
+        ),
+        (
+            format!(
+                "posture: {{tcp: [-0.1, 1.5, 1.0], direction: [0, 1, 0], near: {{joint_1: 1, \"\": 0}}}}\n{d}"
+            ),
+            "posture.near: entry 2 has an empty joint name",
+        ),
+        (
+            "cases:\n  - deflection: 2\n    posture: {joints: {\"\": 5}}\n".into(),
+            "5:24: cases[0].posture.joints: entry 1 has an empty joint name",
+        ),
+    ] {
+        let t = task(&dir, &body);
+        for command in ["analyze", "plan"] {
+            let stderr = batch(command, &t, &[], exit_codes::BAD_INPUT);
+            assert!(stderr.contains(expected), "{command} {body}: {stderr}");
+        }
+    }
+    // a URDF joint without a name, which such a task could name, is refused
+    let urdf = common::write_urdf(
+        &dir,
+        "empty.urdf",
+        &common::edit(
+            &common::base_urdf(),
+            r#"<joint name="joint_4_r" type="revolute">"#,
+            r#"<joint name="" type="revolute">"#,
+        ),
+    );
+    let stderr = run(
+        &["inspect".as_ref(), urdf.as_os_str()],
+        exit_codes::BAD_INPUT,
+    );
+    assert!(
+        stderr.contains("joint 4 of the file (<joint>) has an empty name"),
+        "{stderr}"
+    );
+}

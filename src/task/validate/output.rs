@@ -56,6 +56,16 @@ impl Checker<'_> {
                 field,
                 reason,
             };
+            if name.trim().is_empty() {
+                return Err(bad(
+                    &entry,
+                    "controller".into(),
+                    format!(
+                        "entry {} has an empty joint name; each key is a URDF joint name",
+                        i + 1
+                    ),
+                ));
+            }
             if controller.iter().any(|c| c.name == name) {
                 return Err(bad(
                     &entry,

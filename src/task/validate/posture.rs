@@ -27,9 +27,21 @@ impl Checker<'_> {
     ) -> Result<Vec<JointAngle>, TaskError> {
         let mut map = map.0;
         for (i, (name, _)) in map.iter().enumerate() {
+            let mut entry = segs.to_vec();
+            entry.push(Seg::Entry(i));
+            if name.trim().is_empty() {
+                return Err(TaskError::BadPosture {
+                    path: self.path.to_path_buf(),
+                    at: self.at(&entry),
+                    field: field_name(segs),
+                    reason: format!(
+                        "entry {} has an empty joint name; each key is a URDF joint name (or \
+                         j1 … j6 by number)",
+                        i + 1
+                    ),
+                });
+            }
             if map[..i].iter().any(|(n, _)| n == name) {
-                let mut entry = segs.to_vec();
-                entry.push(Seg::Entry(i));
                 return Err(TaskError::BadPosture {
                     path: self.path.to_path_buf(),
                     at: self.at(&entry),

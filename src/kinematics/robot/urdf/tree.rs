@@ -35,6 +35,13 @@ impl<'u> Tree<'u> {
                 urdf.joints.iter().map(|j| j.name.as_str()).collect(),
             ),
         ] {
+            if let Some(i) = names.iter().position(|n| n.trim().is_empty()) {
+                return Err(RobotError::EmptyName {
+                    path: p(),
+                    what,
+                    number: i + 1,
+                });
+            }
             let mut seen = HashSet::new();
             if let Some(name) = names.into_iter().find(|n| !seen.insert(*n)) {
                 return Err(RobotError::DuplicateName {
