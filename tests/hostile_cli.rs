@@ -569,3 +569,34 @@ fn an_empty_joint_name_is_refused_with_its_field() {
         "{stderr}"
     );
 }
+
+// ---- 11f. an output directory that cannot be created ---------------------------------------
+
+#[test]
+fn an_output_directory_that_cannot_be_created_fails_before_any_case_is_computed() {
+    // 96,970 cases, which plan for over a minute: refused at once, exit 3 naming the directory
+    let dir = TempDir::new().unwrap();
+    let t = task(
+        &dir,
+        "traversal_rate: 0.08\nsweep: {from: -16, to: 16, step: 0.00033}\n",
+    );
+    let file = dir.path().join("a_file");
+    std::fs::write(&file, "").unwrap();
+    let out = file.join("out");
+    let o = out.to_str().unwrap();
+    for (command, args) in [
+        ("plan", &["--out", o][..]),
+        ("plan", &["--out", o, "--summary-only"][..]),
+        ("analyze", &["--out", o][..]),
+    ] {
+        let stderr = batch(command, &t, args, exit_codes::OUTPUT_FAILED);
+        assert!(
+            stderr.contains(&format!(
+                "{o}: cannot create the output directory: Not a directory"
+            )),
+            "{command}: {stderr}"
+        );
+        assert!(!stderr.contains("wrote"), "{command}: {stderr}");
+    }
+    assert_eq!(std::fs::read(&file).unwrap(), b"");
+}

@@ -6,7 +6,7 @@
 //! exits with [`crate::exit_codes::CASES_FAILED`]. With a `reference` table in the task (the
 //! paper's Table 2 or 3 as CSV), the paper's values are shown beside ours, row by row.
 
-use super::{case_failures, confined, BatchIo, CommandError, Finished};
+use super::{case_failures, confined, create_dir, BatchIo, CommandError, Finished};
 use crate::case::analysis::analyze_case;
 use crate::case::batch::{AnalyzeReport, Batch, BatchError, Overrides};
 use crate::report;
@@ -25,6 +25,8 @@ pub fn analyze(
 }
 
 /// `analyze`: every case analysed, `analysis.csv` written, then the table for the terminal.
+/// The output directory, where `analysis.csv` goes into it, is created before any case is
+/// analysed, so that one that cannot be created fails the command at once.
 pub(crate) fn run(
     task: &Path,
     overrides: &Overrides,
@@ -34,6 +36,7 @@ pub(crate) fn run(
     // with --csv, nothing is written into the output directory
     if io.csv.is_none() {
         confined(&batch, overrides)?;
+        create_dir(&batch.task.output)?;
     }
     let cases = batch.results(|c| analyze_case(&batch.model, &batch.task, c), io.progress);
     let report = batch.finish(cases);

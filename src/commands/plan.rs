@@ -68,9 +68,9 @@ pub fn plan(
 
 /// `plan`: every case planned, its trajectory CSV (and export) written into the task's output
 /// directory as soon as it is planned, and its figures drawn there ([`CaseFiles`]), then
-/// `summary.csv` and `sweep.svg`, then the table for the terminal. The first case file that
-/// could not be made or written fails the command once every case is planned and written that
-/// could be.
+/// `summary.csv` and `sweep.svg`, then the table for the terminal. An output directory that
+/// cannot be created fails the command before any case is planned; the first case file that
+/// could not be made or written fails it once every case is planned and written that could be.
 pub(crate) fn run(
     task: &Path,
     overrides: &Overrides,
@@ -100,12 +100,9 @@ pub(crate) fn run(
         export,
         files,
     };
-    let mut files_error = std::fs::create_dir_all(out.dir).err().map(|source| {
-        CaseFilesError::Output(OutputError::Write {
-            path: out.dir.clone(),
-            source,
-        })
-    });
+    // before planning: a directory that cannot be created fails the command at once
+    create_dir(out.dir)?;
+    let mut files_error: Option<CaseFilesError> = None;
     let planned = batch.run(
         |case| {
             let mut outcome = plan_case(&batch.model, &batch.task, case);
