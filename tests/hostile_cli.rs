@@ -27,11 +27,7 @@ fn cmd() -> Command {
 fn task_in(dir: &Path, name: &str, body: &str) -> PathBuf {
     let robot = repo_file("urdf/m710ic50e.urdf");
     let path = dir.join(name);
-    let text = format!(
-        "robot: {}\noutput: {}\n{body}",
-        robot.display(),
-        dir.join("out").display()
-    );
+    let text = format!("robot: {}\noutput: out\n{body}", robot.display());
     std::fs::write(&path, text).unwrap();
     path
 }
@@ -258,12 +254,12 @@ fn a_sample_count_beyond_the_bound_is_refused_with_the_task_where_the_task_fixes
     for (body, expected) in [
         (
             "traversal_rate: 1e-7\ncases:\n  - deflection: 4\n",
-            "3:17: traversal_rate: 1e-7 rad/s is out of range: expected at most 100000000 samples \
+            "3:17: traversal_rate: 1e-7 rad/s is out of range: expected at most 377016 samples \
              per trajectory: cases[0] ('defl_4') covers 60° at C9 = 1e-7 rad/s in 10471975.512 s",
         ),
         (
             "speed: 1e-9\ncases:\n  - seam: {line: {start: [0.1, 1.6, 1], end: [-0.2, 1.6, 1]}}\n",
-            "speed: 1e-9 m/s is out of range: expected at most 100000000 samples per trajectory: \
+            "speed: 1e-9 m/s is out of range: expected at most 377016 samples per trajectory: \
              cases[0] ('seam_1') covers 0.3 m",
         ),
     ] {
@@ -273,7 +269,7 @@ fn a_sample_count_beyond_the_bound_is_refused_with_the_task_where_the_task_fixes
     }
     // C9 from `speed` on an arc follows from the loop: the case fails when planned
     for (body, expected) in [
-        ("speed: 1e-9\n", "a sample every 1e-3 s would give the trajectory more than"),
+        ("speed: 1e-9\n", "beyond the limit of 268435456 bytes"),
         (
             "speed: 5\npivot: 0.01\n",
             "the task's `speed` of 5 m/s is C9 = 5.000e2 rad/s here, where the TCP moves 1.000e-2 m \

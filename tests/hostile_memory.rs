@@ -95,29 +95,24 @@ fn summary_status(out: &Path, case: &str) -> (String, String) {
 
 #[test]
 fn a_sample_period_of_0_2_us_is_refused_before_the_samples_are_allocated() {
-    // 13.09 s at 2e-7 s: 65 million samples, which took 13 GB in one allocation and aborted
+    // 13.09 s at 2e-7 s: 65 million samples, which took 13 GB in one allocation and aborted;
+    // with C9 fixed by the task (`traversal_rate`) the count is known when the task is read,
+    // and refused there, against the same bound a case is planned under (DESIGN 14.1)
     let dir = TempDir::new().unwrap();
     let t = task(dir.path(), &format!("sample_period: 2e-7\n{T3_R01}"));
     let a = limited(&format!("ulimit -v {ADDRESS_SPACE_KIB}"))
         .arg("plan")
         .arg(&t)
         .assert()
-        .code(exit_codes::CASES_FAILED);
+        .code(exit_codes::BAD_INPUT);
     let stderr = stderr_of(&a);
     for part in [
-        "case t3_r01: the task's `sample_period` of 2e-7 s",
-        "(13.090 s) 65449847 samples",
-        "712 bytes a sample",
-        "beyond the limit of 268435456 bytes (256.0 MiB) a case (377016 samples)",
-        "choose a longer `sample_period`, at least 3.5e-5 s",
+        "task.yaml:5:16: sample_period: 2e-7 s is out of range: expected at most 377016 samples",
+        "choose a longer `sample_period`",
     ] {
         assert!(stderr.contains(part), "{part}: {stderr}");
     }
-    let out = dir.path().join("out");
-    let (status, reason) = summary_status(&out, "t3_r01");
-    assert_eq!(status, "failed");
-    assert!(reason.contains("`sample_period`"), "{reason}");
-    assert_eq!(names(&out), ["summary.csv"]);
+    assert!(names(&dir.path().join("out")).is_empty());
 }
 
 #[test]
@@ -229,8 +224,9 @@ fn a_case_that_now_fails_leaves_no_file_of_the_earlier_run() {
     ] {
         std::fs::write(out.join(f), "the user's").unwrap();
     }
-    // both cases now fail (the sample period of item 3): nothing of theirs may remain
-    let t = two_cases(dir.path(), "sample_period: 2e-7\n");
+    // both cases now fail (order 4: the series cannot pass the 50E's crossing, docs/benchmarks.md):
+    // nothing of theirs may remain
+    let t = two_cases(dir.path(), "order: 4\n");
     plan(
         &t,
         &["--export", "json", "--plot"],
