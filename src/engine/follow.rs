@@ -21,7 +21,7 @@
 //! step exceeds the threshold, the step is halved (up to [`CLOSURE_HALVINGS`] times) and then
 //! the move fails with [`SeriesError::ClosureExceeded`] rather than drifting.
 
-use crate::engine::series::{Expansion, StepStart, DEFAULT_ORDER, MAX_ORDER};
+use crate::engine::series::{Expansion, StepStart, DEFAULT_ORDER, DIVISOR_FLOOR, MAX_ORDER};
 use crate::error::SeriesError;
 use crate::kinematics::closed_loop::{
     ClosedLoop, ClosureError, ClosureTolerance, LoopPosture, CLOSED_AFTER_NEWTON,
@@ -88,11 +88,6 @@ pub(crate) const NEWTON_ITERATIONS: usize = 50;
 /// Largest joint change of one Newton iteration (rad): larger corrections are scaled down to
 /// it, to stay where the first-order model of the corrector holds.
 pub(crate) const NEWTON_MAX_CHANGE_RAD: f64 = 0.5;
-
-/// A floor for divisors that may be zero (in the divisor's unit): near the bottom of the
-/// normal `f64` range (2.2e-308) and far below every quantity of the method, so it changes no
-/// quotient but turns an exact zero into a huge, finite one.
-pub(crate) const DIVISOR_FLOOR: f64 = 1e-300;
 
 /// A located singular point (θ9ref, θ4ref; Section 3.4), which bounds the region of convergence
 /// of actual-path steps ([`crate::method::region::step_fraction_cap`]).

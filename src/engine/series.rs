@@ -28,12 +28,16 @@
 // equations do; iterator chains would hide the correspondence with the paper.
 #![allow(clippy::needless_range_loop)]
 
-use crate::engine::follow::DIVISOR_FLOOR;
 use crate::error::SeriesError;
 use crate::kinematics::closed_loop::LoopPosture;
 use crate::kinematics::joints::{JointSet, Theta9Display, J1, J7, J9, LOOP_JOINTS};
 use crate::kinematics::screw::Screw;
 use nalgebra::{Matrix3, Vector3};
+
+/// A floor for divisors that may be zero (in the divisor's unit): near the bottom of the
+/// normal `f64` range (2.2e-308) and far below every quantity of the method, so it changes no
+/// quotient but turns an exact zero into a huge, finite one.
+pub(crate) const DIVISOR_FLOOR: f64 = 1e-300;
 
 /// Highest order supported (of tasks and options too).
 pub const MAX_ORDER: usize = 24;

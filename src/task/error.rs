@@ -242,7 +242,7 @@ pub enum TaskError {
         "{}: {field}: `{written}` is {notation} integer (YAML 1.1 notation), where \
          {} is expected; the task's numbers are written in decimal",
         place(path, at),
-        super::locate::number_kind(field)
+        number_kind(field)
     )]
     NotDecimal {
         /// The task file.
@@ -416,5 +416,28 @@ fn shown_dir(dir: &Path) -> &Path {
         Path::new(".")
     } else {
         dir
+    }
+}
+/// What a number field holds, for the refusal of a number written in another notation than
+/// decimal: by the field's last key (`cases[2].deflection`: degrees).
+pub(super) fn number_kind(field: &str) -> &'static str {
+    let last = field.rsplit('.').next().unwrap_or(field);
+    let key = last.split('[').next().unwrap_or(last);
+    if field.contains(".joints.") || field.contains(".near.") {
+        return "an angle in degrees";
+    }
+    match key {
+        "deflection" | "window" | "from" | "to" | "step" | "offset" => "an angle in degrees",
+        "tool_length" | "pivot" | "radius" => "a length in metres",
+        "pivot_point" | "start" | "end" | "tcp" => "a coordinate in metres",
+        "pivot_direction" | "tool_direction" | "direction" => "a direction component",
+        "traversal_rate" => "a rate in rad/s",
+        "speed" => "a speed in m/s",
+        "sample_period" => "a period in seconds",
+        "rate_limit" => "a ratio |C4/C9|",
+        "acceleration_limit" => "an acceleration in rad/s²",
+        "sign" => "a sign (1 or -1)",
+        "order" => "the series order (an integer)",
+        _ => "a number",
     }
 }

@@ -233,30 +233,6 @@ pub(super) fn non_decimal_at(text: &str, at: Position) -> Option<(&str, &'static
     non_decimal_integer(written).map(|kind| (written, kind))
 }
 
-/// What a number field holds, for the refusal of a number written in another notation than
-/// decimal: by the field's last key (`cases[2].deflection`: degrees).
-pub(super) fn number_kind(field: &str) -> &'static str {
-    let last = field.rsplit('.').next().unwrap_or(field);
-    let key = last.split('[').next().unwrap_or(last);
-    if field.contains(".joints.") || field.contains(".near.") {
-        return "an angle in degrees";
-    }
-    match key {
-        "deflection" | "window" | "from" | "to" | "step" | "offset" => "an angle in degrees",
-        "tool_length" | "pivot" | "radius" => "a length in metres",
-        "pivot_point" | "start" | "end" | "tcp" => "a coordinate in metres",
-        "pivot_direction" | "tool_direction" | "direction" => "a direction component",
-        "traversal_rate" => "a rate in rad/s",
-        "speed" => "a speed in m/s",
-        "sample_period" => "a period in seconds",
-        "rate_limit" => "a ratio |C4/C9|",
-        "acceleration_limit" => "an acceleration in rad/s²",
-        "sign" => "a sign (1 or -1)",
-        "order" => "the series order (an integer)",
-        _ => "a number",
-    }
-}
-
 /// A serde_yaml error as a [`TaskError::Yaml`], its position moved to the front; a number
 /// field given an integer in hexadecimal, octal or binary (YAML 1.1, which serde_yaml reads as
 /// an integer and then refuses as "invalid type: integer") is [`TaskError::NotDecimal`].
@@ -297,6 +273,7 @@ fn yaml_error(path: &Path, text: &str, e: &serde_yaml::Error) -> TaskError {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::task::error::number_kind;
 
     #[test]
     fn integers_in_yaml_1_1_notations_are_told_apart_from_decimals() {

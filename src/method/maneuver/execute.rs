@@ -16,8 +16,9 @@
 
 use super::plan::ManeuverPlan;
 use super::profile::{one_radian_step, HalfProfile};
-use crate::engine::follow::{Follower, Step, DIVISOR_FLOOR};
+use crate::engine::follow::{Follower, Step};
 use crate::engine::march::{March, GOAL_REACHED, MAX_RESTORE_PASSES, RESTORE_AGREEMENT};
+use crate::engine::series::DIVISOR_FLOOR;
 use crate::engine::series::{Role, Roles};
 use crate::error::SeriesError;
 use crate::kinematics::closed_loop::{ClosedLoop, ClosureError, LoopPosture};
