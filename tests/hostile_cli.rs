@@ -5,7 +5,7 @@
 mod common;
 
 use assert_cmd::Command;
-use common::{repo_file, wristcross};
+use common::{file_names as names, repo_file, wristcross};
 use std::path::{Path, PathBuf};
 use std::process::{Command as Process, Stdio};
 use std::time::Duration;
@@ -50,18 +50,6 @@ fn batch(command: &str, task: &Path, args: &[&str], code: i32) -> String {
     let mut all: Vec<&std::ffi::OsStr> = vec![command.as_ref(), task.as_os_str()];
     all.extend(args.iter().map(|a| std::ffi::OsStr::new(*a)));
     run(&all, code)
-}
-
-/// The names of the files in `dir`, sorted (empty if it does not exist).
-fn names(dir: &Path) -> Vec<String> {
-    let Ok(entries) = std::fs::read_dir(dir) else {
-        return Vec::new();
-    };
-    let mut v: Vec<String> = entries
-        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-        .collect();
-    v.sort();
-    v
 }
 
 // ---- 4. `--csv -` to a reader that has gone ------------------------------------------------

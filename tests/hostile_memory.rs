@@ -6,7 +6,7 @@
 mod common;
 
 use assert_cmd::Command;
-use common::{repo_file, wristcross};
+use common::{file_names as names, repo_file, wristcross};
 use std::path::{Path, PathBuf};
 use std::time::Duration;
 use tempfile::TempDir;
@@ -62,18 +62,6 @@ fn stderr_of(a: &assert_cmd::assert::Assert) -> String {
         assert!(!stderr.contains(bad), "{stderr}");
     }
     stderr
-}
-
-/// The names of the files in `dir`, sorted (empty if it does not exist).
-fn names(dir: &Path) -> Vec<String> {
-    let Ok(entries) = std::fs::read_dir(dir) else {
-        return Vec::new();
-    };
-    let mut v: Vec<String> = entries
-        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-        .collect();
-    v.sort();
-    v
 }
 
 /// The `status` and `reason` cells of `summary.csv`'s row of `case`.

@@ -249,3 +249,16 @@ impl Csv {
         self.rows[row][self.col(name)].parse().unwrap()
     }
 }
+
+/// The names of the files in `dir`, sorted (empty if it does not exist).
+#[allow(dead_code)]
+pub fn file_names(dir: &std::path::Path) -> Vec<String> {
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return Vec::new();
+    };
+    let mut v: Vec<String> = entries
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    v.sort();
+    v
+}
